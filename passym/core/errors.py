@@ -8,11 +8,11 @@ class InputError(ValueError):
 
     Parameters
     ----------
-    source
+    source : str
         Where the input came from (a file path, or ``"--option"`` for a CLI flag).
-    field
+    field : str
         Dotted path of the offending field, e.g. ``links[1].masses[2].mass``.
-    problem
+    problem : str
         What is wrong and, where possible, what is expected.
     """
 

@@ -18,7 +18,23 @@ from .errors import InputError
 
 
 def read_toml(path: str | os.PathLike[str]) -> dict[str, Any]:
-    """Parse a TOML file; a missing file or a syntax error becomes a one-line :class:`InputError`."""
+    """Parse a TOML file; a missing file or a syntax error becomes a one-line :class:`InputError`.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML file to read (UTF-8).
+
+    Returns
+    -------
+    dict of str to Any
+        The parsed document (tables become nested dicts, as :func:`tomllib.loads` gives them).
+
+    Raises
+    ------
+    InputError
+        When the file is missing or unreadable, or is not valid TOML; the message names ``path``.
+    """
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
@@ -53,7 +69,28 @@ _FRIENDLY = {
 
 
 def validate(model: type[BaseModel], data: Any, source: str) -> Any:
-    """Validate ``data`` against a pydantic ``model``; the first problem becomes an InputError."""
+    """Validate ``data`` against a pydantic ``model``; the first problem becomes an InputError.
+
+    Parameters
+    ----------
+    model : type of pydantic.BaseModel
+        The schema to validate against.
+    data : Any
+        Parsed input, usually the dict from :func:`read_toml`.
+    source : str
+        Where the input came from (a file path), named in the error message.
+
+    Returns
+    -------
+    Any
+        The validated ``model`` instance (typed ``Any`` so callers may annotate it with the
+        concrete model class).
+
+    Raises
+    ------
+    InputError
+        For the first validation error, naming the dotted field (1-based list indices).
+    """
     try:
         return model.model_validate(data)
     except ValidationError as exc:
@@ -65,7 +102,20 @@ def validate(model: type[BaseModel], data: Any, source: str) -> Any:
 
 
 def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> Path:
-    """Write ``data`` to ``path`` atomically (temp file in the same folder, then rename)."""
+    """Write ``data`` to ``path`` atomically (temp file in the same folder, then rename).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Destination file; missing parent folders are created.
+    data : str or bytes
+        Text (written as UTF-8) or raw bytes.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path`` as a :class:`~pathlib.Path`.
+    """
     p = Path(path)
     p.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)

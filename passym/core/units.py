@@ -19,7 +19,13 @@ if TYPE_CHECKING:
 
 @cache
 def registry() -> pint.UnitRegistry[Any]:
-    """The package's unit registry (pint is imported, and the registry built, on first call)."""
+    """The package's unit registry (pint is imported, and the registry built, on first call).
+
+    Returns
+    -------
+    pint.UnitRegistry
+        The one shared registry (cached), with the short pretty default format ``"~P"``.
+    """
     import pint
 
     reg: pint.UnitRegistry[Any] = pint.UnitRegistry()
@@ -63,13 +69,21 @@ def to_si(
 
     Parameters
     ----------
-    value
+    value : str, pint.Quantity, int or float
         A string with units, a :class:`pint.Quantity`, or (only when ``allow_bare`` or when
         ``kind`` is ``"dimensionless"``) a bare number taken to be in SI already.
-    kind
+    kind : str
         A key of :data:`SI_UNITS`.
-    source, field
+    source, field : str
         Named in the error message when the value is refused.
+    allow_bare : bool, default False
+        Accept a bare number (or a unitless string) as already being in the SI unit of
+        ``kind``.
+
+    Returns
+    -------
+    float
+        The magnitude in the SI unit of ``kind`` (:data:`SI_UNITS`), e.g. kg for ``"mass"``.
 
     Raises
     ------
@@ -127,5 +141,20 @@ def _article(word: str) -> str:
 
 
 def to_unit(value_si: float, kind: str, unit: str) -> float:
-    """Express an SI float of ``kind`` in ``unit`` (e.g. grams for a mass)."""
+    """Express an SI float of ``kind`` in ``unit`` (e.g. grams for a mass).
+
+    Parameters
+    ----------
+    value_si : float
+        The value in the SI unit of ``kind`` (see :data:`SI_UNITS`).
+    kind : str
+        A key of :data:`SI_UNITS`.
+    unit : str
+        A pint unit of the same dimension, e.g. ``"g"`` or ``"cm"``.
+
+    Returns
+    -------
+    float
+        The value expressed in ``unit``.
+    """
     return float(registry().Quantity(value_si, _unit(kind)).to(unit).magnitude)

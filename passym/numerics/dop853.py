@@ -10,8 +10,10 @@ Given the same problem and tolerances it takes the same steps as scipy (up to th
 floating-point summation order). Output comes from DOP853's 7th-order continuous
 extension; steps are *not* forced onto output times.
 
-How to use it: the caching pattern
-----------------------------------
+Notes
+-----
+How to use it: the caching pattern.
+
 The integrators take the right-hand side (and the event guard) as *first-class function
 values* of a fixed signature, ``numba.types.FunctionType``. They are compiled once, with
 an explicit signature, for every rhs there is, and cached on disk next to this file.
@@ -833,6 +835,42 @@ def solve_dense(
     Coercing keeps one compiled specialisation per ``rhs`` (float64, C-contiguous arrays,
     float scalars, int ``max_steps``). Returns ``(y_out, status, n_steps, n_rhs)`` exactly
     as :func:`integrate_dense`; ``p=None`` passes an empty parameter array.
+
+    Parameters
+    ----------
+    rhs : numba dispatcher of signature :data:`RHS_SIG`
+        ``rhs(t, y, p, out) -> None`` writing ``dy/dt`` into ``out`` (an ``@njit``
+        function; see the module docstring for the caching pattern).
+    t0 : float
+        Initial time (in the time unit of ``rhs``, s for every passym model).
+    y0 : array_like, shape (n,)
+        Initial state; flattened and converted to float64.
+    t_out : array_like, shape (m,)
+        Output times, monotone in the integration direction; integration stops at
+        ``t_out[-1]``.
+    p : array_like or None, default None
+        Flat parameter array handed to ``rhs`` unchanged; ``None`` for none.
+    rtol, atol : float, default 1e-8, 1e-10
+        Relative and absolute tolerance (``atol`` in the units of ``y``).
+    max_steps : int, default 100_000
+        Maximum number of accepted steps.
+
+    Returns
+    -------
+    y_out : numpy.ndarray, shape (m, n)
+        State at each output time; rows not reached are NaN.
+    status : int
+        :data:`STATUS_SUCCESS` (0), :data:`STATUS_MAX_STEPS` (-1) or
+        :data:`STATUS_STEP_UNDERFLOW` (-2, also a non-finite state).
+    n_steps : int
+        Accepted steps.
+    n_rhs : int
+        Evaluations of ``rhs``.
+
+    Raises
+    ------
+    ValueError
+        When ``y0`` is empty or ``t_out`` is not monotone in the direction of integration.
     """
     p_arr = np.zeros(0) if p is None else _as_f64(p, "p")
     return integrate_dense(
@@ -864,6 +902,44 @@ def solve_to_event(
 
     Returns ``(t_event, y_event, status, n_steps, n_rhs)`` exactly as
     :func:`integrate_to_event`; ``p=None`` passes an empty parameter array.
+
+    Parameters
+    ----------
+    rhs : numba dispatcher of signature :data:`RHS_SIG`
+        ``rhs(t, y, p, out) -> None`` writing ``dy/dt`` into ``out``.
+    guard : numba dispatcher of signature :data:`GUARD_SIG`
+        ``guard(t, y, p) -> float``; the event is a zero crossing of it.
+    t0 : float
+        Initial time (s for every passym model).
+    y0 : array_like, shape (n,)
+        Initial state; flattened and converted to float64.
+    t_max : float
+        Final time if no event occurs (below ``t0`` integrates backward).
+    p : array_like or None, default None
+        Flat parameter array handed to ``rhs`` and ``guard``; ``None`` for none.
+    rtol, atol : float, default 1e-8, 1e-10
+        Relative and absolute tolerance (``atol`` in the units of ``y``).
+    max_steps : int, default 100_000
+        Maximum number of accepted steps.
+    direction : int, default 0
+        +1 rising crossings only (``guard`` from < 0 to >= 0), -1 falling only, 0 either.
+    t_tol : float, default 1e-12
+        Absolute tolerance on the event time; crossings within ``t_tol`` of ``t0`` are
+        ignored (see the module docstring, "Events").
+
+    Returns
+    -------
+    t_event : float
+        Event time (status 1), ``t_max`` (status 0), or the last time reached (status < 0).
+    y_event : numpy.ndarray, shape (n,)
+        State at ``t_event``.
+    status : int
+        :data:`STATUS_EVENT` (1), :data:`STATUS_SUCCESS` (0), :data:`STATUS_MAX_STEPS` (-1)
+        or :data:`STATUS_STEP_UNDERFLOW` (-2).
+    n_steps : int
+        Accepted steps.
+    n_rhs : int
+        Evaluations of ``rhs``.
     """
     p_arr = np.zeros(0) if p is None else _as_f64(p, "p")
     return integrate_to_event(
