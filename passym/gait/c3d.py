@@ -48,8 +48,10 @@ import os
 import struct
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ..core.errors import InputError
 from ..core.units import ureg
@@ -71,7 +73,17 @@ _BODY_MASS_KEYS = (
 
 @dataclass(frozen=True)
 class Event:
-    """One C3D ``EVENT`` entry, time on the file's clock (s)."""
+    """One C3D ``EVENT`` entry, time on the file's clock (s).
+
+    Attributes
+    ----------
+    label : str
+        ``EVENT:LABELS`` entry, e.g. ``"Foot Strike"``.
+    context : str
+        ``EVENT:CONTEXTS`` entry, e.g. ``"Left"``.
+    time : float
+        Time on the file's clock (s), ``60 * minutes + seconds`` of ``EVENT:TIMES``.
+    """
 
     label: str
     context: str
@@ -84,15 +96,30 @@ class ForcePlate:
 
     Attributes
     ----------
-    index
+    index : int
         1-based plate number as in the file (FP1, FP2, ...).
-    corners
-        ``(4, 3)`` lab-frame corner positions (m) in the file's order.
-    force, moment
-        ``(n_samples, 3)`` ground reaction force on the subject (N) and moment about the
-        plate's surface centre (N·m), lab frame, analog rate.
-    cop
-        ``(n_samples, 3)`` centre of pressure (m), lab frame; meaningless while unloaded.
+    type : int
+        ``FORCE_PLATFORM:TYPE`` (1-4; 0 when the file gives none).
+    corners : numpy.ndarray, shape (4, 3)
+        Lab-frame corner positions (m) in the file's order.
+    origin : numpy.ndarray, shape (3,)
+        ``FORCE_PLATFORM:ORIGIN``, the offset between the transducer origin and the
+        plate's surface centre, plate coordinates (m).
+    channels : tuple of int
+        1-based analog channels of the plate (``FORCE_PLATFORM:CHANNEL``).
+    cal_matrix : numpy.ndarray, shape (6, 6) or None
+        ``CAL_MATRIX`` for TYPE 4 plates, else None.
+    force, moment : numpy.ndarray, shape (n_samples, 3)
+        Ground reaction force on the subject (N) and moment about the plate's surface
+        centre (N·m), lab frame, analog rate.
+    cop : numpy.ndarray, shape (n_samples, 3)
+        Centre of pressure (m), lab frame; meaningless while unloaded.
+    flipped : bool
+        Whether the whole force and moment were negated (the file stored the action force).
+    zero_baseline : str or None
+        Description of the ``FORCE_PLATFORM:ZERO`` baseline subtracted, or None.
+    notes : list of str
+        What was done to the plate's data and why.
     """
 
     index: int
@@ -110,16 +137,41 @@ class ForcePlate:
 
     @property
     def name(self) -> str:
+        """Plate name as in the file.
+
+        Returns
+        -------
+        str
+            ``"FP<index>"``.
+        """
         return f"FP{self.index}"
 
     @property
-    def centre(self) -> np.ndarray:
-        return self.corners.mean(axis=0)
+    def centre(self) -> NDArray[np.float64]:
+        """Mean of the four corners.
+
+        Returns
+        -------
+        numpy.ndarray, shape (3,)
+            Lab-frame position of the plate's surface centre (m).
+        """
+        centre: NDArray[np.float64] = self.corners.mean(axis=0)
+        return centre
 
     def contains(self, xy: np.ndarray, margin: float = 0.0) -> np.ndarray:
         """Whether horizontal points ``(..., 2)`` lie over the plate (convex outline).
 
-        ``margin`` > 0 grows the outline outwards by that distance (m).
+        Parameters
+        ----------
+        xy : numpy.ndarray, shape (..., 2)
+            Lab-frame horizontal positions (m).
+        margin : float, optional
+            Grows the outline outwards by this distance (m) when > 0.
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (...)
+            True where a point lies over the (grown) plate outline.
         """
         return signed_distance_inside(self.corners[:, :2], np.asarray(xy, float)) >= -margin
 
@@ -128,6 +180,18 @@ def signed_distance_inside(poly: np.ndarray, xy: np.ndarray) -> np.ndarray:
     """Signed distance (m) of points inside a convex polygon's edges: > 0 inside, < 0 outside.
 
     Uses the smallest distance to any edge line (exact inside; a lower bound outside).
+
+    Parameters
+    ----------
+    poly : numpy.ndarray, shape (m, 2)
+        Vertices of a convex polygon in order (m).
+    xy : numpy.ndarray, shape (..., 2)
+        Points (m).
+
+    Returns
+    -------
+    numpy.ndarray, shape (...)
+        Signed distance (m) of each point from the nearest edge line.
     """
     pts = np.asarray(xy, float)
     centre = poly.mean(axis=0)
@@ -144,7 +208,43 @@ def signed_distance_inside(poly: np.ndarray, xy: np.ndarray) -> np.ndarray:
 
 @dataclass
 class C3DTrial:
-    """Everything passym reads from one C3D file (see the module docstring for layout)."""
+    """Everything passym reads from one C3D file (see the module docstring for layout).
+
+    Attributes
+    ----------
+    path : str
+        The file read.
+    point_rate : float
+        Marker frame rate (Hz).
+    first_frame : int
+        0-based first frame (the header's 1-based value minus one).
+    marker_labels : list of str
+        One label per marker (``POINT:LABELS``, ``LABELS2``, ...; ``POINT<i>`` when missing).
+    markers : numpy.ndarray, shape (n_frames, n_markers, 3)
+        Marker positions (m), lab frame, missing samples NaN.
+    analog_rate : float
+        Analog sampling rate (Hz).
+    analog_labels : list of str
+        One label per analog channel.
+    analog_units : list of str
+        One unit per analog channel (``""`` when the file gives none).
+    analogs : numpy.ndarray, shape (n_samples, n_channels)
+        Analog channels in the file's units, offsets and scales applied.
+    plates : list of ForcePlate
+        Force plates (empty when not read or not present).
+    body_mass : float or None
+        Body mass (kg) from the file's parameters, or None.
+    body_mass_source : str or None
+        Which parameter gave ``body_mass``, e.g. ``"file PROCESSING:Bodymass"``.
+    subject : str
+        First ``SUBJECTS:NAMES`` entry, or ``""``.
+    events : list of Event
+        ``EVENT`` entries sorted by time.
+    point_units : str
+        The file's ``POINT:UNITS`` (positions are converted to m).
+    notes : list of str
+        Warnings raised while reading.
+    """
 
     path: str
     point_rate: float
@@ -165,26 +265,71 @@ class C3DTrial:
 
     @property
     def t0(self) -> float:
-        """Time of the first point frame on the file's clock (s): first_frame / rate."""
+        """Time of the first point frame on the file's clock (s): first_frame / rate.
+
+        Returns
+        -------
+        float
+            ``first_frame / point_rate`` (s).
+        """
         return self.first_frame / self.point_rate
 
     @property
     def n_frames(self) -> int:
+        """Number of point frames.
+
+        Returns
+        -------
+        int
+            ``markers.shape[0]``.
+        """
         return int(self.markers.shape[0])
 
     @property
     def duration(self) -> float:
-        """Recorded span (s): number of point frames / point rate."""
+        """Recorded span (s): number of point frames / point rate.
+
+        Returns
+        -------
+        float
+            ``n_frames / point_rate`` (s).
+        """
         return self.n_frames / self.point_rate
 
-    def point_times(self) -> np.ndarray:
+    def point_times(self) -> NDArray[np.float64]:
+        """Time of every point frame on the file's clock.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n_frames,)
+            ``t0 + i / point_rate`` (s).
+        """
         return self.t0 + np.arange(self.n_frames) / self.point_rate
 
-    def analog_times(self) -> np.ndarray:
+    def analog_times(self) -> NDArray[np.float64]:
+        """Time of every analog sample on the file's clock.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n_samples,)
+            ``t0 + k / analog_rate`` (s).
+        """
         return self.t0 + np.arange(self.analogs.shape[0]) / self.analog_rate
 
     def marker(self, name: str) -> np.ndarray | None:
-        """``(n_frames, 3)`` trajectory (m) of the first marker with this label, or None."""
+        """``(n_frames, 3)`` trajectory (m) of the first marker with this label, or None.
+
+        Parameters
+        ----------
+        name : str
+            Marker label as in the file.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n_frames, 3) or None
+            A view into :attr:`markers` (m, NaN where missing), or None when no marker
+            has this label.
+        """
         try:
             return self.markers[:, self.marker_labels.index(name), :]
         except ValueError:
@@ -323,7 +468,7 @@ def _check_data_length(
         )
 
 
-def _first(params, group: str, name: str, default=None):
+def _first(params: Any, group: str, name: str, default: Any = None) -> Any:
     try:
         value = params[group][name]["value"]
     except (KeyError, TypeError):
@@ -350,6 +495,18 @@ def _unit_factor(unit: str, target: str, path: str, fld: str) -> float:
 def read_c3d(path: str | os.PathLike[str], *, plates: bool = True) -> C3DTrial:
     """Read a C3D file into a :class:`C3DTrial` (markers m, forces N, lab frame, file clock).
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The C3D file.
+    plates : bool, optional
+        Read the force plates (False skips them, and their parameter checks).
+
+    Returns
+    -------
+    C3DTrial
+        Markers, analogs, plates, events and subject data of the file.
+
     Raises
     ------
     InputError
@@ -371,7 +528,7 @@ def read_c3d(path: str | os.PathLike[str], *, plates: bool = True) -> C3DTrial:
         c = ezc3d.c3d(p)
     except Exception as exc:
         raise InputError(p, "", f"cannot read C3D ({' '.join(str(exc).split())})") from None
-    platforms: list[dict] = []
+    platforms: list[dict[str, Any]] = []
     if plates and "FORCE_PLATFORM" in c["parameters"]:
         try:
             used = int(_first(c["parameters"], "FORCE_PLATFORM", "USED", 0) or 0)
@@ -467,7 +624,7 @@ def read_c3d(path: str | os.PathLike[str], *, plates: bool = True) -> C3DTrial:
     )
 
 
-def _events(params) -> list[Event]:
+def _events(params: Any) -> list[Event]:
     if "EVENT" not in params:
         return []
     ev = params["EVENT"]
@@ -496,7 +653,7 @@ def _events(params) -> list[Event]:
     return sorted(out, key=lambda e: e.time)
 
 
-def _ezc3d_platforms(c) -> list[dict]:
+def _ezc3d_platforms(c: Any) -> list[dict[str, Any]]:
     """ezc3d's force-platform output, as ``extract_forceplat_data=True`` gives it.
 
     The same C++ computation (``ezc3d.ForcePlatforms``), converted to arrays here in bulk:
@@ -508,7 +665,7 @@ def _ezc3d_platforms(c) -> list[dict]:
     out = []
     for pf in swig.ForcePlatforms(c.c3d_swig).forcePlatforms():
 
-        def arr(vectors):
+        def _arr(vectors: Any) -> NDArray[np.float64]:
             return np.array([v.to_array()[:, 0] for v in vectors], float).reshape(-1, 3).T
 
         out.append(
@@ -517,17 +674,26 @@ def _ezc3d_platforms(c) -> list[dict]:
                 "unit_moment": pf.momentUnit(),
                 "unit_position": pf.positionUnit(),
                 "cal_matrix": pf.calMatrix().to_array(),
-                "corners": arr(pf.corners()),
+                "corners": _arr(pf.corners()),
                 "origin": pf.origin().to_array()[:, 0],
-                "force": arr(pf.forces()),
-                "moment": arr(pf.moments()),
-                "center_of_pressure": arr(pf.CoP()),
+                "force": _arr(pf.forces()),
+                "moment": _arr(pf.moments()),
+                "center_of_pressure": _arr(pf.CoP()),
             }
         )
     return out
 
 
-def _plates(path, c, platforms, params, analog_units, pos_factor, ratio, notes) -> list[ForcePlate]:
+def _plates(
+    path: str,
+    c: Any,
+    platforms: list[dict[str, Any]],
+    params: Any,
+    analog_units: list[str],
+    pos_factor: float,
+    ratio: int,
+    notes: list[str],
+) -> list[ForcePlate]:
     fp = params["FORCE_PLATFORM"]
     types = np.asarray(fp["TYPE"]["value"]).ravel()
     chan = np.asarray(fp["CHANNEL"]["value"])
@@ -585,7 +751,19 @@ def _plates(path, c, platforms, params, analog_units, pos_factor, ratio, notes) 
     return out
 
 
-def _recompute(c, pl, ptype, channels, m_units, cal, pos_factor, f_unit, corners, origin, path):
+def _recompute(
+    c: Any,
+    pl: dict[str, Any],
+    ptype: int,
+    channels: tuple[int, ...],
+    m_units: list[str],
+    cal: NDArray[np.float64] | None,
+    pos_factor: float,
+    f_unit: float,
+    corners: NDArray[np.float64],
+    origin: NDArray[np.float64],
+    path: str,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Moments about the surface centre and COP from the raw channels, in SI."""
     a = np.asarray(c["data"]["analogs"], float)[0]
     raw = np.stack([a[ch - 1] for ch in channels[:6]], axis=1)

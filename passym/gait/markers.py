@@ -88,7 +88,32 @@ _SETTING_KINDS = {
 
 @dataclass(frozen=True)
 class Settings:
-    """Processing settings (SI). Defaults as stated in the module docstring."""
+    """Processing settings (SI). Defaults as stated in the module docstring.
+
+    Attributes
+    ----------
+    max_gap : float
+        Longest interior marker gap filled by cubic spline (s).
+    marker_cutoff : float
+        -3 dB cutoff of the complete zero-lag marker filter (Hz).
+    force_cutoff : float
+        -3 dB cutoff of the complete zero-lag force filter (Hz).
+    filter_order : int
+        Order of the complete (forward + backward) Butterworth filter; even, ≥ 2.
+    contact_on : float
+        Vertical force that confirms a foot contact (N).
+    contact_off : float
+        Vertical force that ends a contact and times both events (N); below
+        ``contact_on`` (hysteresis).
+    min_contact : float
+        Shorter loadings are ignored (s).
+    min_swing : float
+        Shorter unloadings are bridged (s).
+    event_tolerance : float
+        Force and marker events further apart than this do not match (s).
+    environment : str
+        ``"treadmill"``, ``"overground"`` or ``"auto"`` (decided from the data).
+    """
 
     max_gap: float = 0.1  # s
     marker_cutoff: float = 6.0  # Hz
@@ -102,6 +127,15 @@ class Settings:
     environment: str = "auto"
 
     def as_dict(self) -> dict[str, Any]:
+        """The settings as a JSON-ready mapping, with units in the key names.
+
+        Returns
+        -------
+        dict of str to object
+            ``max_gap_s``, ``marker_cutoff_hz``, ``force_cutoff_hz``, a ``filter``
+            description, ``contact_on_n``, ``contact_off_n``, ``min_contact_s``,
+            ``min_swing_s``, ``event_tolerance_s`` and ``environment``.
+        """
         return {
             "max_gap_s": self.max_gap,
             "marker_cutoff_hz": self.marker_cutoff,
@@ -119,7 +153,20 @@ class Settings:
 
 @dataclass(frozen=True)
 class MarkerMap:
-    """Role -> candidate labels, optional plate sides and settings."""
+    """Role -> candidate labels, optional plate sides and settings.
+
+    Attributes
+    ----------
+    roles : dict of str to tuple of str
+        Marker role (``"LHEE"``, ...) -> candidate labels, tried in order.
+    plate_sides : dict of int to str
+        Force-plate number -> ``"left"``, ``"right"`` or ``"none"``; empty means
+        automatic assignment.
+    settings : Settings
+        Processing settings.
+    source : str
+        Where the map came from (the TOML path, or ``"defaults"``).
+    """
 
     roles: dict[str, tuple[str, ...]] = field(default_factory=lambda: dict(DEFAULT_MARKERS))
     plate_sides: dict[int, str] = field(default_factory=dict)
@@ -127,7 +174,18 @@ class MarkerMap:
     source: str = "defaults"
 
     def resolve(self, labels: list[str]) -> dict[str, str]:
-        """Role -> the first candidate label present in ``labels`` (roles with none omitted)."""
+        """Role -> the first candidate label present in ``labels`` (roles with none omitted).
+
+        Parameters
+        ----------
+        labels : list of str
+            Marker labels present in a trial.
+
+        Returns
+        -------
+        dict of str to str
+            Role -> the label found for it.
+        """
         present = set(labels)
         out = {}
         for role, cands in self.roles.items():
@@ -139,7 +197,24 @@ class MarkerMap:
 
 
 def load_marker_map(path: str | os.PathLike[str] | None) -> MarkerMap:
-    """Read a TOML marker map (see the module docstring); ``None`` gives the defaults."""
+    """Read a TOML marker map (see the module docstring); ``None`` gives the defaults.
+
+    Parameters
+    ----------
+    path : str or os.PathLike or None
+        The TOML file, or ``None`` for :data:`DEFAULT_MARKERS` and default settings.
+
+    Returns
+    -------
+    MarkerMap
+        The defaults with the file's roles, plate sides and settings applied (SI).
+
+    Raises
+    ------
+    InputError
+        On an unknown table or setting, a malformed value, or ``contact_off`` not below
+        ``contact_on``.
+    """
     if path is None:
         return MarkerMap()
     src = str(Path(path))
@@ -216,7 +291,19 @@ def _force(value: Any, src: str, fld: str) -> float:
 
 @dataclass(frozen=True)
 class Gap:
-    """A run of missing samples ``[start, stop)`` (frame indices)."""
+    """A run of missing samples ``[start, stop)`` (frame indices).
+
+    Attributes
+    ----------
+    start : int
+        First missing frame.
+    stop : int
+        One past the last missing frame.
+    filled : bool
+        Whether the gap was filled by spline.
+    edge : bool
+        Whether the gap touches the start or end of the trajectory.
+    """
 
     start: int
     stop: int
@@ -225,18 +312,34 @@ class Gap:
 
     @property
     def length(self) -> int:
+        """Number of missing frames.
+
+        Returns
+        -------
+        int
+            ``stop - start``.
+        """
         return self.stop - self.start
 
 
 def nan_runs(valid: np.ndarray) -> list[tuple[int, int]]:
-    """``[start, stop)`` index runs where ``valid`` is False."""
+    """``[start, stop)`` index runs where ``valid`` is False.
+
+    Parameters
+    ----------
+    valid : numpy.ndarray, shape (n,)
+        Per-sample validity (cast to bool).
+
+    Returns
+    -------
+    list of tuple of int
+        ``(start, stop)`` of each run of invalid samples, in order.
+    """
     bad = ~np.asarray(valid, bool)
     if not bad.any():
         return []
     d = np.diff(np.concatenate([[0], bad.astype(np.int8), [0]]))
-    return list(
-        zip(np.flatnonzero(d == 1).tolist(), np.flatnonzero(d == -1).tolist(), strict=False)
-    )
+    return list(zip(np.flatnonzero(d == 1).tolist(), np.flatnonzero(d == -1).tolist(), strict=True))
 
 
 def fill_gaps(
@@ -246,8 +349,25 @@ def fill_gaps(
 
     ``x`` is ``(n,)`` or ``(n, k)`` (time on axis 0); a sample is missing when any
     component is NaN. The spline runs through up to ``context`` valid samples on each side
-    of the gap. Longer gaps and gaps touching either end are left NaN. Returns the filled
-    copy and every gap found (``filled`` says which were filled).
+    of the gap. Longer gaps and gaps touching either end are left NaN.
+
+    Parameters
+    ----------
+    x : numpy.ndarray, shape (n,) or (n, k)
+        Samples, time on axis 0 (any unit; NaN marks missing samples).
+    rate : float
+        Sampling rate (Hz).
+    max_gap : float, optional
+        Longest gap filled (s).
+    context : int, optional
+        Valid samples used on each side of a gap.
+
+    Returns
+    -------
+    filled : numpy.ndarray, shape like ``x``
+        Float copy of ``x`` with the short interior gaps filled.
+    gaps : list of Gap
+        Every gap found (``filled`` says which were filled).
     """
     arr = np.array(x, float, copy=True)
     two_d = arr.ndim == 2
@@ -282,6 +402,26 @@ def butter_sos(cutoff: float, rate: float, order: int = 4) -> np.ndarray:
 
     The design cutoff is Winter's corrected one so that the forward-backward filter is
     -3 dB at ``cutoff``.
+
+    Parameters
+    ----------
+    cutoff : float
+        -3 dB frequency of the complete forward-backward filter (Hz).
+    rate : float
+        Sampling rate (Hz).
+    order : int, optional
+        Order of the complete filter (even, ≥ 2); a single pass has ``order // 2``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (ceil(order / 4), 6)
+        Second-order sections for :func:`scipy.signal.sosfiltfilt`.
+
+    Raises
+    ------
+    ValueError
+        If ``order`` is not an even integer ≥ 2, or the corrected cutoff is not below
+        the Nyquist frequency.
     """
     if order < 2 or order % 2:
         raise ValueError(f"zero-lag filter order must be an even integer >= 2, got {order}")
@@ -293,14 +433,31 @@ def butter_sos(cutoff: float, rate: float, order: int = 4) -> np.ndarray:
             f"cutoff {cutoff:g} Hz (corrected {corrected:.3g} Hz) must be below "
             f"the Nyquist frequency {nyq:g} Hz"
         )
-    return butter(n, corrected / nyq, btype="low", output="sos")
+    sos: np.ndarray = butter(n, corrected / nyq, btype="low", output="sos")
+    return sos
 
 
 def lowpass(x: np.ndarray, rate: float, cutoff: float, order: int = 4) -> tuple[np.ndarray, int]:
     """Zero-lag low-pass along axis 0, segment by segment between NaN runs.
 
-    Returns the filtered copy and the number of samples left unfiltered because their
-    valid segment was too short for the filter's padding.
+    Parameters
+    ----------
+    x : numpy.ndarray, shape (n,) or (n, k)
+        Samples, time on axis 0 (any unit; NaN marks missing samples).
+    rate : float
+        Sampling rate (Hz).
+    cutoff : float
+        -3 dB frequency of the complete zero-lag filter (Hz).
+    order : int, optional
+        Order of the complete filter (even, ≥ 2).
+
+    Returns
+    -------
+    filtered : numpy.ndarray, shape like ``x``
+        Filtered float copy; NaN samples stay NaN.
+    skipped : int
+        Samples left unfiltered because their valid segment was too short for the
+        filter's padding.
     """
     sos = butter_sos(cutoff, rate, order)
     arr = np.array(x, float, copy=True)

@@ -55,7 +55,24 @@ PLAN_COLUMNS: tuple[str, ...] = (
 
 @dataclass(frozen=True)
 class Combination:
-    """One row of Table 4.1: a leg-length change, an ankle weight and the device."""
+    """One row of Table 4.1: a leg-length change, an ankle weight and the device.
+
+    Attributes
+    ----------
+    number : int
+        Combination number, 1–14 (the row of Table 4.1).
+    leg_length : str
+        Leg-length change on the non-dominant side, one of :data:`LEVELS`.
+    weight : str
+        Ankle weight on the dominant side, one of :data:`LEVELS`.
+    distraction : str
+        Distraction device, one of :data:`DISTRACTION`.
+
+    Raises
+    ------
+    ValueError
+        If a setting is not one of its allowed levels.
+    """
 
     number: int
     leg_length: str
@@ -72,21 +89,47 @@ class Combination:
 
     @property
     def leg_length_m(self) -> float:
-        """Added leg length on the non-dominant side (m)."""
+        """Added leg length on the non-dominant side (m).
+
+        Returns
+        -------
+        float
+            Platform-shoe height (m) from :data:`LEG_LENGTH_M`.
+        """
         return LEG_LENGTH_M[self.leg_length]
 
     @property
     def weight_kg(self) -> float:
-        """Ankle weight on the dominant side (kg)."""
+        """Ankle weight on the dominant side (kg).
+
+        Returns
+        -------
+        float
+            Ankle-weight mass (kg) from :data:`WEIGHT_KG`.
+        """
         return WEIGHT_KG[self.weight]
 
     @property
     def key(self) -> tuple[str, str, str]:
+        """The settings as a tuple, for lookups such as :func:`find_combination`.
+
+        Returns
+        -------
+        tuple of str
+            ``(leg_length, weight, distraction)``.
+        """
         return (self.leg_length, self.weight, self.distraction)
 
     @property
     def label(self) -> str:
-        """Short label for figures, e.g. ``"L2 W0 D"`` (levels 0/1/2, D = device)."""
+        """Short label for figures, e.g. ``"L2 W0 D"`` (levels 0/1/2, D = device).
+
+        Returns
+        -------
+        str
+            ``"L<leg level> W<weight level>"``, with ``" D"`` appended when the
+            distraction device is included.
+        """
         d = " D" if self.distraction == "included" else ""
         return f"L{LEVELS.index(self.leg_length)} W{LEVELS.index(self.weight)}{d}"
 
@@ -115,15 +158,45 @@ TABLE_4_1: tuple[Combination, ...] = (
 
 
 def combination(number: int) -> Combination:
-    """Row ``number`` (1–14) of Table 4.1."""
+    """Row ``number`` (1–14) of Table 4.1.
+
+    Parameters
+    ----------
+    number : int
+        Combination number, 1–14.
+
+    Returns
+    -------
+    Combination
+        That row of :data:`TABLE_4_1`.
+
+    Raises
+    ------
+    InputError
+        If ``number`` is outside 1–14.
+    """
     if not 1 <= number <= len(TABLE_4_1):
         raise InputError("Table 4.1", "combination", f"must be 1..{len(TABLE_4_1)}, got {number}")
     return TABLE_4_1[number - 1]
 
 
 def find_combination(leg_length: str, weight: str, distraction: str) -> Combination | None:
-    """The first Table 4.1 row with these settings (the baseline gives combination 1), or
-    ``None`` if the study plan never uses them."""
+    """The first Table 4.1 row with these settings (the baseline gives combination 1).
+
+    Parameters
+    ----------
+    leg_length : str
+        Leg-length level, one of :data:`LEVELS`.
+    weight : str
+        Ankle-weight level, one of :data:`LEVELS`.
+    distraction : str
+        Device setting, one of :data:`DISTRACTION`.
+
+    Returns
+    -------
+    Combination or None
+        The first matching row, or ``None`` if the study plan never uses these settings.
+    """
     for c in TABLE_4_1:
         if c.key == (leg_length, weight, distraction):
             return c
@@ -132,7 +205,17 @@ def find_combination(leg_length: str, weight: str, distraction: str) -> Combinat
 
 @dataclass(frozen=True)
 class Session:
-    """Session ``session`` (1–14) of ``subject`` walks ``combination``."""
+    """Session ``session`` (1–14) of ``subject`` walks ``combination``.
+
+    Attributes
+    ----------
+    subject : int
+        Subject number (≥ 1).
+    session : int
+        Session number within the subject's plan, 1–14.
+    combination : Combination
+        The Table 4.1 row walked in this session.
+    """
 
     subject: int
     session: int
@@ -166,6 +249,23 @@ def session_order(subject: int, seed: int) -> tuple[int, ...]:
     combinations 3–13 by the Fisher–Yates shuffle: for ``i = 10, 9, ..., 1`` swap position
     ``i`` with position ``j``, ``j`` uniform in ``0..i`` drawn by :func:`_draw` with counter
     ``i``.
+
+    Parameters
+    ----------
+    subject : int
+        Subject number (≥ 1).
+    seed : int
+        Randomisation seed (≥ 0).
+
+    Returns
+    -------
+    tuple of int
+        14 combination numbers, one per session 1–14.
+
+    Raises
+    ------
+    InputError
+        If ``subject`` or ``seed`` is not an integer in range.
     """
     subject = _check_int(subject, "subject", 1)
     seed = _check_int(seed, "seed", 0)
@@ -177,7 +277,25 @@ def session_order(subject: int, seed: int) -> tuple[int, ...]:
 
 
 def session_plan(subjects: int, seed: int) -> list[Session]:
-    """The plan of subjects ``1..subjects``: 14 sessions each, in session order."""
+    """The plan of subjects ``1..subjects``: 14 sessions each, in session order.
+
+    Parameters
+    ----------
+    subjects : int
+        Number of subjects (≥ 1).
+    seed : int
+        Randomisation seed (≥ 0), see :func:`session_order`.
+
+    Returns
+    -------
+    list of Session
+        ``14 * subjects`` sessions, by subject then session number.
+
+    Raises
+    ------
+    InputError
+        If ``subjects`` or ``seed`` is not an integer in range.
+    """
     subjects = _check_int(subjects, "subjects", 1)
     seed = _check_int(seed, "seed", 0)
     return [
@@ -192,6 +310,17 @@ def plan_frame(plan: list[Session]) -> pd.DataFrame:
 
     ``file``, ``dominant_side`` and ``body_mass`` are left blank: fill them in and the plan
     is a manifest for :func:`passym.gait.study.run_study`.
+
+    Parameters
+    ----------
+    plan : list of Session
+        Sessions, e.g. from :func:`session_plan`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per session with the columns :data:`PLAN_COLUMNS` (``leg_length_m`` in m,
+        ``weight_kg`` in kg).
     """
     rows = [
         {
@@ -213,12 +342,38 @@ def plan_frame(plan: list[Session]) -> pd.DataFrame:
 
 
 def plan_csv(plan: list[Session]) -> str:
-    """CSV text of :func:`plan_frame` (lengths in m, masses in kg)."""
+    """CSV text of :func:`plan_frame` (lengths in m, masses in kg).
+
+    Parameters
+    ----------
+    plan : list of Session
+        Sessions, e.g. from :func:`session_plan`.
+
+    Returns
+    -------
+    str
+        The CSV text, header row first, ``\\n`` line endings, no index column.
+    """
     buf = io.StringIO()
     plan_frame(plan).to_csv(buf, index=False, lineterminator="\n")
     return buf.getvalue()
 
 
 def write_plan(path: str | Path, subjects: int, seed: int) -> Path:
-    """Write the plan of ``subjects`` subjects under ``seed`` to ``path`` (CSV, atomically)."""
+    """Write the plan of ``subjects`` subjects under ``seed`` to ``path`` (CSV, atomically).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        Destination CSV file.
+    subjects : int
+        Number of subjects (≥ 1).
+    seed : int
+        Randomisation seed (≥ 0).
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+    """
     return write_atomic(path, plan_csv(session_plan(subjects, seed)))
