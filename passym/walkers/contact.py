@@ -15,23 +15,56 @@ from __future__ import annotations
 
 import numpy as np
 from numba import njit
+from numpy.typing import NDArray
 
 
 @njit(cache=True)
-def _geometry(p):
+def _geometry(p: NDArray[np.float64]) -> tuple[float, float, float, float]:
+    """``(L_stance, L_swing, sin γ, cos γ)``: the four walker numbers at the end of ``p``."""
     k = p.shape[0]
     return p[k - 4], p[k - 3], p[k - 2], p[k - 1]
 
 
 @njit(cache=True)
-def swing_foot(y, L1, L2):
-    """(x, y) of the swing foot relative to the stance foot (m)."""
+def swing_foot(y: NDArray[np.float64], L1: float, L2: float) -> tuple[float, float]:
+    """(x, y) of the swing foot relative to the stance foot (m).
+
+    Parameters
+    ----------
+    y : numpy.ndarray, shape (4,)
+        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` (rad, rad/s); only ``θ1`` and ``θ2`` are used.
+    L1, L2 : float
+        Stance and swing leg lengths (m).
+
+    Returns
+    -------
+    tuple of (float, float)
+        World-frame position of the swing foot (m; x forward, y up) relative to the stance
+        foot.
+    """
     return (L1 * np.sin(y[0]) + L2 * np.sin(y[1]), -L1 * np.cos(y[0]) - L2 * np.cos(y[1]))
 
 
 @njit(cache=True)
 def foot_height(t: float, y: np.ndarray, p: np.ndarray) -> float:
-    """Height of the swing foot above the slope (m); negative below it."""
+    """Height of the swing foot above the slope (m); negative below it.
+
+    Parameters
+    ----------
+    t : float
+        Time (s); unused (the event-guard signature of :mod:`passym.numerics`).
+    y : numpy.ndarray, shape (4,)
+        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the swing-phase chain (rad, rad/s; absolute
+        angles from the downward vertical); only the angles are used.
+    p : numpy.ndarray, shape (k,)
+        The chain's packed parameters followed by ``[L_stance, L_swing, sin γ, cos γ]``
+        (leg lengths in m; see the module docstring).
+
+    Returns
+    -------
+    float
+        Distance of the swing foot from the slope line along its upward normal (m).
+    """
     L1, L2, sg, cg = _geometry(p)
     fx, fy = swing_foot(y, L1, L2)
     return fx * sg + fy * cg
@@ -39,7 +72,23 @@ def foot_height(t: float, y: np.ndarray, p: np.ndarray) -> float:
 
 @njit(cache=True)
 def foot_ahead(y: np.ndarray, p: np.ndarray) -> float:
-    """Distance of the swing foot ahead of the stance foot along the slope (m)."""
+    """Distance of the swing foot ahead of the stance foot along the slope (m).
+
+    Parameters
+    ----------
+    y : numpy.ndarray, shape (4,)
+        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the swing-phase chain (rad, rad/s; absolute
+        angles from the downward vertical); only the angles are used.
+    p : numpy.ndarray, shape (k,)
+        The chain's packed parameters followed by ``[L_stance, L_swing, sin γ, cos γ]``
+        (leg lengths in m; see the module docstring).
+
+    Returns
+    -------
+    float
+        Component of the stance-foot→swing-foot vector along the downhill tangent (m);
+        negative while the swing foot is behind.
+    """
     L1, L2, sg, cg = _geometry(p)
     fx, fy = swing_foot(y, L1, L2)
     return fx * cg - fy * sg
@@ -47,9 +96,25 @@ def foot_ahead(y: np.ndarray, p: np.ndarray) -> float:
 
 @njit(cache=True)
 def hip_height(y: np.ndarray, p: np.ndarray) -> float:
-    """Height of the hip above the slope (m): negative once the stance leg is past horizontal."""
+    """Height of the hip above the slope (m): negative once the stance leg is past horizontal.
+
+    Parameters
+    ----------
+    y : numpy.ndarray, shape (4,)
+        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the swing-phase chain (rad, rad/s; absolute
+        angles from the downward vertical); only the angles are used.
+    p : numpy.ndarray, shape (k,)
+        The chain's packed parameters followed by ``[L_stance, L_swing, sin γ, cos γ]``
+        (leg lengths in m; see the module docstring).
+
+    Returns
+    -------
+    float
+        Distance of the hip from the slope line along its upward normal (m), i.e.
+        ``L_stance cos φ_st``.
+    """
     L1, L2, sg, cg = _geometry(p)
-    return L1 * np.sin(y[0]) * sg - L1 * np.cos(y[0]) * cg
+    return L1 * np.sin(y[0]) * sg - L1 * np.cos(y[0]) * cg  # type: ignore[no-any-return]  # numpy types ufuncs of array elements as Any
 
 
 #: The mid-stance crossing is the swing foot passing this fraction of its leg length ahead
@@ -60,38 +125,120 @@ MIDSTANCE_FRACTION = 0.01
 
 @njit(cache=True)
 def midstance_margin(p: np.ndarray) -> float:
-    """How far ahead of the stance foot (m) the swing foot must be to be past mid-stance."""
-    return MIDSTANCE_FRACTION * p[p.shape[0] - 3]
+    """How far ahead of the stance foot (m) the swing foot must be to be past mid-stance.
+
+    Parameters
+    ----------
+    p : numpy.ndarray, shape (k,)
+        The chain's packed parameters followed by ``[L_stance, L_swing, sin γ, cos γ]``
+        (leg lengths in m; see the module docstring).
+
+    Returns
+    -------
+    float
+        :data:`MIDSTANCE_FRACTION` times the swing leg's length (m).
+    """
+    return MIDSTANCE_FRACTION * p[p.shape[0] - 3]  # type: ignore[no-any-return]  # numpy types array elements as Any
 
 
 @njit(cache=True)
 def guard_midstance(t: float, y: np.ndarray, p: np.ndarray) -> float:
-    """Falls through zero when the swing foot passes mid-stance, or the hip lands."""
+    """Falls through zero when the swing foot passes mid-stance, or the hip lands.
+
+    Parameters
+    ----------
+    t : float
+        Time (s); unused (the event-guard signature of :mod:`passym.numerics`).
+    y : numpy.ndarray, shape (4,)
+        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the swing-phase chain (rad, rad/s; absolute
+        angles from the downward vertical); only the angles are used.
+    p : numpy.ndarray, shape (k,)
+        The chain's packed parameters followed by ``[L_stance, L_swing, sin γ, cos γ]``
+        (leg lengths in m; see the module docstring).
+
+    Returns
+    -------
+    float
+        ``min(margin − foot_ahead, hip_height)`` (m), with ``margin`` from
+        :func:`midstance_margin`: positive before mid-stance with the hip above the slope.
+    """
     return min(midstance_margin(p) - foot_ahead(y, p), hip_height(y, p))
 
 
 @njit(cache=True)
 def guard_heelstrike(t: float, y: np.ndarray, p: np.ndarray) -> float:
-    """Falls through zero when the swing foot reaches the slope moving down, or the hip lands."""
+    """Falls through zero when the swing foot reaches the slope moving down, or the hip lands.
+
+    Parameters
+    ----------
+    t : float
+        Time (s); unused (the event-guard signature of :mod:`passym.numerics`).
+    y : numpy.ndarray, shape (4,)
+        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the swing-phase chain (rad, rad/s; absolute
+        angles from the downward vertical); only the angles are used.
+    p : numpy.ndarray, shape (k,)
+        The chain's packed parameters followed by ``[L_stance, L_swing, sin γ, cos γ]``
+        (leg lengths in m; see the module docstring).
+
+    Returns
+    -------
+    float
+        ``min(foot_height, hip_height)`` (m): positive while both the swing foot and the hip
+        are above the slope. The event direction (downward crossings only) is chosen by the
+        caller.
+    """
     return min(foot_height(t, y, p), hip_height(y, p))
 
 
 @njit(cache=True)
-def _e1(th):
+def _e1(th: float) -> tuple[float, float]:
+    """Unit vector along a link at absolute angle ``th`` (rad from the downward vertical)."""
     return np.sin(th), -np.cos(th)
 
 
 @njit(cache=True)
-def _e2(th):
+def _e2(th: float) -> tuple[float, float]:
+    """Unit vector perpendicular to the link at ``th``, counter-clockwise of :func:`_e1`."""
     return np.cos(th), np.sin(th)
 
 
 @njit(cache=True)
-def momentum_rows(theta1, theta2, parts, L1, ox, oy, trailing_link):
+def momentum_rows(
+    theta1: float,
+    theta2: float,
+    parts: NDArray[np.float64],
+    L1: float,
+    ox: float,
+    oy: float,
+    trailing_link: int,
+) -> NDArray[np.float64]:
     """Rows (2, 2) of the linear maps θ̇ -> [H about (ox, oy) of all masses, H about the hip of
     the masses on ``trailing_link``] for a two-link chain with stance foot at the origin.
 
     ``parts`` rows are ``(link, along, across, mass)`` in the chain's link frames.
+
+    Parameters
+    ----------
+    theta1, theta2 : float
+        Absolute angles of link 1 (stance leg, foot→hip) and link 2 (swing leg, hip→foot)
+        (rad, from the downward vertical, counter-clockwise positive).
+    parts : numpy.ndarray, shape (n, 4)
+        Point masses as from :meth:`passym.walkers.model.Walker.particles`: link index
+        (0 or 1), along and across in that link's frame (m), mass (kg).
+    L1 : float
+        Length of link 1 (m): the hip is at ``L1 e1(θ1)``.
+    ox, oy : float
+        Point about which the whole-walker angular momentum is taken (m, world frame,
+        relative to the stance foot).
+    trailing_link : int
+        Index (0 or 1) of the link whose masses make the second row's momentum about the hip.
+
+    Returns
+    -------
+    numpy.ndarray, shape (2, 2)
+        ``A`` with ``A @ [θ̇1, θ̇2]`` = [angular momentum of all masses about (ox, oy),
+        angular momentum of ``trailing_link``'s masses about the hip] (kg·m²/s for rates in
+        rad/s; entries in kg·m²).
     """
     A = np.zeros((2, 2))
     e1a, e1b = _e1(theta1)
@@ -120,12 +267,36 @@ def momentum_rows(theta1, theta2, parts, L1, ox, oy, trailing_link):
 
 
 @njit(cache=True)
-def impact(y_minus, parts_pre, parts_post, L_pre, L_post):
+def impact(
+    y_minus: NDArray[np.float64],
+    parts_pre: NDArray[np.float64],
+    parts_post: NDArray[np.float64],
+    L_pre: float,
+    L_post: float,
+) -> NDArray[np.float64]:
     """Post-impact chain state of the new stance phase from the pre-impact state.
 
     ``parts_pre``/``parts_post``: particles of the old/new swing-phase chains;
     ``L_pre``/``L_post``: their stance-leg lengths (old stance leg, old swing leg).
     New angles: θ1⁺ = θ2⁻ + π (the old swing leg, now from its foot up), θ2⁺ = θ1⁻ + π.
+
+    Parameters
+    ----------
+    y_minus : numpy.ndarray, shape (4,)
+        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the old stance chain just before the heel
+        strike (rad, rad/s).
+    parts_pre, parts_post : numpy.ndarray, shape (n, 4)
+        Particles (:meth:`passym.walkers.model.Walker.particles`) of the old and the new
+        swing-phase chains.
+    L_pre, L_post : float
+        Stance-leg lengths of the old and the new chain (m): the old stance leg and the
+        old swing leg.
+
+    Returns
+    -------
+    numpy.ndarray, shape (4,)
+        Chain state of the new stance chain just after the impact (rad, rad/s), with
+        ``θ1⁺`` in [0, 2π) and ``θ2⁺`` in [−π, π).
     """
     th1, th2 = y_minus[0], y_minus[1]
     fx = L_pre * np.sin(th1) + L_post * np.sin(th2)

@@ -1,7 +1,7 @@
 """Walker models: frozen values, and the chain each stance phase is.
 
-Conventions
------------
+Notes
+-----
 The walker walks in +x, down a slope of angle γ (ground line ``y = −x tan γ`` through the
 stance foot; downhill tangent ``t = (cos γ, −sin γ)``, upward normal ``n = (sin γ, cos γ)``).
 Each leg is a straight rigid link from the hip to a point foot, of ``length`` L; its point
@@ -16,7 +16,7 @@ from the downward vertical, CCW positive: ``θ1 ≈ π`` with the stance leg upr
 Walker angles (for reports and ``--start``): each leg's angle from the slope normal,
 measured from the normal to the leg's foot→hip direction, counter-clockwise positive, so a
 leg leaning back (foot ahead of the hip) is positive: ``φ_st = θ1 − π + γ``,
-``φ_sw = θ2 + γ`` (wrapped to (−π, π]).
+``φ_sw = θ2 + γ`` (wrapped to [−π, π)).
 """
 
 from __future__ import annotations
@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ..chains.model import STANDARD_GRAVITY, Chain, Link, PointMass
 
@@ -32,13 +33,39 @@ LEFT, RIGHT = "left", "right"
 
 
 def other(side: str) -> str:
-    """The other leg."""
+    """The other leg.
+
+    Parameters
+    ----------
+    side : str
+        ``"left"`` or ``"right"``.
+
+    Returns
+    -------
+    str
+        ``"right"`` for ``"left"``, else ``"left"`` (any other string also gives ``"left"``).
+    """
     return RIGHT if side == LEFT else LEFT
 
 
 @dataclass(frozen=True)
 class Leg:
-    """A straight leg of ``length`` m (hip to foot) with point masses measured from the hip."""
+    """A straight leg of ``length`` m (hip to foot) with point masses measured from the hip.
+
+    Attributes
+    ----------
+    length : float
+        Leg length from the hip to the point foot (m); positive and finite.
+    masses : tuple of passym.chains.model.PointMass
+        The leg's point masses: ``mass`` (kg), ``along`` (m, from the hip down the leg) and
+        ``across`` (m, to the counter-clockwise side of the hip→foot direction). May be
+        empty, but a :class:`Walker` needs each leg to have inertia about the hip.
+
+    Raises
+    ------
+    ValueError
+        If ``length`` is not positive and finite.
+    """
 
     length: float
     masses: tuple[PointMass, ...] = ()
@@ -50,12 +77,24 @@ class Leg:
 
     @property
     def mass(self) -> float:
-        """Total leg mass (kg)."""
+        """Total leg mass.
+
+        Returns
+        -------
+        float
+            Sum of the point masses (kg).
+        """
         return sum(p.mass for p in self.masses)
 
     @property
     def first_moment(self) -> tuple[float, float]:
-        """(along, across) first moment about the hip (kg·m)."""
+        """(along, across) first moment about the hip.
+
+        Returns
+        -------
+        tuple of (float, float)
+            ``(Σ m a, Σ m c)`` (kg·m), with ``a`` along and ``c`` across the leg.
+        """
         return (
             sum(p.mass * p.along for p in self.masses),
             sum(p.mass * p.across for p in self.masses),
@@ -63,13 +102,39 @@ class Leg:
 
     @property
     def second_moment(self) -> float:
-        """Moment of inertia about the hip (kg·m²)."""
+        """Moment of inertia about the hip.
+
+        Returns
+        -------
+        float
+            ``Σ m (a² + c²)`` (kg·m²).
+        """
         return sum(p.mass * (p.along**2 + p.across**2) for p in self.masses)
 
 
 @dataclass(frozen=True)
 class Walker:
-    """A compass-gait walker: hip point mass, two legs, a slope (rad) and gravity (m/s²)."""
+    """A compass-gait walker: hip point mass, two legs, a slope (rad) and gravity (m/s²).
+
+    Attributes
+    ----------
+    slope : float
+        Slope angle γ (rad), positive downhill in +x; ``|γ| < π/2``.
+    hip_mass : float
+        Point mass at the hip (kg), non-negative.
+    left, right : Leg
+        The two legs; each needs a point mass away from the hip (inertia about the hip).
+    gravity : float
+        Gravitational acceleration (m/s²), positive; standard gravity by default.
+    name : str
+        Free-text name used in reports and chain names.
+
+    Raises
+    ------
+    ValueError
+        If the slope, hip mass or gravity is out of range, a leg has no inertia about the
+        hip, or the walker has no mass.
+    """
 
     slope: float
     hip_mass: float
@@ -96,7 +161,23 @@ class Walker:
             raise ValueError("the walker has no mass")
 
     def leg(self, side: str) -> Leg:
-        """The ``"left"`` or ``"right"`` leg."""
+        """The ``"left"`` or ``"right"`` leg.
+
+        Parameters
+        ----------
+        side : str
+            ``"left"`` or ``"right"``.
+
+        Returns
+        -------
+        Leg
+            That leg.
+
+        Raises
+        ------
+        ValueError
+            If ``side`` is neither.
+        """
         if side == LEFT:
             return self.left
         if side == RIGHT:
@@ -105,15 +186,41 @@ class Walker:
 
     @property
     def total_mass(self) -> float:
+        """Total mass of the walker.
+
+        Returns
+        -------
+        float
+            Hip mass plus both legs' masses (kg).
+        """
         return self.hip_mass + self.left.mass + self.right.mass
 
     @property
     def is_symmetric(self) -> bool:
-        """Same leg on both sides (exactly)."""
+        """Same leg on both sides (exactly).
+
+        Returns
+        -------
+        bool
+            True when the left and right :class:`Leg` compare equal (length and masses).
+        """
         return self.left == self.right
 
     def swing_chain(self, stance: str) -> Chain:
-        """The two-link chain of the swing phase with ``stance`` leg on the ground."""
+        """The two-link chain of the swing phase with ``stance`` leg on the ground.
+
+        Parameters
+        ----------
+        stance : str
+            ``"left"`` or ``"right"``: the leg on the ground.
+
+        Returns
+        -------
+        passym.chains.model.Chain
+            Link 1 = the stance leg from its foot up to the hip (its masses at
+            ``L − along`` along and ``−across`` across, the hip mass at ``L``); link 2 = the
+            swing leg from the hip down (masses as given). Same gravity as the walker.
+        """
         st, sw = self.leg(stance), self.leg(other(stance))
         stance_masses = tuple(PointMass(p.mass, st.length - p.along, -p.across) for p in st.masses)
         if self.hip_mass > 0:
@@ -124,8 +231,20 @@ class Walker:
             name=f"{self.name or 'walker'}, {stance} stance",
         )
 
-    def particles(self, stance: str) -> np.ndarray:
-        """Point masses of the swing-phase chain as rows ``(link 0|1, along, across, mass)``."""
+    def particles(self, stance: str) -> NDArray[np.float64]:
+        """Point masses of the swing-phase chain as rows ``(link 0|1, along, across, mass)``.
+
+        Parameters
+        ----------
+        stance : str
+            ``"left"`` or ``"right"``: the leg on the ground.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n, 4)
+            One row per point mass of :meth:`swing_chain`: link index (0 = stance leg, 1 =
+            swing leg), ``along`` and ``across`` in that link's frame (m) and mass (kg).
+        """
         rows = [
             (li, p.along, p.across, p.mass)
             for li, link in enumerate(self.swing_chain(stance).links)
@@ -134,13 +253,46 @@ class Walker:
         return np.array(rows, dtype=float)
 
 
+def _wrap(a: float) -> float:
+    """Angle ``a`` (rad) wrapped to [−π, π)."""
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
 def to_walker_angles(walker: Walker, theta1: float, theta2: float) -> tuple[float, float]:
-    """Chain angles (θ1, θ2) -> walker angles (φ_st, φ_sw), see the module docstring."""
+    """Chain angles (θ1, θ2) -> walker angles (φ_st, φ_sw), see the module docstring.
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker (its slope γ is used).
+    theta1, theta2 : float
+        Absolute angles of the stance and swing links of the swing-phase chain (rad, from
+        the downward vertical, counter-clockwise positive).
+
+    Returns
+    -------
+    tuple of (float, float)
+        ``(φ_st, φ_sw)``: each leg's angle from the slope normal (rad, counter-clockwise
+        positive, a leg leaning back is positive), wrapped to [−π, π).
+    """
     g = walker.slope
-    wrap = lambda a: (a + math.pi) % (2 * math.pi) - math.pi  # noqa: E731
-    return wrap(theta1 - math.pi + g), wrap(theta2 + g)
+    return _wrap(theta1 - math.pi + g), _wrap(theta2 + g)
 
 
 def to_chain_angles(walker: Walker, phi_st: float, phi_sw: float) -> tuple[float, float]:
-    """Walker angles (φ_st, φ_sw) -> chain angles (θ1, θ2)."""
+    """Walker angles (φ_st, φ_sw) -> chain angles (θ1, θ2).
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker (its slope γ is used).
+    phi_st, phi_sw : float
+        Stance and swing leg angles from the slope normal (rad, counter-clockwise positive).
+
+    Returns
+    -------
+    tuple of (float, float)
+        ``(θ1, θ2) = (φ_st + π − γ, φ_sw − γ)`` (rad, from the downward vertical; not
+        wrapped).
+    """
     return phi_st + math.pi - walker.slope, phi_sw - walker.slope
