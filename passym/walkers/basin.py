@@ -22,9 +22,12 @@ Default window: ``φ_st`` from 0 to 2φ*, ``φ̇_st`` from 2φ̇* to 0 (φ*, φ�
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from . import cycle as cyc
 from .batch import REACHED, run_batch
@@ -42,26 +45,67 @@ LABELS = {FALLS: "falls", CONVERGES: "converges", NEITHER: "neither", INVALID: "
 @dataclass(frozen=True, eq=False)
 class BasinMap:
     """Basin on the grid ``phi_st`` (n1,) × ``rate_st`` (n2,); ``label`` (n2, n1) codes,
-    ``steps`` (n2, n1) steps walked (to convergence or to the fall)."""
+    ``steps`` (n2, n1) steps walked (to convergence or to the fall).
+
+    Attributes
+    ----------
+    walker : Walker
+        The walker whose basin this is.
+    cycle : passym.walkers.cycle.Cycle
+        The (stable) gait the starts are tested against.
+    phi_st : numpy.ndarray, shape (n1,)
+        Post-impact stance angles of the grid (rad, from the slope normal).
+    rate_st : numpy.ndarray, shape (n2,)
+        Post-impact stance-leg rates of the grid (rad/s).
+    rate_sw : float
+        Post-impact swing-leg rate held fixed over the slice: the gait's own (rad/s).
+    label : numpy.ndarray of int, shape (n2, n1)
+        Class of each start: :data:`CONVERGES`, :data:`FALLS`, :data:`NEITHER` or
+        :data:`INVALID` (row ``j`` is ``rate_st[j]``, column ``i`` is ``phi_st[i]``).
+    steps : numpy.ndarray of int, shape (n2, n1)
+        Steps walked by each start (to convergence, to the fall, or ``max_steps``; 0 where
+        invalid).
+    max_steps : int
+        Most steps walked from one start.
+    tol : float
+        Convergence tolerance: max norm over θ1, θ2, θ̇1, θ̇2 (rad, rad/s).
+    seconds : float
+        Wall-clock time the map took (s).
+    """
 
     walker: Walker
     cycle: cyc.Cycle
-    phi_st: np.ndarray
-    rate_st: np.ndarray
+    phi_st: npt.NDArray[np.float64]
+    rate_st: npt.NDArray[np.float64]
     rate_sw: float
-    label: np.ndarray
-    steps: np.ndarray
+    label: npt.NDArray[np.int_]
+    steps: npt.NDArray[np.int_]
     max_steps: int
     tol: float
     seconds: float = 0.0
 
     @property
     def fraction(self) -> dict[str, float]:
-        """Fraction of grid points in each class."""
+        """Fraction of grid points in each class.
+
+        Returns
+        -------
+        dict of str to float
+            Class name (``"falls"``, ``"converges"``, ``"neither"``, ``"invalid"``) to the
+            fraction of the grid's points in that class (0 to 1).
+        """
         n = self.label.size
         return {LABELS[k]: float(np.count_nonzero(self.label == k)) / n for k in LABELS}
 
-    def rows(self) -> list[dict]:
+    def rows(self) -> list[dict[str, Any]]:
+        """CSV rows, one per grid point (``phi_st`` varying fastest).
+
+        Returns
+        -------
+        list of dict
+            Per grid point: ``phi_st_rad`` (rad), ``phi_st_rate_rad_s`` and
+            ``phi_sw_rate_rad_s`` (rad/s), ``label`` (class name) and ``steps`` (int).
+        """
         out = []
         for j, b in enumerate(self.rate_st):
             for i, a in enumerate(self.phi_st):
@@ -88,11 +132,49 @@ def basin(
     tol: float = 1e-3,
     rtol: float = 1e-9,
     chunk: int = 4096,
-    progress=None,
+    progress: Callable[[int, int], object] | None = None,
 ) -> BasinMap:
     """Basin of attraction of ``gait`` (default: the most stable gait found) over the
     (φ_st, φ̇_st) slice; see the module docstring. ``grid`` = (n φ_st, n φ̇_st);
-    ``progress(done, total)`` is called after each chunk of starts."""
+    ``progress(done, total)`` is called after each chunk of starts.
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+    gait : passym.walkers.cycle.Cycle or None
+        A stable gait of ``walker``; None finds the gaits and takes the most stable one
+        (smallest max |λ|).
+    grid : tuple of (int, int)
+        Number of grid points along φ_st and along φ̇_st (n1, n2), each at least 2.
+    phi_range : tuple of (float, float) or None
+        (first, last) post-impact stance angle (rad); default (0, 2φ*).
+    rate_range : tuple of (float, float) or None
+        (first, last) post-impact stance-leg rate (rad/s); default from 2φ̇* to 0 (in
+        increasing order).
+    max_steps : int
+        Most steps walked from one start before it is classed :data:`NEITHER`.
+    tol : float
+        Convergence tolerance, max norm over θ1, θ2, θ̇1, θ̇2 (rad, rad/s).
+    rtol : float
+        Relative tolerance of the integrator.
+    chunk : int
+        Number of starts per call of the batch kernel.
+    progress : callable or None
+        ``progress(done, total)``, called after each chunk with the numbers of valid starts
+        walked and in all.
+
+    Returns
+    -------
+    BasinMap
+        The classified grid.
+
+    Raises
+    ------
+    ValueError
+        If no stable gait is found, ``gait`` is unstable, or the grid has fewer than 2
+        points along an axis.
+    """
     import time
 
     t0 = time.perf_counter()

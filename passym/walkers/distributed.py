@@ -26,7 +26,7 @@ from collections.abc import Callable, Iterator
 from typing import Any, Self
 
 import pandas as pd
-from distributed import Client, LocalCluster, as_completed
+from distributed import Client, Future, LocalCluster, as_completed
 
 from .search import Call, Chunk
 
@@ -34,10 +34,31 @@ __all__ = ["DaskRunner"]
 
 
 class DaskRunner:
-    """Run search tasks on a Dask cluster (see the module docstring)."""
+    """Run search tasks on a Dask cluster (see the module docstring).
+
+    Parameters
+    ----------
+    scheduler : str or None
+        Address of an existing Dask scheduler (e.g. ``"tcp://host:8786"``); None starts a
+        :class:`distributed.LocalCluster`.
+    workers : int or None
+        Worker processes of the local cluster (one thread each; default: the number of
+        CPUs); ignored with ``scheduler``.
+
+    Attributes
+    ----------
+    client : distributed.Client
+        The client connected to the scheduler.
+    cluster : distributed.LocalCluster or None
+        The local cluster this runner started, None with ``scheduler``.
+    description : str
+        One line naming the cluster, for logs and reports.
+    workers : int
+        Number of workers the scheduler reported at start (at least 1).
+    """
 
     def __init__(self, scheduler: str | None = None, workers: int | None = None) -> None:
-        self.cluster = None
+        self.cluster: LocalCluster | None = None
         if scheduler:
             self.client = Client(scheduler, timeout="30s")  # type: ignore[no-untyped-call]
             self.description = f"Dask scheduler {scheduler}"
@@ -56,7 +77,19 @@ class DaskRunner:
         self.workers = max(1, len(info.get("workers", {})))
 
     def share(self, obj: Any) -> Any:
-        """Send ``obj`` to every worker once; tasks receive it by reference."""
+        """Send ``obj`` to every worker once; tasks receive it by reference.
+
+        Parameters
+        ----------
+        obj : object
+            Any picklable object (e.g. the search's BASE walker or its SPACE).
+
+        Returns
+        -------
+        distributed.Future
+            A future holding ``obj`` on every worker; pass it as a task argument in its
+            place.
+        """
         # a one-element list: scatter() would send a dict's values under its keys
         return self.client.scatter(  # type: ignore[no-untyped-call]
             [obj], broadcast=True, hash=False
@@ -66,8 +99,22 @@ class DaskRunner:
         self, fn: Callable[..., pd.DataFrame], calls: list[Call]
     ) -> Iterator[tuple[Chunk, pd.DataFrame]]:
         """Submit ``fn(*args)`` for each ``(tag, args, key)`` and yield ``(tag, result)`` as
-        they finish (in any order). Unfinished tasks are cancelled when the caller stops."""
-        futures = {}
+        they finish (in any order). Unfinished tasks are cancelled when the caller stops.
+
+        Parameters
+        ----------
+        fn : callable
+            The task function; returns one chunk's result table.
+        calls : list of tuple of (Chunk, tuple, str)
+            Per task: its chunk (the tag handed back), the arguments of ``fn`` and the
+            task's key (unique per run and chunk).
+
+        Yields
+        ------
+        tuple of (Chunk, pandas.DataFrame)
+            Each task's chunk and ``fn``'s result, in order of completion.
+        """
+        futures: dict[Future[pd.DataFrame], Chunk] = {}
         for tag, args, key in calls:
             fut = self.client.submit(fn, *args, key=key, pure=True, retries=2)
             futures[fut] = tag
@@ -82,6 +129,7 @@ class DaskRunner:
                 self.client.cancel(list(futures))  # type: ignore[no-untyped-call]
 
     def close(self) -> None:
+        """Close the client, then the local cluster if this runner started one."""
         try:
             self.client.close()  # type: ignore[no-untyped-call]
         finally:

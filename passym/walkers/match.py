@@ -30,9 +30,12 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 from scipy.optimize import least_squares
 
 from ..chains.design import family_dimension
@@ -53,13 +56,37 @@ def _rel(a: float, b: float) -> float:
 
 
 def min_leg_mass(leg: Leg) -> float:
-    """Least mass of any leg with this leg's S1, C and S2 (a single point mass has it)."""
+    """Least mass of any leg with this leg's S1, C and S2 (a single point mass has it).
+
+    Parameters
+    ----------
+    leg : Leg
+        The leg.
+
+    Returns
+    -------
+    float
+        ``(S1² + C²) / S2`` (kg): S1, C the first moments along and across (kg m) and S2
+        the second moment (kg m²) about the hip.
+    """
     m = leg_moments(leg)
     return (m["S1"] ** 2 + m["C"] ** 2) / m["S2"]
 
 
 def single_mass_leg(leg: Leg) -> Leg:
-    """The one-mass leg with the same length, S1, C and S2 (mass ``min_leg_mass``)."""
+    """The one-mass leg with the same length, S1, C and S2 (mass ``min_leg_mass``).
+
+    Parameters
+    ----------
+    leg : Leg
+        The leg.
+
+    Returns
+    -------
+    Leg
+        A leg of the same length with one point mass ``(S1² + C²)/S2`` (kg) at
+        ``S2 S1/(S1² + C²)`` along and ``S2 C/(S1² + C²)`` across (m, from the hip).
+    """
     m = leg_moments(leg)
     r2 = m["S1"] ** 2 + m["C"] ** 2
     mass = r2 / m["S2"]
@@ -68,22 +95,61 @@ def single_mass_leg(leg: Leg) -> Leg:
 
 @dataclass(frozen=True)
 class MatchingAnalysis:
-    """What the algebra says about matching ``walker`` (see the module docstring)."""
+    """What the algebra says about matching ``walker`` (see the module docstring).
+
+    Attributes
+    ----------
+    walker_name : str
+        The walker's name.
+    symmetric : bool
+        Physically symmetric (identical legs).
+    walks_like_symmetric : bool
+        Has the coefficients of a symmetric walker.
+    conditions : dict of str to float
+        Condition (``"L_l = L_r"``, ``"S1_l = S1_r"``, ``"S2_l = S2_r"`` and, off axis,
+        ``"C_l = C_r"``) to its relative difference (0 when met).
+    reduced : dict of str to float
+        The reduced quantities (:func:`passym.walkers.kmc.reduced_quantities`, off axis
+        included): M_tot (kg), L (m), S1, C (kg m), S2 (kg m²) per leg.
+    leg_mass_min : dict of str to float
+        Side to the least possible leg mass with that leg's moments (kg).
+    leg_mass_max : dict of str to float
+        Side to the largest leg mass (kg), with the other leg at its least and no hip mass.
+    hip_mass_max : float
+        Largest hip mass of a match (kg): M_tot minus both least leg masses.
+    slack : float
+        M_tot − Σ least leg masses (kg): 0 means the walker is the only match.
+    symmetric_equivalent : Walker or None
+        A symmetric one-mass-per-leg walker that walks exactly alike, if there is one.
+    by_masses_per_leg : dict of int to str
+        Masses per leg K (1, 2) to a statement of which walkers match.
+    notes : tuple of str
+        Further statements for the report.
+    """
 
     walker_name: str
     symmetric: bool  # physically symmetric (identical legs)
     walks_like_symmetric: bool  # coefficients of a symmetric walker
-    conditions: dict  # condition -> relative difference (0 when met)
-    reduced: dict
-    leg_mass_min: dict  # side -> least possible leg mass with this leg's moments
-    leg_mass_max: dict  # side -> largest, with the other leg at its least and no hip mass
+    conditions: dict[str, float]  # condition -> relative difference (0 when met)
+    reduced: dict[str, float]
+    leg_mass_min: dict[str, float]  # side -> least possible leg mass with this leg's moments
+    leg_mass_max: dict[str, float]  # side -> largest, with the other leg at its least, no hip
     hip_mass_max: float
     slack: float  # M_tot − Σ least leg masses: 0 means the walker is the only match
     symmetric_equivalent: Walker | None
-    by_masses_per_leg: dict  # K -> statement
+    by_masses_per_leg: dict[int, str]  # K -> statement
     notes: tuple[str, ...] = field(default=())
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready form of the analysis.
+
+        Returns
+        -------
+        dict
+            The fields by name (``walker`` for ``walker_name``; the symmetric equivalent as
+            its hip mass and one leg's ``length``, ``mass``, ``at``, ``across`` in SI, or
+            None; ``by_masses_per_leg`` keyed by strings; ``notes`` as a list).
+        """
         return {
             "walker": self.walker_name,
             "symmetric": self.symmetric,
@@ -111,7 +177,20 @@ class MatchingAnalysis:
 
 
 def matching_analysis(walker: Walker, *, rtol: float = RTOL) -> MatchingAnalysis:
-    """Whether ``walker`` walks like a symmetric walker, and which walkers can match it."""
+    """Whether ``walker`` walks like a symmetric walker, and which walkers can match it.
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker to analyse.
+    rtol : float
+        Relative difference up to which a matching condition counts as met.
+
+    Returns
+    -------
+    MatchingAnalysis
+        The conditions, the mass bounds of a match and statements on the matches.
+    """
     q = reduced_quantities(walker, off_axis=True)
     conditions = {
         "L_l = L_r": _rel(q["L_l"], q["L_r"]),
@@ -129,7 +208,7 @@ def matching_analysis(walker: Walker, *, rtol: float = RTOL) -> MatchingAnalysis
     slack = M - mins[LEFT] - mins[RIGHT]
     maxs = {LEFT: M - mins[RIGHT], RIGHT: M - mins[LEFT]}
     sym_eq = None
-    notes = []
+    notes: list[str] = []
     if like_sym:
         leg = single_mass_leg(walker.left)
         sym_eq = Walker(
@@ -199,6 +278,18 @@ def can_match_symmetric(walker: Walker, *, rtol: float = RTOL) -> bool:
     True iff L_l = L_r, S1_l = S1_r, S2_l = S2_r (and C_l = C_r): the legs' masses and how the
     total splits between hip and legs do not matter. An asymmetric walker with one mass per
     leg, or with legs of different lengths, never does.
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+    rtol : float
+        Relative difference up to which a matching condition counts as met.
+
+    Returns
+    -------
+    bool
+        True if ``walker`` has the coefficients of a symmetric walker.
     """
     return matching_analysis(walker, rtol=rtol).walks_like_symmetric
 
@@ -212,7 +303,17 @@ _PARAM = re.compile(r"^(?:(hip)|(left|right)\.(m|a|c)(\d+))$")
 @dataclass(frozen=True)
 class WalkerParameter:
     """A design variable: ``hip`` (kg), or ``left.m1`` (kg), ``left.a1`` (m along from the hip),
-    ``left.c1`` (m across) of mass 1 on the left leg, ..."""
+    ``left.c1`` (m across) of mass 1 on the left leg, ...
+
+    Attributes
+    ----------
+    name : str
+        The normalised parameter name (see :func:`parse_parameter`).
+    lower : float
+        Lower bound (kg or m).
+    upper : float
+        Upper bound (kg or m).
+    """
 
     name: str
     lower: float
@@ -220,7 +321,26 @@ class WalkerParameter:
 
 
 def parse_parameter(name: str, k: int) -> str:
-    """Normalise and check a parameter name against ``k`` masses per leg."""
+    """Normalise and check a parameter name against ``k`` masses per leg.
+
+    Parameters
+    ----------
+    name : str
+        A parameter name: ``hip``, or ``<side>.<m|a|c><i>`` (``_`` may stand for ``.``;
+        case is ignored).
+    k : int
+        Number of masses per leg (``i`` must be in 1..k).
+
+    Returns
+    -------
+    str
+        The normalised name, e.g. ``"left.m1"``.
+
+    Raises
+    ------
+    ValueError
+        If ``name`` is no parameter name, or its mass number is out of range.
+    """
     nm = name.strip().lower().replace("_", ".")
     m = _PARAM.match(nm)
     if not m:
@@ -235,17 +355,51 @@ def parse_parameter(name: str, k: int) -> str:
 
 @dataclass(frozen=True)
 class WalkerLayout:
+    """The design variables of a walker with ``k`` masses per leg.
+
+    Attributes
+    ----------
+    k : int
+        Masses per leg.
+    lengths : dict of str to float
+        Side to leg length (m).
+    off_axis : bool
+        Whether the masses may sit off the leg's axis (``c`` parameters free).
+    slope : float
+        Slope angle (rad).
+    gravity : float
+        Gravitational acceleration (m/s²).
+    free : tuple of WalkerParameter
+        The free parameters, in the order of the design vector.
+    fixed : dict of str to float
+        Fixed parameters by name (kg or m); on axis this includes every offset at 0.
+    """
+
     k: int
-    lengths: dict  # side -> leg length
+    lengths: dict[str, float]  # side -> leg length
     off_axis: bool
     slope: float
     gravity: float
     free: tuple[WalkerParameter, ...]
-    fixed: dict
+    fixed: dict[str, float]
 
-    def build(self, x: np.ndarray, name: str = "") -> Walker:
+    def build(self, x: Sequence[float] | npt.NDArray[np.float64], name: str = "") -> Walker:
+        """The walker with the free parameters set to ``x``.
+
+        Parameters
+        ----------
+        x : sequence of float or numpy.ndarray, shape (len(free),)
+            Values of the free parameters, in the order of ``free`` (kg or m).
+        name : str
+            Name of the walker.
+
+        Returns
+        -------
+        Walker
+            The walker.
+        """
         vals = dict(self.fixed)
-        vals.update({p.name: float(v) for p, v in zip(self.free, x, strict=False)})
+        vals.update({p.name: float(v) for p, v in zip(self.free, x, strict=True)})
         legs = {}
         for s in SIDES:
             legs[s] = Leg(
@@ -264,13 +418,42 @@ def walker_layout(
     target: Walker,
     k: int,
     *,
-    fixed: dict | None = None,
-    bounds: dict | None = None,
-    lengths: dict | None = None,
+    fixed: Mapping[str, float] | None = None,
+    bounds: Mapping[str, Sequence[float]] | None = None,
+    lengths: Mapping[str, float] | None = None,
     off_axis: bool | None = None,
 ) -> WalkerLayout:
     """Free parameters and bounds: masses in [1e-4, 2] × M_tot (hip from 0), positions on the
-    leg [0, L], offsets within ±L/4; leg lengths from the target unless ``lengths`` says."""
+    leg [0, L], offsets within ±L/4; leg lengths from the target unless ``lengths`` says.
+
+    Parameters
+    ----------
+    target : Walker
+        The walker to match (its total mass sets the mass bounds, its slope, gravity and
+        leg lengths are kept).
+    k : int
+        Masses per leg, at least 1.
+    fixed : mapping of str to float or None
+        Parameters held fixed (kg or m), by name (see :func:`parse_parameter`).
+    bounds : mapping of str to (float, float) or None
+        Per-parameter ``(lower, upper)`` (kg or m) replacing the defaults; positions along
+        the leg are still clipped to [0, L].
+    lengths : mapping of str to float or None
+        Side (``"left"``, ``"right"``) to leg length (m) replacing the target's.
+    off_axis : bool or None
+        Let the masses sit off the leg's axis; None: only if the target has off-axis masses.
+
+    Returns
+    -------
+    WalkerLayout
+        The free parameters with their bounds, and the fixed ones.
+
+    Raises
+    ------
+    ValueError
+        If ``k`` < 1, a length or parameter name is invalid, bounds are empty, or an offset
+        is fixed without ``off_axis``.
+    """
     if k < 1:
         raise ValueError("masses_per_leg must be at least 1")
     off = has_off_axis(target) if off_axis is None else off_axis
@@ -282,8 +465,8 @@ def walker_layout(
         if not (math.isfinite(v) and v > 0):
             raise ValueError(f"lengths: {s} leg length must be positive, got {v!r}")
         lens[s] = float(v)
-    fixed = {parse_parameter(n, k): float(v) for n, v in (fixed or {}).items()}
-    bounds = {parse_parameter(n, k): tuple(map(float, b)) for n, b in (bounds or {}).items()}
+    fixed_ = {parse_parameter(n, k): float(v) for n, v in (fixed or {}).items()}
+    bounds_ = {parse_parameter(n, k): tuple(map(float, b)) for n, b in (bounds or {}).items()}
     names = ["hip"] + [
         f"{s}.{kind}{p}"
         for s in SIDES
@@ -292,7 +475,7 @@ def walker_layout(
     ]
     free = []
     for nm in names:
-        if nm in fixed:
+        if nm in fixed_:
             continue
         side = nm.split(".")[0]
         kind = "h" if nm == "hip" else nm.split(".")[1][0]
@@ -300,31 +483,64 @@ def walker_layout(
         lo, hi = {"h": (0.0, 2 * M), "m": (1e-4 * M, 2 * M), "a": (0.0, L), "c": (-L / 4, L / 4)}[
             kind
         ]
-        lo, hi = bounds.get(nm, (lo, hi))
+        lo, hi = bounds_.get(nm, (lo, hi))
         if kind == "a":
             lo, hi = max(lo, 0.0), min(hi, L)
         if not lo < hi:
             raise ValueError(f"empty bounds for {nm}: [{lo}, {hi}]")
         free.append(WalkerParameter(nm, lo, hi))
-    for nm in fixed:
+    for nm in fixed_:
         if nm.split(".")[-1][0] == "c" and not off:
             raise ValueError(f"{nm}: offsets need off_axis=True")
     if not off:
         for s in SIDES:
             for p in range(1, k + 1):
-                fixed.setdefault(f"{s}.c{p}", 0.0)
-    return WalkerLayout(k, lens, off, target.slope, target.gravity, tuple(free), fixed)
+                fixed_.setdefault(f"{s}.c{p}", 0.0)
+    return WalkerLayout(k, lens, off, target.slope, target.gravity, tuple(free), fixed_)
 
 
 @dataclass(frozen=True)
 class WalkerDesign:
+    """One designed walker.
+
+    Attributes
+    ----------
+    walker : Walker
+        The walker.
+    residuals : dict of str to float
+        Coefficient (KMC) name to its relative residual against the target's.
+    max_residual : float
+        The largest of ``residuals``.
+    """
+
     walker: Walker
-    residuals: dict  # coefficient -> relative residual against the target
+    residuals: dict[str, float]  # coefficient -> relative residual against the target
     max_residual: float
 
 
 @dataclass(frozen=True)
 class WalkerDesignResult:
+    """Result of :func:`design_matched_walker`.
+
+    Attributes
+    ----------
+    status : str
+        ``"ok"`` (``count`` designs found), ``"partial"`` (fewer) or ``"infeasible"``
+        (none).
+    message : str
+        What was found, or why nothing was.
+    designs : tuple of WalkerDesign
+        The matched walkers, physically different from the target and from each other.
+    family_dimension : int
+        Dimension of the solution family at the first design (or at the best point).
+    free_parameters : tuple of str
+        Names of the free parameters.
+    equations : tuple of str
+        Names of the coefficients matched.
+    closest : WalkerDesign or None
+        When infeasible: the least-squares best walker found.
+    """
+
     status: str  # "ok", "partial", "infeasible"
     message: str
     designs: tuple[WalkerDesign, ...]
@@ -334,20 +550,21 @@ class WalkerDesignResult:
     closest: WalkerDesign | None = None
 
 
-def _scales(kt: dict[str, float]) -> np.ndarray:
+def _scales(kt: dict[str, float]) -> npt.NDArray[np.float64]:
     out = []
     for nm, v in kt.items():
         if nm.endswith(("s", "c")):
             out.append(math.hypot(kt[nm[:-1]], v))
         else:
             out.append(abs(v))
-    return np.maximum(np.array(out), 1e-300)
+    sc: npt.NDArray[np.float64] = np.maximum(np.array(out), 1e-300)
+    return sc
 
 
 def _residual_dict(w: Walker, kt: dict[str, float], off: bool) -> dict[str, float]:
     kw = kmc_values(w, off)
     sc = _scales(kt)
-    return {nm: float(abs(kw[nm] - kt[nm]) / s) for nm, s in zip(kt, sc, strict=False)}
+    return {nm: float(abs(kw[nm] - kt[nm]) / s) for nm, s in zip(kt, sc, strict=True)}
 
 
 def design_matched_walker(
@@ -367,16 +584,39 @@ def design_matched_walker(
 
     Parameters
     ----------
-    fixed
+    target : Walker
+        The walker to match.
+    masses_per_leg : int
+        Point masses on each leg of the designs.
+    fixed : dict of str to float or None
         e.g. ``{"hip": 11.0, "left.m1": 3.6}`` (SI) held fixed: a heavier hip and left thigh.
-    bounds
+    bounds : dict of str to (float, float) or None
         per-parameter ``(lower, upper)`` (SI).
-    lengths
-        override leg lengths (default: the target's, which an exact match needs); a different
-        length makes the design infeasible and ``closest`` the least-squares best.
+    lengths : dict of str to float or None
+        override leg lengths (m; default: the target's, which an exact match needs); a
+        different length makes the design infeasible and ``closest`` the least-squares best.
+    off_axis : bool or None
+        Let the masses sit off the leg's axis; None: only if the target has off-axis masses.
+    count : int
+        Number of different designs wanted.
+    seed : int
+        Seed of the random starting points.
+    max_starts : int or None
+        Most least-squares starts (default ``40 count + 40``).
+    name : str
+        Name of the designs (default ``"matched to <target name>"``; later ones get
+        ``" (2)"``, ...).
 
-    Returns ``status`` "ok" (``count`` designs), "partial" or "infeasible" (with ``closest``).
-    Each design's KMCs are within ``1e-10`` relative of the target's.
+    Returns
+    -------
+    WalkerDesignResult
+        ``status`` "ok" (``count`` designs), "partial" or "infeasible" (with ``closest``).
+        Each design's KMCs are within ``1e-10`` relative of the target's.
+
+    Raises
+    ------
+    ValueError
+        If every parameter is fixed, or the layout is invalid (see :func:`walker_layout`).
     """
     layout = walker_layout(
         target, masses_per_leg, fixed=fixed, bounds=bounds, lengths=lengths, off_axis=off_axis
@@ -387,19 +627,32 @@ def design_matched_walker(
     t = np.array([kt[n] for n in names])
     sc = _scales(kt)
 
-    def fn(x: np.ndarray) -> np.ndarray:
+    def fn(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        """Scaled coefficient residuals of the design ``x``.
+
+        Parameters
+        ----------
+        x : numpy.ndarray, shape (len(layout.free),)
+            Values of the free parameters (kg or m).
+
+        Returns
+        -------
+        numpy.ndarray, shape (len(names),)
+            (KMC of the design − target KMC) / scale; 1e3 everywhere if ``x`` is no walker.
+        """
         try:
             kw = kmc_values(layout.build(x), off)
         except ValueError:  # e.g. an inertia-free leg
             return np.full(t.size, 1e3)
-        return (np.array([kw[n] for n in names]) - t) / sc
+        res: npt.NDArray[np.float64] = (np.array([kw[n] for n in names]) - t) / sc
+        return res
 
     lo = np.array([p.lower for p in layout.free])
     hi = np.array([p.upper for p in layout.free])
     if lo.size == 0:
         raise ValueError("nothing left to design: every parameter is fixed")
     rng = np.random.default_rng(seed)
-    found: list[np.ndarray] = []
+    found: list[npt.NDArray[np.float64]] = []
     best_x, best_cost, family = None, np.inf, None
     target_x = _target_vector(target, layout)
     hit_target = False
@@ -448,7 +701,21 @@ def design_matched_walker(
         family = family_dimension(fn, best_x) if best_x is not None else 0
     base = name or f"matched to {target.name or 'target'}"
 
-    def make(x: np.ndarray, i: int) -> WalkerDesign:
+    def make(x: npt.NDArray[np.float64], i: int) -> WalkerDesign:
+        """The :class:`WalkerDesign` of the design vector ``x``.
+
+        Parameters
+        ----------
+        x : numpy.ndarray, shape (len(layout.free),)
+            Values of the free parameters (kg or m).
+        i : int
+            Design number (1 for the first; 0 for the closest of an infeasible design).
+
+        Returns
+        -------
+        WalkerDesign
+            The walker and its residuals against the target.
+        """
         w = layout.build(x, name=base if i <= 1 else f"{base} ({i})")
         res = _residual_dict(w, kt, off)
         return WalkerDesign(w, res, max(res.values()))
@@ -488,7 +755,7 @@ def design_matched_walker(
     return WalkerDesignResult(status, msg, designs, family, free_names, tuple(names))
 
 
-def _target_vector(target: Walker, layout: WalkerLayout) -> np.ndarray | None:
+def _target_vector(target: Walker, layout: WalkerLayout) -> npt.NDArray[np.float64] | None:
     vals = {"hip": target.hip_mass}
     for s in SIDES:
         ms = target.leg(s).masses
@@ -500,9 +767,41 @@ def _target_vector(target: Walker, layout: WalkerLayout) -> np.ndarray | None:
 
 
 def round_walker(walker: Walker, mass_step: float, length_step: float, name: str = "") -> Walker:
-    """Every mass rounded to ``mass_step`` (kg), every position to ``length_step`` (m)."""
+    """Every mass rounded to ``mass_step`` (kg), every position to ``length_step`` (m).
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+    mass_step : float
+        Mass rounding step (kg); 0 leaves masses as they are. A leg mass never rounds
+        below one step.
+    length_step : float
+        Position rounding step (m), along and across; 0 leaves positions as they are.
+    name : str
+        Name of the rounded walker (default: ``walker``'s).
+
+    Returns
+    -------
+    Walker
+        The rounded walker (leg lengths, slope and gravity unchanged).
+    """
 
     def r(v: float, step: float) -> float:
+        """``v`` rounded to a multiple of ``step`` (``v`` itself if ``step`` ≤ 0).
+
+        Parameters
+        ----------
+        v : float
+            The value.
+        step : float
+            The rounding step, in ``v``'s unit.
+
+        Returns
+        -------
+        float
+            The rounded value.
+        """
         return float(np.round(v / step) * step) if step > 0 else v
 
     legs = {

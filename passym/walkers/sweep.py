@@ -26,8 +26,10 @@ import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from . import cycle as cyc
 from .batch import run_batch
@@ -46,7 +48,20 @@ Progress = Callable[[int, int], None]
 
 
 def at_slope(walker: Walker, slope: float) -> Walker:
-    """``walker`` on another slope (rad)."""
+    """``walker`` on another slope (rad).
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+    slope : float
+        The new slope angle (rad).
+
+    Returns
+    -------
+    Walker
+        A copy of ``walker`` with ``slope`` replaced.
+    """
     return dataclasses.replace(walker, slope=float(slope))
 
 
@@ -58,32 +73,85 @@ class Continuation:
     """A gait followed over ``slopes`` (rad). Arrays have one row per slope (NaN after the
     continuation was lost): ``x`` (n, 3) section points (φ_st, φ̇_st, φ̇_sw), ``lengths`` and
     ``times`` (n, period) of each step, ``floquet`` (n, 3) complex multipliers (largest
-    modulus first)."""
+    modulus first).
+
+    Attributes
+    ----------
+    walker : Walker
+        The walker (its own slope is ignored; each row uses ``slopes[i]``).
+    period : int
+        Steps per return of the gait followed.
+    slopes : numpy.ndarray, shape (n,)
+        Slope angles (rad).
+    x : numpy.ndarray, shape (n, 3)
+        Section point of the gait at each slope: φ_st (rad), φ̇_st, φ̇_sw (rad/s); NaN
+        after the continuation was lost.
+    lengths : numpy.ndarray, shape (n, period)
+        Step lengths (m).
+    times : numpy.ndarray, shape (n, period)
+        Step times (s).
+    floquet : numpy.ndarray of complex, shape (n, 3)
+        Floquet multipliers, largest modulus first.
+    message : str
+        What the continuation did (how far it followed the gait, and why it stopped).
+    cycles : list of passym.walkers.cycle.Cycle
+        The gait at each slope reached, if kept (``keep_cycles``); empty otherwise.
+    """
 
     walker: Walker
     period: int
-    slopes: np.ndarray
-    x: np.ndarray
-    lengths: np.ndarray
-    times: np.ndarray
-    floquet: np.ndarray
+    slopes: npt.NDArray[np.float64]
+    x: npt.NDArray[np.float64]
+    lengths: npt.NDArray[np.float64]
+    times: npt.NDArray[np.float64]
+    floquet: npt.NDArray[np.complex128]
     message: str
-    cycles: list = field(default_factory=list, repr=False)
+    cycles: list[cyc.Cycle] = field(default_factory=list, repr=False)
 
     @property
-    def ok(self) -> np.ndarray:
-        return np.all(np.isfinite(self.x), axis=1)
+    def ok(self) -> npt.NDArray[np.bool_]:
+        """Slopes where the gait was found.
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (n,)
+            True where the row holds a gait (finite section point).
+        """
+        ok: npt.NDArray[np.bool_] = np.all(np.isfinite(self.x), axis=1)
+        return ok
 
     @property
-    def max_multiplier(self) -> np.ndarray:
-        return np.max(np.abs(self.floquet), axis=1)
+    def max_multiplier(self) -> npt.NDArray[np.float64]:
+        """Largest Floquet multiplier modulus at each slope.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n,)
+            max |λ| per slope (NaN where the gait was lost).
+        """
+        m: npt.NDArray[np.float64] = np.max(np.abs(self.floquet), axis=1)
+        return m
 
     @property
-    def stable(self) -> np.ndarray:
+    def stable(self) -> npt.NDArray[np.bool_]:
+        """Slopes where the gait is stable.
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (n,)
+            True where the gait was found and all |λ| < 1.
+        """
         return self.ok & (self.max_multiplier < 1.0)
 
     def period_doubling(self) -> float | None:
-        """Slope (rad) where a real multiplier first crosses −1, interpolated; None if none."""
+        """Slope (rad) where a real multiplier first crosses −1, interpolated; None if none.
+
+        Returns
+        -------
+        float or None
+            The slope (rad), linearly interpolated in the multiplier between the two
+            neighbouring slopes, or None if no real multiplier crosses −1.
+        """
         lam = _most_negative_real(self.floquet)
         for i in range(1, len(self.slopes)):
             a, b = lam[i - 1], lam[i]
@@ -94,7 +162,14 @@ class Continuation:
 
     def loss_of_stability(self) -> tuple[float, str] | None:
         """First slope (rad) where max |λ| crosses 1 (interpolated), and how:
-        "period doubling" (λ → −1), "fold" (λ → +1) or "Neimark-Sacker" (complex pair)."""
+        "period doubling" (λ → −1), "fold" (λ → +1) or "Neimark-Sacker" (complex pair).
+
+        Returns
+        -------
+        tuple of (float, str) or None
+            The slope (rad), linearly interpolated in max |λ|, and the kind of bifurcation;
+            None if the gait stays stable (or unstable) over the whole range.
+        """
         m = self.max_multiplier
         for i in range(1, len(self.slopes)):
             if np.isfinite(m[i - 1]) and np.isfinite(m[i]) and m[i - 1] < 1.0 <= m[i]:
@@ -108,8 +183,18 @@ class Continuation:
                 return s, kind
         return None
 
-    def rows(self) -> list[dict]:
-        """CSV rows: slope, the gait (first step and period means) and its multipliers."""
+    def rows(self) -> list[dict[str, Any]]:
+        """CSV rows: slope, the gait (first step and period means) and its multipliers.
+
+        Returns
+        -------
+        list of dict
+            One row per slope: ``slope_deg`` (deg), ``slope_rad`` (rad), ``step_length_m``
+            (m) and ``step_time_s`` (s) as period means, the section point
+            ``phi_st_rad`` (rad), ``phi_st_rate_rad_s`` and ``phi_sw_rate_rad_s`` (rad/s),
+            ``length_k_m`` (m) for each step k of the period, ``lambda_k_re`` and
+            ``lambda_k_im`` for each multiplier, ``max_abs_lambda`` and ``stable`` (bool).
+        """
         out = []
         for i, s in enumerate(self.slopes):
             row = {
@@ -132,7 +217,7 @@ class Continuation:
         return out
 
 
-def _most_negative_real(floquet: np.ndarray) -> np.ndarray:
+def _most_negative_real(floquet: npt.NDArray[np.complex128]) -> npt.NDArray[np.float64]:
     """Per row, the most negative real multiplier (|imag| ≤ 1e-9), NaN if none is real."""
     out = np.full(floquet.shape[0], np.nan)
     for i, lam in enumerate(floquet):
@@ -152,7 +237,7 @@ def _pick(search: cyc.CycleSearch) -> cyc.Cycle | None:
 
 def continue_cycle(
     walker: Walker,
-    slopes,
+    slopes: npt.ArrayLike,
     *,
     start: cyc.Cycle | None = None,
     period: int | None = None,
@@ -162,6 +247,32 @@ def continue_cycle(
     """Follow a gait of ``walker`` over ``slopes`` (rad; see the module docstring).
 
     ``start``: the gait at ``slopes[0]`` (default: the most stable one found there).
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker (its own slope is replaced by each of ``slopes``).
+    slopes : array_like, shape (n,)
+        Slope angles (rad), in the order to follow them (flattened).
+    start : passym.walkers.cycle.Cycle or None
+        The gait at ``slopes[0]``; None finds the gaits there and takes the most stable.
+    period : int or None
+        Period of the gait searched for when ``start`` is None (default: 1 for a symmetric
+        walker, 2 for an asymmetric one); ignored when ``start`` is given.
+    progress : callable or None
+        ``progress(done, total)``, called after each slope followed.
+    keep_cycles : bool
+        Keep each slope's :class:`~passym.walkers.cycle.Cycle` in ``Continuation.cycles``.
+
+    Returns
+    -------
+    Continuation
+        The gait at each slope (NaN rows after it was lost).
+
+    Raises
+    ------
+    ValueError
+        If ``slopes`` is empty, or no gait is found at the first slope.
     """
     slopes = np.asarray(slopes, dtype=float).ravel()
     if slopes.size == 0:
@@ -179,7 +290,7 @@ def continue_cycle(
     L = np.full((n, per), np.nan)
     T = np.full((n, per), np.nan)
     F = np.full((n, 3), np.nan + 0j, dtype=complex)
-    kept = []
+    kept: list[cyc.Cycle] = []
     message = f"followed the gait over all {n} slopes"
     prev: list[np.ndarray] = []
     for i, s in enumerate(slopes):
@@ -223,19 +334,49 @@ def continue_cycle(
 class Diagram:
     """Iterated-map bifurcation diagram: ``lengths``, ``phi_st`` (post-impact stance angle,
     rad), ``times`` and ``stance`` (0 left, 1 right) of ``n_record`` steps after
-    ``n_transient`` steps, one row per slope (NaN where the walker fell)."""
+    ``n_transient`` steps, one row per slope (NaN where the walker fell).
 
-    slopes: np.ndarray
-    lengths: np.ndarray
-    phi_st: np.ndarray
-    times: np.ndarray
-    stance: np.ndarray
-    fell: np.ndarray
+    Attributes
+    ----------
+    slopes : numpy.ndarray, shape (n,)
+        Slope angles (rad).
+    lengths : numpy.ndarray, shape (n, n_record)
+        Recorded step lengths (m).
+    phi_st : numpy.ndarray, shape (n, n_record)
+        Post-impact stance angle at the start of each recorded step (rad, from the slope
+        normal).
+    times : numpy.ndarray, shape (n, n_record)
+        Recorded step times (s).
+    stance : numpy.ndarray of int, shape (n, n_record)
+        Stance leg of each recorded step: 0 left, 1 right, −1 where the walker fell.
+    fell : numpy.ndarray of bool, shape (n,)
+        True where every start at that slope fell.
+    n_transient : int
+        Steps walked before recording began.
+    """
+
+    slopes: npt.NDArray[np.float64]
+    lengths: npt.NDArray[np.float64]
+    phi_st: npt.NDArray[np.float64]
+    times: npt.NDArray[np.float64]
+    stance: npt.NDArray[np.int_]
+    fell: npt.NDArray[np.bool_]
     n_transient: int
 
-    def distinct(self, tol: float = 1e-6) -> np.ndarray:
+    def distinct(self, tol: float = 1e-6) -> npt.NDArray[np.int_]:
         """Number of distinct recorded step lengths per slope (the apparent period;
-        0 where the walker fell)."""
+        0 where the walker fell).
+
+        Parameters
+        ----------
+        tol : float
+            Sorted step lengths further apart than this (m) count as distinct.
+
+        Returns
+        -------
+        numpy.ndarray of int, shape (n,)
+            The number of distinct step lengths at each slope.
+        """
         out = np.zeros(len(self.slopes), dtype=int)
         for i, row in enumerate(self.lengths):
             v = np.sort(row[np.isfinite(row)])
@@ -243,7 +384,17 @@ class Diagram:
                 out[i] = 1 + int(np.sum(np.diff(v) > tol))
         return out
 
-    def rows(self) -> list[dict]:
+    def rows(self) -> list[dict[str, Any]]:
+        """CSV rows, one per slope and recorded step.
+
+        Returns
+        -------
+        list of dict
+            Per slope and step: ``slope_deg`` (deg), ``slope_rad`` (rad), ``step`` (1-based
+            index among the recorded steps), ``stance`` (``"left"``, ``"right"`` or ``""``
+            after a fall), ``step_length_m`` (m), ``step_time_s`` (s), ``phi_st_rad`` (rad)
+            and ``fell`` (bool).
+        """
         out = []
         for i, s in enumerate(self.slopes):
             for k in range(self.lengths.shape[1]):
@@ -266,21 +417,49 @@ class Diagram:
 
 def bifurcation_diagram(
     walker: Walker,
-    slopes,
-    x0,
+    slopes: npt.ArrayLike,
+    x0: npt.ArrayLike,
     *,
     stance: str = LEFT,
     n_transient: int = 150,
     n_record: int = 32,
     rtol: float = 1e-10,
     progress: Progress | None = None,
-    restarts: dict[int, np.ndarray] | None = None,
+    restarts: dict[int, npt.NDArray[np.float64]] | None = None,
 ) -> Diagram:
     """Iterate the step map at each of ``slopes`` (see the module docstring).
 
     ``x0``: section point (φ_st, φ̇_st, φ̇_sw) to start from at ``slopes[0]``, on ``stance``.
     ``restarts``: optional section points by slope index, used when the walk from the
     previous attractor falls (e.g. the continuation's gait there).
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker (its own slope is replaced by each of ``slopes``).
+    slopes : array_like, shape (n,)
+        Slope angles (rad), in the order to walk them (flattened).
+    x0 : array_like, shape (3,)
+        Section point φ_st (rad), φ̇_st, φ̇_sw (rad/s) to start from at ``slopes[0]``.
+    stance : str
+        Stance leg of the first step, ``"left"`` or ``"right"``; also the stance leg of
+        the ``restarts``.
+    n_transient : int
+        Steps walked at each slope before recording.
+    n_record : int
+        Steps recorded at each slope.
+    rtol : float
+        Relative tolerance of the integrator.
+    progress : callable or None
+        ``progress(done, total)``, called after each slope.
+    restarts : dict of int to numpy.ndarray, shape (3,), or None
+        Section points by slope index (on ``stance``), tried when the walk from the previous
+        attractor falls.
+
+    Returns
+    -------
+    Diagram
+        The recorded steps at each slope.
     """
     slopes = np.asarray(slopes, dtype=float).ravel()
     n = slopes.size
@@ -330,7 +509,20 @@ def bifurcation_diagram(
 # =========================================================================================
 @dataclass(frozen=True, eq=False)
 class SweepResult:
-    """:func:`sweep`'s result: the continuation, the diagram and the detected slopes (rad)."""
+    """:func:`sweep`'s result: the continuation, the diagram and the detected slopes (rad).
+
+    Attributes
+    ----------
+    continuation : Continuation
+        The gait followed over the slopes.
+    diagram : Diagram or None
+        The brute-force bifurcation diagram, None if not computed.
+    period_doubling : float or None
+        First period-doubling slope (rad), see :meth:`Continuation.period_doubling`.
+    loss_of_stability : tuple of (float, str) or None
+        First slope (rad) where the gait loses stability and how, see
+        :meth:`Continuation.loss_of_stability`.
+    """
 
     continuation: Continuation
     diagram: Diagram | None
@@ -339,6 +531,13 @@ class SweepResult:
 
     @property
     def message(self) -> str:
+        """One line on the continuation and the period doubling.
+
+        Returns
+        -------
+        str
+            The continuation's message and the period-doubling slope (deg and rad), if any.
+        """
         pd = self.period_doubling
         tail = (
             f"first period doubling at {math.degrees(pd):.4f} deg ({pd:.6f} rad)"
@@ -350,7 +549,7 @@ class SweepResult:
 
 def sweep(
     walker: Walker,
-    slopes,
+    slopes: npt.ArrayLike,
     *,
     period: int | None = None,
     diagram: bool = True,
@@ -362,6 +561,31 @@ def sweep(
     """Continuation and (if ``diagram``) the brute-force diagram over ``slopes`` (rad).
 
     ``progress(done, total)`` is called after each slope of each part (total = 2 × slopes).
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker (its own slope is replaced by each of ``slopes``).
+    slopes : array_like, shape (n,)
+        Slope angles (rad), in order (flattened).
+    period : int or None
+        Period of the gait to follow when ``start`` is None (see :func:`continue_cycle`).
+    diagram : bool
+        Also compute the brute-force bifurcation diagram.
+    n_transient : int
+        Diagram: steps walked at each slope before recording.
+    n_record : int
+        Diagram: steps recorded at each slope.
+    start : passym.walkers.cycle.Cycle or None
+        The gait at ``slopes[0]``; None finds the most stable one there.
+    progress : callable or None
+        ``progress(done, total)``, called after each slope of each part (total = 2n with
+        the diagram, n without).
+
+    Returns
+    -------
+    SweepResult
+        The continuation, the diagram (None if not asked for) and the detected slopes.
     """
     slopes = np.asarray(slopes, dtype=float).ravel()
     n = slopes.size
