@@ -1,7 +1,9 @@
 """The coefficients of the chain's equations of motion and their names (the KMCs).
 
-Derivation (first principles; the thesis's eqs. 3.4-3.8 carry typos)
--------------------------------------------------------------------
+Notes
+-----
+Derivation (first principles; the thesis's eqs. 3.4-3.8 carry typos):
+
 With absolute angles (see :mod:`passym.chains.model`), a mass at (a, c) on link j moves with
 velocity ``Σ_{k<j} l_k θ̇_k e_across(θ_k) + θ̇_j (a e_across(θ_j) - c e_along(θ_j))``, so the
 kinetic energy ``½ θ̇ᵀ M(θ) θ̇`` has
@@ -19,8 +21,8 @@ Lagrange's equations collapse to
 
 with ``N_ii = 0`` and θ̇² taken element-wise.
 
-Names (KMCs)
-------------
+Names (KMCs):
+
 ``M{i},{j}`` = Mc_ij for i ≤ j (kg·m²), ``G{i}`` = P_i (kg·m, *without* g), all 1-based. Off-axis
 partners: ``M{i},{j}s`` = Ms_ij (i < j, kg·m²) and ``G{i}c`` = Q_i (kg·m); they exist, and are
 listed, only for chains with a mass off a link's axis (an on-axis chain has them all zero).
@@ -31,8 +33,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .model import Chain
+
+FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True, eq=False)
@@ -41,27 +46,47 @@ class ChainCoefficients:
 
     Attributes
     ----------
-    Mc : (n, n) symmetric; diagonal = J_i (kg·m²), off-diagonal cosine coefficients.
-    Ms : (n, n) antisymmetric sine coefficients (kg·m²); zero for on-axis chains.
-    Gs : (n,) sine gravity coefficients P_i (kg·m), without g.
-    Gc : (n,) cosine gravity coefficients Q_i (kg·m), without g.
-    gravity : g (m/s²).
-    off_axis : whether the partner coefficients are part of the KMC list.
+    Mc : numpy.ndarray, shape (n, n)
+        Symmetric; diagonal = J_i (kg·m²), off-diagonal cosine coefficients Mc_ij (kg·m²).
+    Ms : numpy.ndarray, shape (n, n)
+        Antisymmetric sine coefficients Ms_ij (kg·m²); zero for on-axis chains.
+    Gs : numpy.ndarray, shape (n,)
+        Sine gravity coefficients P_i (kg·m), without g.
+    Gc : numpy.ndarray, shape (n,)
+        Cosine gravity coefficients Q_i (kg·m), without g.
+    gravity : float
+        g (m/s²).
+    off_axis : bool, default False
+        Whether the partner coefficients are part of the KMC list.
     """
 
-    Mc: np.ndarray
-    Ms: np.ndarray
-    Gs: np.ndarray
-    Gc: np.ndarray
+    Mc: FloatArray
+    Ms: FloatArray
+    Gs: FloatArray
+    Gc: FloatArray
     gravity: float
     off_axis: bool = False
 
     @property
     def n(self) -> int:
+        """Number of links.
+
+        Returns
+        -------
+        int
+            Length of ``Gs``.
+        """
         return int(self.Gs.shape[0])
 
-    def packed(self) -> np.ndarray:
-        """Flat float64 array ``[n, g, Mc (n²), Ms (n²), Gs (n), Gc (n)]`` for compiled kernels."""
+    def packed(self) -> FloatArray:
+        """Flat float64 array ``[n, g, Mc (n²), Ms (n²), Gs (n), Gc (n)]`` for compiled kernels.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2 + 2 n² + 2 n,)
+            ``n`` (as a float), g (m/s²), then ``Mc`` and ``Ms`` row-major (kg·m²), ``Gs``
+            and ``Gc`` (kg·m).
+        """
         n = self.n
         return np.concatenate(
             ([float(n), self.gravity], self.Mc.ravel(), self.Ms.ravel(), self.Gs, self.Gc)
@@ -69,7 +94,14 @@ class ChainCoefficients:
 
     # -- names ---------------------------------------------------------------------------
     def kmc(self) -> dict[str, float]:
-        """The KMCs by name (SI: kg·m² for M, kg·m for G), in a stable order."""
+        """The KMCs by name (SI: kg·m² for M, kg·m for G), in a stable order.
+
+        Returns
+        -------
+        dict of str to float
+            ``M{i},{j}`` (i ≤ j), then ``G{i}``; for off-axis chains also ``M{i},{j}s``
+            (i < j) and ``G{i}c``. Names are 1-based (see the module docstring).
+        """
         n = self.n
         out: dict[str, float] = {}
         for i in range(n):
@@ -87,7 +119,21 @@ class ChainCoefficients:
 
     @classmethod
     def from_kmc(cls, kmc: dict[str, float], gravity: float) -> ChainCoefficients:
-        """Rebuild the coefficient arrays from KMC names (missing partners are zero)."""
+        """Rebuild the coefficient arrays from KMC names (missing partners are zero).
+
+        Parameters
+        ----------
+        kmc : dict of str to float
+            KMC values by name, as :meth:`kmc` gives them (kg·m² for M, kg·m for G); every
+            ``M{i},{j}`` and ``G{i}`` must be present, partners may be missing.
+        gravity : float
+            g (m/s²).
+
+        Returns
+        -------
+        ChainCoefficients
+            The arrays; ``off_axis`` is set when any partner name is present.
+        """
         n = sum(1 for k in kmc if k.startswith("G") and not k.endswith("c"))
         Mc, Ms = np.zeros((n, n)), np.zeros((n, n))
         Gs, Gc = np.zeros(n), np.zeros(n)
@@ -103,10 +149,26 @@ class ChainCoefficients:
         return cls(Mc, Ms, Gs, Gc, gravity, off)
 
 
-def reduced_parameters(chain: Chain) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def reduced_parameters(chain: Chain) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """(J, P, Q, l): per-link second moment, along/across first moments and joint lengths.
 
     ``l`` has n-1 entries (the last link's length plays no part in the motion).
+
+    Parameters
+    ----------
+    chain : Chain
+        The chain.
+
+    Returns
+    -------
+    J : numpy.ndarray, shape (n,)
+        Second moment of everything link i moves about its pivot, ``J_i`` (kg·m²).
+    P : numpy.ndarray, shape (n,)
+        Along first moment ``P_i`` including the mass beyond the link (kg·m).
+    Q : numpy.ndarray, shape (n,)
+        Across first moment ``Q_i`` of the link's own masses (kg·m).
+    l : numpy.ndarray, shape (n - 1,)
+        Link lengths, pivot to next pivot (m).
     """
     n = chain.n
     J, P, Q = np.zeros(n), np.zeros(n), np.zeros(n)
@@ -114,7 +176,7 @@ def reduced_parameters(chain: Chain) -> tuple[np.ndarray, np.ndarray, np.ndarray
     for j, link in enumerate(chain.links):
         beyond = chain.mass_beyond(j)
         a, c = link.own_first_moment
-        lj = link.length if j < n - 1 else 0.0
+        lj = (link.length or 0.0) if j < n - 1 else 0.0  # Chain checks the length is set
         J[j] = link.own_second_moment + lj**2 * beyond
         P[j] = a + lj * beyond
         Q[j] = c
@@ -122,7 +184,19 @@ def reduced_parameters(chain: Chain) -> tuple[np.ndarray, np.ndarray, np.ndarray
 
 
 def coefficients(chain: Chain) -> ChainCoefficients:
-    """The exact coefficient arrays of ``chain`` (see the module docstring for the algebra)."""
+    """The exact coefficient arrays of ``chain`` (see the module docstring for the algebra).
+
+    Parameters
+    ----------
+    chain : Chain
+        The chain.
+
+    Returns
+    -------
+    ChainCoefficients
+        ``Mc``, ``Ms`` (kg·m²), ``Gs``, ``Gc`` (kg·m) and the chain's gravity; ``off_axis``
+        when a mass sits off its link's axis.
+    """
     J, P, Q, lengths = reduced_parameters(chain)
     n = chain.n
     Mc, Ms = np.diag(J), np.zeros((n, n))
@@ -135,5 +209,16 @@ def coefficients(chain: Chain) -> ChainCoefficients:
 
 
 def kmc_values(chain: Chain) -> dict[str, float]:
-    """Shortcut for ``coefficients(chain).kmc()``."""
+    """Shortcut for ``coefficients(chain).kmc()``.
+
+    Parameters
+    ----------
+    chain : Chain
+        The chain.
+
+    Returns
+    -------
+    dict of str to float
+        The KMCs by name (kg·m² for M, kg·m for G).
+    """
     return coefficients(chain).kmc()

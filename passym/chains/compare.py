@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 from .coefficients import coefficients
 from .independence import independent_names, relation_residuals
@@ -25,6 +26,21 @@ from .model import Chain
 
 @dataclass(frozen=True)
 class KmcDiff:
+    """One KMC of both chains and their relative difference.
+
+    Attributes
+    ----------
+    name : str
+        KMC name, e.g. ``"M1,2"`` or ``"G2c"`` (1-based).
+    a, b : float
+        The KMC of chain A and of chain B, B's before scaling (kg·m² for M, kg·m for G).
+    rel_diff : float
+        Relative difference after scaling B (dimensionless, see the module docstring).
+    independent : bool
+        Whether the KMC is one of the independent set
+        (:func:`~passym.chains.independence.independent_names`).
+    """
+
     name: str
     a: float
     b: float
@@ -34,7 +50,25 @@ class KmcDiff:
 
 @dataclass(frozen=True)
 class Comparison:
-    """Outcome of :func:`compare_chains`. ``b`` values are reported before scaling."""
+    """Outcome of :func:`compare_chains`. ``b`` values are reported before scaling.
+
+    Attributes
+    ----------
+    matched : bool
+        ``max_rel_diff <= tol``.
+    scale : float
+        Common factor B's KMCs were multiplied by (1 unless ``passive``).
+    max_rel_diff : float
+        Largest relative difference over all KMCs (dimensionless).
+    tol : float
+        Tolerance on the relative differences.
+    passive : bool
+        Whether the comparison allowed a common scale.
+    rows : tuple of KmcDiff
+        One row per KMC, in :meth:`~passym.chains.coefficients.ChainCoefficients.kmc` order.
+    notes : tuple of str, default ()
+        Remarks: differing gravity, scaling, violated KMC identities.
+    """
 
     matched: bool
     scale: float
@@ -44,7 +78,15 @@ class Comparison:
     rows: tuple[KmcDiff, ...]
     notes: tuple[str, ...] = field(default=())
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready form, with the units of the M and G coefficients.
+
+        Returns
+        -------
+        dict of str to Any
+            The scalar fields, ``units``, ``kmc`` (name -> ``a``, ``b``, ``rel_diff``,
+            ``independent``) and ``notes``.
+        """
         return {
             "matched": self.matched,
             "scale": self.scale,
@@ -74,20 +116,54 @@ def _best_scale(a: dict[str, float], b: dict[str, float], names: list[str]) -> f
 def rel_diff(
     a: float, b: float, scale_a: float | None = None, scale_b: float | None = None
 ) -> float:
-    """Relative difference of two values, against their own (or the given) magnitudes."""
+    """Relative difference of two values, against their own (or the given) magnitudes.
+
+    Parameters
+    ----------
+    a, b : float
+        The two values (same unit).
+    scale_a, scale_b : float or None, default None
+        Magnitudes to measure against instead of ``|a|`` and ``|b|`` (e.g. the magnitude of
+        an off-axis pair).
+
+    Returns
+    -------
+    float
+        ``|a − b| / max(scale_a, scale_b)`` (dimensionless); 0 when the denominator is 0.
+    """
     den = max(abs(a) if scale_a is None else scale_a, abs(b) if scale_b is None else scale_b)
     return 0.0 if den == 0 else abs(a - b) / den
 
 
 def compare_chains(a: Chain, b: Chain, *, tol: float = 0.01, passive: bool = True) -> Comparison:
-    """Compare every KMC of ``a`` and ``b`` (see the module docstring for the measures)."""
+    """Compare every KMC of ``a`` and ``b`` (see the module docstring for the measures).
+
+    Parameters
+    ----------
+    a, b : Chain
+        The two chains; they must have the same number of links.
+    tol : float, default 0.01
+        Largest relative difference still called matched (dimensionless; 0.01 = 1 %).
+    passive : bool, default True
+        Allow a common scale factor on B's KMCs (valid for motion with no applied torque).
+
+    Returns
+    -------
+    Comparison
+        The verdict, the scale, every KMC pair and notes.
+
+    Raises
+    ------
+    ValueError
+        When the chains have different numbers of links.
+    """
     if a.n != b.n:
         raise ValueError(f"cannot compare a {a.n}-link chain with a {b.n}-link chain")
     off = a.has_off_axis or b.has_off_axis
     # both carry the partner names when either has a mass off its axis
     ka = replace(coefficients(a), off_axis=off).kmc()
     kb = replace(coefficients(b), off_axis=off).kmc()
-    notes = []
+    notes: list[str] = []
     kb_eff = dict(kb)
     if a.gravity != b.gravity:
         for k in kb_eff:

@@ -7,13 +7,38 @@ They are ``numba.njit(cache=True)`` functions, callable from Python and from oth
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 from numba import njit
+from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from .coefficients import ChainCoefficients
+
+FloatArray = NDArray[np.float64]
 
 
 @njit(cache=True)
-def mass_matrix(Mc: np.ndarray, Ms: np.ndarray, theta: np.ndarray) -> np.ndarray:
-    """M(θ), shape (n, n), kg·m²."""
+def mass_matrix(Mc: FloatArray, Ms: FloatArray, theta: FloatArray) -> FloatArray:
+    """M(θ), shape (n, n), kg·m².
+
+    Parameters
+    ----------
+    Mc : numpy.ndarray, shape (n, n)
+        Cosine coefficients, diagonal J_i (kg·m²), see
+        :class:`~passym.chains.coefficients.ChainCoefficients`.
+    Ms : numpy.ndarray, shape (n, n)
+        Antisymmetric sine coefficients (kg·m²).
+    theta : numpy.ndarray, shape (n,)
+        Absolute link angles from the downward vertical (rad).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, n)
+        The symmetric mass matrix ``M_ij = Mc_ij cos(θ_i − θ_j) + Ms_ij sin(θ_i − θ_j)``
+        (kg·m²).
+    """
     n = theta.shape[0]
     M = np.empty((n, n))
     for i in range(n):
@@ -27,8 +52,24 @@ def mass_matrix(Mc: np.ndarray, Ms: np.ndarray, theta: np.ndarray) -> np.ndarray
 
 
 @njit(cache=True)
-def velocity_matrix(Mc: np.ndarray, Ms: np.ndarray, theta: np.ndarray) -> np.ndarray:
-    """N(θ), shape (n, n), kg·m²; multiplies θ̇² element-wise. Antisymmetric, zero diagonal."""
+def velocity_matrix(Mc: FloatArray, Ms: FloatArray, theta: FloatArray) -> FloatArray:
+    """N(θ), shape (n, n), kg·m²; multiplies θ̇² element-wise. Antisymmetric, zero diagonal.
+
+    Parameters
+    ----------
+    Mc : numpy.ndarray, shape (n, n)
+        Cosine coefficients (kg·m²).
+    Ms : numpy.ndarray, shape (n, n)
+        Antisymmetric sine coefficients (kg·m²).
+    theta : numpy.ndarray, shape (n,)
+        Absolute link angles from the downward vertical (rad).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, n)
+        ``N_ij = Mc_ij sin(θ_i − θ_j) − Ms_ij cos(θ_i − θ_j)`` for i ≠ j, 0 on the
+        diagonal (kg·m²).
+    """
     n = theta.shape[0]
     N = np.zeros((n, n))
     for i in range(n):
@@ -40,14 +81,44 @@ def velocity_matrix(Mc: np.ndarray, Ms: np.ndarray, theta: np.ndarray) -> np.nda
 
 
 @njit(cache=True)
-def gravity_vector(Gs: np.ndarray, Gc: np.ndarray, g: float, theta: np.ndarray) -> np.ndarray:
-    """G(θ), shape (n,), N·m (includes g)."""
+def gravity_vector(Gs: FloatArray, Gc: FloatArray, g: float, theta: FloatArray) -> FloatArray:
+    """G(θ), shape (n,), N·m (includes g).
+
+    Parameters
+    ----------
+    Gs : numpy.ndarray, shape (n,)
+        Sine gravity coefficients P_i (kg·m).
+    Gc : numpy.ndarray, shape (n,)
+        Cosine gravity coefficients Q_i (kg·m).
+    g : float
+        Gravitational acceleration (m/s²).
+    theta : numpy.ndarray, shape (n,)
+        Absolute link angles from the downward vertical (rad).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        ``G_i = g (P_i sin θ_i + Q_i cos θ_i)`` (N·m).
+    """
     return g * (Gs * np.sin(theta) + Gc * np.cos(theta))
 
 
 @njit(cache=True)
-def solve_spd(M: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Solve M x = b for a small symmetric positive-definite M by Cholesky (no LAPACK call)."""
+def solve_spd(M: FloatArray, b: FloatArray) -> FloatArray:
+    """Solve M x = b for a small symmetric positive-definite M by Cholesky (no LAPACK call).
+
+    Parameters
+    ----------
+    M : numpy.ndarray, shape (n, n)
+        Symmetric positive-definite matrix (only its lower triangle is read).
+    b : numpy.ndarray, shape (n,)
+        Right-hand side.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        The solution ``x`` (NaN entries when ``M`` is not positive definite).
+    """
     n = b.shape[0]
     L = np.zeros((n, n))
     for j in range(n):
@@ -77,26 +148,62 @@ def solve_spd(M: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 @njit(cache=True)
 def accelerations(
-    Mc: np.ndarray,
-    Ms: np.ndarray,
-    Gs: np.ndarray,
-    Gc: np.ndarray,
+    Mc: FloatArray,
+    Ms: FloatArray,
+    Gs: FloatArray,
+    Gc: FloatArray,
     g: float,
-    theta: np.ndarray,
-    omega: np.ndarray,
-    torque: np.ndarray,
-) -> np.ndarray:
-    """θ̈ = M⁻¹ (T − N θ̇² − G), shape (n,), rad/s²."""
+    theta: FloatArray,
+    omega: FloatArray,
+    torque: FloatArray,
+) -> FloatArray:
+    """θ̈ = M⁻¹ (T − N θ̇² − G), shape (n,), rad/s².
+
+    Parameters
+    ----------
+    Mc, Ms : numpy.ndarray, shape (n, n)
+        Cosine and sine inertia coefficients (kg·m²).
+    Gs, Gc : numpy.ndarray, shape (n,)
+        Sine and cosine gravity coefficients (kg·m), without g.
+    g : float
+        Gravitational acceleration (m/s²).
+    theta : numpy.ndarray, shape (n,)
+        Absolute link angles from the downward vertical (rad).
+    omega : numpy.ndarray, shape (n,)
+        Absolute angular rates θ̇ (rad/s).
+    torque : numpy.ndarray, shape (n,)
+        Generalised torques T on the absolute angles (N·m), e.g. from
+        :func:`passym.chains.torques.applied_torque`.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        Angular accelerations θ̈ (rad/s²).
+    """
     M = mass_matrix(Mc, Ms, theta)
     N = velocity_matrix(Mc, Ms, theta)
     rhs = torque - N @ (omega * omega) - gravity_vector(Gs, Gc, g, theta)
     return solve_spd(M, rhs)
 
 
-def energy(coeffs, theta: np.ndarray, omega: np.ndarray) -> np.ndarray:
+def energy(coeffs: ChainCoefficients, theta: FloatArray, omega: FloatArray) -> FloatArray:
     """Total mechanical energy (J) at states ``theta``, ``omega`` of shape (..., n).
 
     Potential energy is zero with every link hanging straight down.
+
+    Parameters
+    ----------
+    coeffs : ChainCoefficients
+        The chain's coefficients.
+    theta : numpy.ndarray, shape (n,) or (k, n)
+        Absolute link angles from the downward vertical (rad), one state or ``k`` states.
+    omega : numpy.ndarray, shape (n,) or (k, n)
+        Absolute angular rates (rad/s), shaped like ``theta``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (k,)
+        Kinetic plus potential energy of each state (J); ``k = 1`` for a single state.
     """
     theta = np.atleast_2d(theta)
     omega = np.atleast_2d(omega)

@@ -20,8 +20,10 @@ lengths) and counts the singular values above a gap.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .coefficients import coefficients
 from .dynamics import accelerations
@@ -29,7 +31,21 @@ from .model import Chain, Link, PointMass
 
 
 def independent_names(n: int, off_axis: bool = False) -> list[str]:
-    """The KMC names matching and design solve for: M_i,i, G_i, M_i,i+1 (and G_ic)."""
+    """The KMC names matching and design solve for: M_i,i, G_i, M_i,i+1 (and G_ic).
+
+    Parameters
+    ----------
+    n : int
+        Number of links.
+    off_axis : bool, default False
+        Include the across partners ``G{i}c``.
+
+    Returns
+    -------
+    list of str
+        ``M{i},{i}`` (n), ``M{i},{i+1}`` (n − 1), ``G{i}`` (n) and, off axis, ``G{i}c`` (n):
+        3n − 1 (4n − 1) names, 1-based.
+    """
     names = [f"M{i},{i}" for i in range(1, n + 1)]
     names += [f"M{i},{i + 1}" for i in range(1, n)]
     names += [f"G{i}" for i in range(1, n + 1)]
@@ -39,7 +55,20 @@ def independent_names(n: int, off_axis: bool = False) -> list[str]:
 
 
 def relations(n: int, off_axis: bool = False) -> list[str]:
-    """The identities the dependent KMCs obey (human-readable, 1-based)."""
+    """The identities the dependent KMCs obey (human-readable, 1-based).
+
+    Parameters
+    ----------
+    n : int
+        Number of links.
+    off_axis : bool, default False
+        Also list the identities of the sine partners ``M{i},{j}s``.
+
+    Returns
+    -------
+    list of str
+        One identity per dependent KMC, e.g. ``"M1,3 = M1,2*G3/G2"``.
+    """
     out = []
     for i in range(1, n + 1):
         for j in range(i + 2, n + 1):
@@ -52,8 +81,26 @@ def relations(n: int, off_axis: bool = False) -> list[str]:
 
 
 def relation_residuals(kmc: dict[str, float], n: int, off_axis: bool = False) -> dict[str, float]:
-    """Relative residual of each identity in :func:`relations` for the given KMC values."""
-    out = {}
+    """Relative residual of each identity in :func:`relations` for the given KMC values.
+
+    Parameters
+    ----------
+    kmc : dict of str to float
+        KMC values by name (kg·m² for M, kg·m for G), e.g. from
+        :meth:`~passym.chains.coefficients.ChainCoefficients.kmc`; with ``off_axis`` the
+        partners must be present.
+    n : int
+        Number of links.
+    off_axis : bool, default False
+        Also check the identities of the sine partners.
+
+    Returns
+    -------
+    dict of str to float
+        Identity text -> ``|lhs − rhs| / max(|M_i,j|, |rhs|)`` (dimensionless); 0 for a
+        physical point-mass chain up to rounding.
+    """
+    out: dict[str, float] = {}
     for i in range(1, n + 1):
         for j in range(i + 1, n + 1):
             lhs_names = [f"M{i},{j}"] if j > i + 1 else []
@@ -70,7 +117,21 @@ def relation_residuals(kmc: dict[str, float], n: int, off_axis: bool = False) ->
 
 
 def counts(n: int, off_axis: bool = False) -> dict[str, int]:
-    """Distinct entries (thesis Table 3.1), independent quantities and passive ratios."""
+    """Distinct entries (thesis Table 3.1), independent quantities and passive ratios.
+
+    Parameters
+    ----------
+    n : int
+        Number of links.
+    off_axis : bool, default False
+        Count the off-axis partners too.
+
+    Returns
+    -------
+    dict of str to int
+        ``"distinct"`` (n(n+3)/2, plus the partners off axis), ``"independent"`` (3n − 1,
+        or 4n − 1) and ``"passive_ratios"`` (one fewer).
+    """
     distinct = n * (n + 3) // 2 + (n * (n - 1) // 2 + n if off_axis else 0)
     independent = 3 * n - 1 + (n if off_axis else 0)
     return {"distinct": distinct, "independent": independent, "passive_ratios": independent - 1}
@@ -78,7 +139,23 @@ def counts(n: int, off_axis: bool = False) -> dict[str, int]:
 
 @dataclass(frozen=True)
 class RankCheck:
-    """Numerical rank of ∂θ̈/∂(physical parameters) at random states."""
+    """Numerical rank of ∂θ̈/∂(physical parameters) at random states.
+
+    Attributes
+    ----------
+    n : int
+        Number of links.
+    off_axis : bool
+        Whether the generic chain had masses off the link axes.
+    parameters : int
+        Number of physical parameters varied (masses, positions and link lengths).
+    rank_with_torque : int
+        Numerical rank of the Jacobian with random applied torques.
+    rank_passive : int
+        Numerical rank with no applied torque.
+    singular_values_with_torque, singular_values_passive : tuple of float
+        Singular values of the two Jacobians, divided by the largest (descending).
+    """
 
     n: int
     off_axis: bool
@@ -88,7 +165,14 @@ class RankCheck:
     singular_values_with_torque: tuple[float, ...]
     singular_values_passive: tuple[float, ...]
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready summary (the singular values are left out).
+
+        Returns
+        -------
+        dict of str to Any
+            ``n``, ``off_axis``, ``parameters``, ``rank_with_torque``, ``rank_passive``.
+        """
         return {
             "n": self.n,
             "off_axis": self.off_axis,
@@ -98,7 +182,7 @@ class RankCheck:
         }
 
 
-def _generic_chain(x: np.ndarray, n: int, off_axis: bool) -> Chain:
+def _generic_chain(x: NDArray[np.float64], n: int, off_axis: bool) -> Chain:
     """Chain from a flat parameter vector: per link 2 masses × (m, a[, c]), then n−1 lengths."""
     per = 3 if off_axis else 2
     links = []
@@ -115,7 +199,7 @@ def _generic_chain(x: np.ndarray, n: int, off_axis: bool) -> Chain:
     return Chain(tuple(links))
 
 
-def _rank(J: np.ndarray) -> tuple[int, np.ndarray]:
+def _rank(J: NDArray[np.float64]) -> tuple[int, NDArray[np.float64]]:
     s = np.linalg.svd(J, compute_uv=False)
     s = s / s[0]
     # Finite differences leave ~1e-8 relative noise in null directions; true directions of
@@ -124,38 +208,57 @@ def _rank(J: np.ndarray) -> tuple[int, np.ndarray]:
 
 
 def rank_check(n: int, off_axis: bool = False, *, seed: int = 0, states: int = 12) -> RankCheck:
-    """Count how many combinations of physical parameters the motion actually depends on."""
+    """Count how many combinations of physical parameters the motion actually depends on.
+
+    Parameters
+    ----------
+    n : int
+        Number of links of the generic chain (two point masses per link).
+    off_axis : bool, default False
+        Give the masses random offsets across the links (and vary them).
+    seed : int, default 0
+        Seed of the random chain and states.
+    states : int, default 12
+        Number of random states (θ in ±2 rad, θ̇ in ±3 rad/s, T in ±0.05 N·m) at which
+        θ̈ is differentiated.
+
+    Returns
+    -------
+    RankCheck
+        The parameter count and the numerical ranks with and without applied torque
+        (expected: 3n − 1 and 3n − 2 on axis, 4n − 1 and 4n − 2 off axis).
+    """
     rng = np.random.default_rng(seed)
-    x0 = []
+    x0_list: list[float] = []
     for _ in range(n):
         for _ in range(2):
-            x0 += [rng.uniform(0.02, 0.1), rng.uniform(0.05, 0.3)]
+            x0_list += [rng.uniform(0.02, 0.1), rng.uniform(0.05, 0.3)]
             if off_axis:
-                x0.append(rng.uniform(-0.05, 0.05))
-    x0 += list(rng.uniform(0.2, 0.4, n - 1))
-    x0 = np.array(x0)
+                x0_list.append(rng.uniform(-0.05, 0.05))
+    x0_list += list(rng.uniform(0.2, 0.4, n - 1))
+    x0 = np.array(x0_list)
     thetas = rng.uniform(-2, 2, (states, n))
     omegas = rng.uniform(-3, 3, (states, n))
     torques = rng.uniform(-0.05, 0.05, (states, n))
 
-    def acc(x: np.ndarray, with_torque: bool) -> np.ndarray:
+    def _acc(x: NDArray[np.float64], with_torque: bool) -> NDArray[np.float64]:
         c = coefficients(_generic_chain(x, n, off_axis))
         out = []
-        for th, om, tq in zip(thetas, omegas, torques, strict=False):
+        for th, om, tq in zip(thetas, omegas, torques, strict=True):
             t = tq if with_torque else np.zeros(n)
             out.append(accelerations(c.Mc, c.Ms, c.Gs, c.Gc, c.gravity, th, om, t))
         return np.concatenate(out)
 
-    def jac(with_torque: bool) -> np.ndarray:
+    def _jac(with_torque: bool) -> NDArray[np.float64]:
         cols = []
         for k in range(x0.size):
             h = 1e-6 * max(abs(x0[k]), 1e-2)
             xp, xm = x0.copy(), x0.copy()
             xp[k] += h
             xm[k] -= h
-            cols.append((acc(xp, with_torque) - acc(xm, with_torque)) / (2 * h) * abs(x0[k]))
+            cols.append((_acc(xp, with_torque) - _acc(xm, with_torque)) / (2 * h) * abs(x0[k]))
         return np.array(cols).T
 
-    r_t, s_t = _rank(jac(True))
-    r_p, s_p = _rank(jac(False))
+    r_t, s_t = _rank(_jac(True))
+    r_p, s_p = _rank(_jac(False))
     return RankCheck(n, off_axis, x0.size, r_t, r_p, tuple(s_t), tuple(s_p))

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import tomli_w
 from pydantic import BaseModel, ConfigDict, Field
@@ -35,22 +35,67 @@ class _Strict(BaseModel):
 
 
 class MassSpec(_Strict):
+    """One ``masses`` entry of a system file.
+
+    Attributes
+    ----------
+    mass : str
+        Mass with units, e.g. ``"35 g"``.
+    at : str or list of str
+        Distance from the link's pivot along the link, e.g. ``"15 cm"``, or
+        ``[along, across]`` with ``across`` to the counter-clockwise side.
+    """
+
     mass: QuantityStr
     at: QuantityStr | list[QuantityStr]
 
 
 class RodSpec(_Strict):
+    """The optional ``rod`` table of a link: a uniform thin rod from the pivot.
+
+    Attributes
+    ----------
+    mass : str
+        Rod mass with units.
+    length : str
+        Rod length with units.
+    """
+
     mass: QuantityStr
     length: QuantityStr
 
 
 class LinkSpec(_Strict):
+    """One ``[[links]]`` table of a system file.
+
+    Attributes
+    ----------
+    length : str or None, default None
+        Pivot-to-next-joint length with units; required on every link but the last.
+    masses : list of MassSpec, default []
+        The link's point masses.
+    rod : RodSpec or None, default None
+        An optional uniform rod.
+    """
+
     length: QuantityStr | None = None
     masses: list[MassSpec] = []
     rod: RodSpec | None = None
 
 
 class ChainSpec(_Strict):
+    """A whole system file (see the module docstring for the schema).
+
+    Attributes
+    ----------
+    name : str, default ""
+        Label of the chain.
+    gravity : str or None, default None
+        Gravitational acceleration with units; ``None`` means standard gravity.
+    links : list of LinkSpec
+        The links from the ground pivot outwards (at least one).
+    """
+
     name: str = ""
     gravity: QuantityStr | None = None
     links: list[LinkSpec] = Field(min_length=1)
@@ -62,8 +107,27 @@ def _positive(value: float, source: str, field: str, what: str) -> float:
     return value
 
 
-def chain_from_dict(data: dict, source: str = "<input>") -> Chain:
-    """Build a validated :class:`Chain` from parsed TOML ``data``; errors name ``source``."""
+def chain_from_dict(data: dict[str, Any], source: str = "<input>") -> Chain:
+    """Build a validated :class:`Chain` from parsed TOML ``data``; errors name ``source``.
+
+    Parameters
+    ----------
+    data : dict of str to Any
+        A parsed system file (see the module docstring for the schema).
+    source : str, default "<input>"
+        Where ``data`` came from, named in error messages.
+
+    Returns
+    -------
+    Chain
+        The chain in SI units (kg, m, m/s²).
+
+    Raises
+    ------
+    InputError
+        On an unknown or missing key, a quantity with a missing or wrong unit, a
+        non-positive mass, length or gravity, or a chain :class:`Chain` refuses.
+    """
     spec: ChainSpec = validate(ChainSpec, data, source)
     links: list[Link] = []
     n = len(spec.links)
@@ -127,7 +191,23 @@ def chain_from_dict(data: dict, source: str = "<input>") -> Chain:
 
 
 def load_chain(path: str | os.PathLike[str]) -> Chain:
-    """Load a system file (see the module docstring for the schema)."""
+    """Load a system file (see the module docstring for the schema).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML system file.
+
+    Returns
+    -------
+    Chain
+        The chain in SI units.
+
+    Raises
+    ------
+    InputError
+        When the file is missing, not valid TOML or not a valid system (names ``path``).
+    """
     return chain_from_dict(read_toml(path), source=str(path))
 
 
@@ -135,14 +215,26 @@ def _q(value: float, kind: str, unit: str) -> str:
     return f"{to_unit(value, kind, unit):.12g} {unit}"
 
 
-def chain_to_dict(chain: Chain) -> dict:
-    """The TOML-ready dict of ``chain`` (masses in g, lengths in cm, 12 significant digits)."""
-    out: dict = {"name": chain.name} if chain.name else {}
+def chain_to_dict(chain: Chain) -> dict[str, Any]:
+    """The TOML-ready dict of ``chain`` (masses in g, lengths in cm, 12 significant digits).
+
+    Parameters
+    ----------
+    chain : Chain
+        The chain.
+
+    Returns
+    -------
+    dict of str to Any
+        ``name`` (when set), ``gravity`` (when not standard) and ``links``, every quantity a
+        string with units; :func:`chain_from_dict` reads it back.
+    """
+    out: dict[str, Any] = {"name": chain.name} if chain.name else {}
     if chain.gravity != STANDARD_GRAVITY:
         out["gravity"] = f"{chain.gravity:.12g} m/s^2"
     links = []
     for link in chain.links:
-        d: dict = {}
+        d: dict[str, Any] = {}
         if link.length is not None:
             d["length"] = _q(link.length, "length", "cm")
         d["masses"] = [
@@ -165,6 +257,21 @@ def chain_to_dict(chain: Chain) -> dict:
 
 
 def save_chain(chain: Chain, path: str | os.PathLike[str], comment: str = "") -> Path:
-    """Write ``chain`` as a system file (atomically); ``comment`` lines go on top."""
+    """Write ``chain`` as a system file (atomically); ``comment`` lines go on top.
+
+    Parameters
+    ----------
+    chain : Chain
+        The chain.
+    path : str or os.PathLike
+        Destination file; missing folders are created.
+    comment : str, default ""
+        Text written as ``#`` comment lines above the TOML (one per line).
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+    """
     head = "".join(f"# {line}\n" for line in comment.splitlines())
     return write_atomic(path, head + tomli_w.dumps(chain_to_dict(chain)))

@@ -1,7 +1,9 @@
 """Frozen value objects describing a planar chain.
 
-Conventions
------------
+Notes
+-----
+Conventions:
+
 Link ``i`` (0-based in code, 1-based in names and files) turns about its pivot, the joint
 it shares with link ``i-1`` (link 0 turns about the fixed ground pivot). Its absolute angle
 θ_i is measured from the downward vertical, counter-clockwise positive. A point mass sits at
@@ -31,7 +33,22 @@ def _check_finite(name: str, value: float) -> None:
 
 @dataclass(frozen=True)
 class PointMass:
-    """A point mass ``mass`` (kg) at (``along``, ``across``) (m) in its link's frame."""
+    """A point mass ``mass`` (kg) at (``along``, ``across``) (m) in its link's frame.
+
+    Attributes
+    ----------
+    mass : float
+        Mass (kg), positive.
+    along : float
+        Distance from the link's pivot along the link (m); any finite value.
+    across : float, default 0.0
+        Offset to the counter-clockwise side of the link (m).
+
+    Raises
+    ------
+    ValueError
+        On a non-positive mass or a non-finite position.
+    """
 
     mass: float
     along: float
@@ -45,7 +62,20 @@ class PointMass:
 
 @dataclass(frozen=True)
 class Rod:
-    """A uniform thin rod of ``mass`` (kg) and ``length`` (m) from the pivot along the link."""
+    """A uniform thin rod of ``mass`` (kg) and ``length`` (m) from the pivot along the link.
+
+    Attributes
+    ----------
+    mass : float
+        Rod mass (kg), positive.
+    length : float
+        Rod length from the pivot (m), positive.
+
+    Raises
+    ------
+    ValueError
+        On a non-positive or non-finite mass or length.
+    """
 
     mass: float
     length: float
@@ -57,7 +87,23 @@ class Rod:
 
 @dataclass(frozen=True)
 class Link:
-    """One rigid link: its point masses, an optional uniform rod, and its pivot-to-joint length."""
+    """One rigid link: its point masses, an optional uniform rod, and its pivot-to-joint length.
+
+    Attributes
+    ----------
+    masses : tuple of PointMass, default ()
+        The point masses carried by the link (a list is turned into a tuple).
+    length : float or None, default None
+        Distance from this link's pivot to the next link's pivot (m); required on every
+        link but the last (checked by :class:`Chain`).
+    rod : Rod or None, default None
+        An optional uniform rod from the pivot along the link.
+
+    Raises
+    ------
+    ValueError
+        On a non-positive or non-finite ``length``.
+    """
 
     masses: tuple[PointMass, ...] = ()
     length: float | None = None
@@ -70,13 +116,27 @@ class Link:
 
     @property
     def own_mass(self) -> float:
-        """Mass carried by this link (kg)."""
+        """Mass carried by this link (kg).
+
+        Returns
+        -------
+        float
+            Sum of the point masses and the rod (kg).
+        """
         rod = self.rod.mass if self.rod else 0.0
         return sum(p.mass for p in self.masses) + rod
 
     @property
     def own_first_moment(self) -> tuple[float, float]:
-        """(along, across) first moment of this link's own mass about its pivot (kg·m)."""
+        """(along, across) first moment of this link's own mass about its pivot (kg·m).
+
+        Returns
+        -------
+        along : float
+            ``Σ m a`` plus the rod's ``m L / 2`` (kg·m).
+        across : float
+            ``Σ m c`` (kg·m).
+        """
         rod = self.rod.mass * self.rod.length / 2 if self.rod else 0.0
         along = sum(p.mass * p.along for p in self.masses) + rod
         across = sum(p.mass * p.across for p in self.masses)
@@ -84,14 +144,37 @@ class Link:
 
     @property
     def own_second_moment(self) -> float:
-        """Moment of inertia of this link's own mass about its pivot (kg·m²)."""
+        """Moment of inertia of this link's own mass about its pivot (kg·m²).
+
+        Returns
+        -------
+        float
+            ``Σ m (a² + c²)`` plus the rod's ``m L² / 3`` (kg·m²).
+        """
         rod = self.rod.mass * self.rod.length**2 / 3 if self.rod else 0.0
         return sum(p.mass * (p.along**2 + p.across**2) for p in self.masses) + rod
 
 
 @dataclass(frozen=True)
 class Chain:
-    """A planar open chain of links hanging from a fixed pivot, in uniform gravity ``gravity``."""
+    """A planar open chain of links hanging from a fixed pivot, in uniform gravity ``gravity``.
+
+    Attributes
+    ----------
+    links : tuple of Link
+        The links from the ground pivot outwards (at least one; a list is turned into a
+        tuple). Every link but the last needs a ``length``.
+    gravity : float, default STANDARD_GRAVITY
+        Gravitational acceleration (m/s²), positive.
+    name : str, default ""
+        Label used in reports and file names.
+
+    Raises
+    ------
+    ValueError
+        When there are no links, a non-last link has no length, the last link carries no
+        mass, or a link has no inertia about its pivot.
+    """
 
     links: tuple[Link, ...]
     gravity: float = STANDARD_GRAVITY
@@ -117,19 +200,48 @@ class Chain:
 
     @property
     def n(self) -> int:
-        """Number of links (degrees of freedom)."""
+        """Number of links (degrees of freedom).
+
+        Returns
+        -------
+        int
+            ``len(links)``.
+        """
         return len(self.links)
 
     @property
     def total_mass(self) -> float:
-        """Total mass of the chain (kg)."""
+        """Total mass of the chain (kg).
+
+        Returns
+        -------
+        float
+            Sum of every link's own mass (kg).
+        """
         return sum(link.own_mass for link in self.links)
 
     def mass_beyond(self, i: int) -> float:
-        """Mass carried by links after link ``i`` (0-based), kg."""
+        """Mass carried by links after link ``i`` (0-based), kg.
+
+        Parameters
+        ----------
+        i : int
+            0-based link index.
+
+        Returns
+        -------
+        float
+            Sum of the own masses of links ``i + 1 ..`` (kg); 0 for the last link.
+        """
         return sum(link.own_mass for link in self.links[i + 1 :])
 
     @property
     def has_off_axis(self) -> bool:
-        """True when any point mass sits off its link's axis."""
+        """True when any point mass sits off its link's axis.
+
+        Returns
+        -------
+        bool
+            Whether some point mass has ``across != 0``.
+        """
         return any(p.across != 0.0 for link in self.links for p in link.masses)

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
+from numpy.typing import ArrayLike, NDArray
 
 from ..numerics import STATUS_SUCCESS, solve_dense
 from .coefficients import ChainCoefficients, coefficients
@@ -17,14 +18,28 @@ from .dynamics import energy
 from .model import Chain
 from .torques import PASSIVE, TorqueModel
 
+FloatArray = NDArray[np.float64]
+
 
 @njit(cache=True)
-def chain_rhs(t: float, y: np.ndarray, p: np.ndarray, out: np.ndarray) -> None:
+def chain_rhs(t: float, y: FloatArray, p: FloatArray, out: FloatArray) -> None:
     """dy/dt of a chain; see the module docstring for ``y`` and ``p``.
 
     Fused and allocation-light (one scratch array per call): it is the integrator's hot
     path. :func:`passym.chains.dynamics.accelerations` is the readable reference it is
     tested against.
+
+    Parameters
+    ----------
+    t : float
+        Time (s), for the actuator torques.
+    y : numpy.ndarray, shape (2 n,)
+        State: absolute link angles from the downward vertical (rad), then their rates
+        (rad/s).
+    p : numpy.ndarray, shape (2 + 2 n² + 2 n + 7 n + 1,)
+        Packed parameters from :func:`pack`.
+    out : numpy.ndarray, shape (2 n,)
+        Receives dy/dt: the rates (rad/s), then the accelerations (rad/s²).
     """
     n = int(p[0])
     g = p[1]
@@ -90,15 +105,48 @@ def chain_rhs(t: float, y: np.ndarray, p: np.ndarray, out: np.ndarray) -> None:
         out[i] = y[n + i]
 
 
-def pack(coeffs: ChainCoefficients, torque: TorqueModel = PASSIVE) -> np.ndarray:
-    """Parameter array for :func:`chain_rhs`."""
+def pack(coeffs: ChainCoefficients, torque: TorqueModel = PASSIVE) -> FloatArray:
+    """Parameter array for :func:`chain_rhs`.
+
+    Parameters
+    ----------
+    coeffs : ChainCoefficients
+        The chain's coefficients.
+    torque : TorqueModel, default PASSIVE
+        Applied torques (none by default).
+
+    Returns
+    -------
+    numpy.ndarray, shape (2 + 2 n² + 2 n + 7 n + 1,)
+        :meth:`ChainCoefficients.packed` followed by :meth:`TorqueModel.packed`.
+    """
     return np.concatenate((coeffs.packed(), torque.packed(coeffs.n)))
 
 
 def rhs_value(
-    chain_or_coeffs, y: np.ndarray, t: float = 0.0, torque: TorqueModel = PASSIVE
-) -> np.ndarray:
-    """Evaluate dy/dt once (Python convenience, e.g. for tests)."""
+    chain_or_coeffs: Chain | ChainCoefficients,
+    y: ArrayLike,
+    t: float = 0.0,
+    torque: TorqueModel = PASSIVE,
+) -> FloatArray:
+    """Evaluate dy/dt once (Python convenience, e.g. for tests).
+
+    Parameters
+    ----------
+    chain_or_coeffs : Chain or ChainCoefficients
+        The chain, or its coefficients.
+    y : array_like, shape (2 n,)
+        State: absolute angles from the downward vertical (rad), then rates (rad/s).
+    t : float, default 0.0
+        Time (s), for the actuator torques.
+    torque : TorqueModel, default PASSIVE
+        Applied torques.
+
+    Returns
+    -------
+    numpy.ndarray, shape (2 n,)
+        dy/dt: the rates (rad/s), then the accelerations (rad/s²).
+    """
     c = (
         chain_or_coeffs
         if isinstance(chain_or_coeffs, ChainCoefficients)
@@ -111,13 +159,38 @@ def rhs_value(
 
 @dataclass(frozen=True, eq=False)
 class Trajectory:
-    """A simulated run. ``theta``, ``omega`` have shape (len(t), n); SI units."""
+    """A simulated run. ``theta``, ``omega`` have shape (len(t), n); SI units.
+
+    Attributes
+    ----------
+    name : str
+        Label (the chain's name unless given).
+    t : numpy.ndarray, shape (m,)
+        Sample times (s), from 0.
+    theta : numpy.ndarray, shape (m, n)
+        Absolute link angles from the downward vertical (rad); NaN after a failure.
+    omega : numpy.ndarray, shape (m, n)
+        Angular rates (rad/s); NaN after a failure.
+    energy : numpy.ndarray, shape (m,)
+        Total mechanical energy (J), zero potential hanging straight down; NaN where the
+        state is not finite.
+    status : int
+        Integrator status (0 success, -1 too many steps, -2 step-size underflow).
+    message : str
+        ``status`` in words.
+    passive : bool
+        Whether no torque was applied.
+    n_steps : int
+        Accepted integrator steps.
+    n_rhs : int
+        Evaluations of :func:`chain_rhs`.
+    """
 
     name: str
-    t: np.ndarray
-    theta: np.ndarray
-    omega: np.ndarray
-    energy: np.ndarray
+    t: FloatArray
+    theta: FloatArray
+    omega: FloatArray
+    energy: FloatArray
     status: int
     message: str
     passive: bool
@@ -126,19 +199,33 @@ class Trajectory:
 
     @property
     def ok(self) -> bool:
+        """Whether the run reached its end.
+
+        Returns
+        -------
+        bool
+            ``status == STATUS_SUCCESS``.
+        """
         return self.status == STATUS_SUCCESS
 
     @property
     def energy_drift(self) -> float:
-        """max |E(t) − E(0)| over the run (J); meaningful for passive runs."""
+        """max |E(t) − E(0)| over the run (J); meaningful for passive runs.
+
+        Returns
+        -------
+        float
+            The largest energy deviation from the first finite sample (J); NaN when no
+            sample is finite.
+        """
         e = self.energy[np.isfinite(self.energy)]
         return float(np.max(np.abs(e - e[0]))) if e.size else float("nan")
 
 
 def simulate(
     chain: Chain | ChainCoefficients,
-    theta0,
-    omega0=None,
+    theta0: ArrayLike,
+    omega0: ArrayLike | None = None,
     *,
     duration: float,
     rate: float,
@@ -152,6 +239,35 @@ def simulate(
 
     ``atol`` defaults to ``rtol * 1e-2`` (rad, rad/s). A run that fails part-way keeps the
     samples it reached; the rest are NaN and ``status``/``message`` say why.
+
+    Parameters
+    ----------
+    chain : Chain or ChainCoefficients
+        The chain, or its coefficients.
+    theta0 : array_like, shape (n,) or scalar
+        Initial absolute link angles from the downward vertical (rad); a scalar is used
+        for every link.
+    omega0 : array_like, shape (n,), scalar or None, default None
+        Initial angular rates (rad/s); ``None`` starts at rest.
+    duration : float
+        Length of the run (s).
+    rate : float
+        Sampling rate of the output (Hz); ``round(duration * rate) + 1`` samples from 0.
+    torque : TorqueModel, default PASSIVE
+        Applied torques.
+    rtol : float, default 1e-10
+        Relative tolerance of the integrator.
+    atol : float or None, default None
+        Absolute tolerance (rad, rad/s); ``None`` means ``rtol * 1e-2``.
+    max_steps : int, default 5_000_000
+        Maximum number of accepted integrator steps.
+    name : str or None, default None
+        Label of the run; ``None`` takes the chain's name.
+
+    Returns
+    -------
+    Trajectory
+        Samples, energy and integrator statistics.
     """
     c = chain if isinstance(chain, ChainCoefficients) else coefficients(chain)
     n = c.n

@@ -17,7 +17,21 @@ def _sym(name: str) -> sp.Symbol:
 
 
 def symbolic_kmc(chain: Chain) -> dict[str, sp.Expr]:
-    """KMC name -> sympy expression, built on the structure of ``chain`` (not its numbers)."""
+    """KMC name -> sympy expression, built on the structure of ``chain`` (not its numbers).
+
+    Parameters
+    ----------
+    chain : Chain
+        The chain whose structure (links, masses per link, off-axis masses, rods) sets the
+        symbols; its numeric values are not used.
+
+    Returns
+    -------
+    dict of str to sympy.Expr
+        Expanded expression of each KMC, named and ordered as
+        :meth:`~passym.chains.coefficients.ChainCoefficients.kmc` (partners only for
+        off-axis chains).
+    """
     n = chain.n
     own_mass, own_a, own_c, own_j = [], [], [], []
     for i, link in enumerate(chain.links, start=1):
@@ -61,7 +75,19 @@ def symbolic_kmc(chain: Chain) -> dict[str, sp.Expr]:
 
 
 def substitutions(chain: Chain) -> dict[sp.Symbol, float]:
-    """Numeric values (SI) of the symbols used by :func:`symbolic_kmc` for ``chain``."""
+    """Numeric values (SI) of the symbols used by :func:`symbolic_kmc` for ``chain``.
+
+    Parameters
+    ----------
+    chain : Chain
+        The chain.
+
+    Returns
+    -------
+    dict of sympy.Symbol to float
+        Each mass (kg), position and offset (m), rod mass (kg) and length (m) and link
+        length (m) under its symbol.
+    """
     n = chain.n
     subs: dict[sp.Symbol, float] = {}
     for i, link in enumerate(chain.links, start=1):
@@ -74,6 +100,6 @@ def substitutions(chain: Chain) -> dict[sp.Symbol, float]:
         if link.rod is not None:
             subs[_sym(f"mr_{i}")] = link.rod.mass
             subs[_sym(f"Lr_{i}")] = link.rod.length
-        if i < n:
+        if i < n and link.length is not None:  # Chain requires it on all but the last
             subs[_sym(f"l_{i}")] = link.length
     return subs

@@ -18,6 +18,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
 
 
 def _zeros() -> tuple[float, ...]:
@@ -26,7 +29,30 @@ def _zeros() -> tuple[float, ...]:
 
 @dataclass(frozen=True)
 class TorqueModel:
-    """Per-joint (or per-link, for drag) torque parameters; empty tuples mean zero."""
+    """Per-joint (or per-link, for drag) torque parameters; empty tuples mean zero.
+
+    Each tuple holds one value (used for every joint) or one per joint (link, for drag);
+    see the module docstring for the formulas.
+
+    Attributes
+    ----------
+    viscous : tuple of float, default ()
+        Viscous joint friction ``c_j`` (N·m·s/rad).
+    coulomb : tuple of float, default ()
+        Coulomb joint friction ``μ_j`` (N·m).
+    coulomb_eps : float, default 1e-3
+        Smoothing rate ``ε`` of the Coulomb term (rad/s).
+    drag : tuple of float, default ()
+        Quadratic air drag ``k_i`` per link (N·m·s²/rad²).
+    constant : tuple of float, default ()
+        Constant actuator torque ``τ0_j`` (N·m).
+    amplitude : tuple of float, default ()
+        Sinusoidal actuator amplitude ``A_j`` (N·m).
+    frequency : tuple of float, default ()
+        Actuator frequency ``f_j`` (Hz).
+    phase : tuple of float, default ()
+        Actuator phase ``φ_j`` (rad).
+    """
 
     viscous: tuple[float, ...] = field(default_factory=_zeros)
     coulomb: tuple[float, ...] = field(default_factory=_zeros)
@@ -39,14 +65,38 @@ class TorqueModel:
 
     @property
     def is_passive(self) -> bool:
-        """True when no torque of any kind is applied."""
+        """True when no torque of any kind is applied.
+
+        Returns
+        -------
+        bool
+            Whether every friction, drag and actuator value is zero (``frequency`` and
+            ``phase`` alone apply nothing).
+        """
         return not any(
             any(v != 0 for v in getattr(self, f))
             for f in ("viscous", "coulomb", "drag", "constant", "amplitude")
         )
 
-    def packed(self, n: int) -> np.ndarray:
-        """``[viscous, coulomb, drag, constant, amplitude, frequency, phase]`` (n each), ε."""
+    def packed(self, n: int) -> FloatArray:
+        """``[viscous, coulomb, drag, constant, amplitude, frequency, phase]`` (n each), ε.
+
+        Parameters
+        ----------
+        n : int
+            Number of links (and joints) of the chain.
+
+        Returns
+        -------
+        numpy.ndarray, shape (7 n + 1,)
+            The parameters in SI units, each broadcast to ``n`` values, then ``coulomb_eps``;
+            the ``q`` array of :func:`applied_torque`.
+
+        Raises
+        ------
+        ValueError
+            When a tuple has neither 1 nor ``n`` values.
+        """
         parts = []
         for name in ("viscous", "coulomb", "drag", "constant", "amplitude", "frequency", "phase"):
             v = np.zeros(n)
@@ -66,8 +116,26 @@ PASSIVE = TorqueModel()
 
 
 @njit(cache=True)
-def applied_torque(t: float, theta: np.ndarray, omega: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Generalised torque T (n,), N·m, from packed parameters ``q`` (see :meth:`TorqueModel.packed`)."""
+def applied_torque(t: float, theta: FloatArray, omega: FloatArray, q: FloatArray) -> FloatArray:
+    """Generalised torque T (n,), N·m, from packed parameters ``q`` (see :meth:`TorqueModel.packed`).
+
+    Parameters
+    ----------
+    t : float
+        Time (s), for the actuators.
+    theta : numpy.ndarray, shape (n,)
+        Absolute link angles from the downward vertical (rad); only its length is used.
+    omega : numpy.ndarray, shape (n,)
+        Absolute angular rates (rad/s).
+    q : numpy.ndarray, shape (7 n + 1,)
+        Packed torque parameters from :meth:`TorqueModel.packed`.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        Generalised torque on each absolute angle, ``T_i = τ_i − τ_{i+1}`` minus the drag
+        on link i (N·m).
+    """
     n = theta.shape[0]
     eps = q[7 * n]
     tau = np.zeros(n + 1)  # joint torques, tau[n] = 0 beyond the tip
