@@ -48,10 +48,12 @@ from __future__ import annotations
 import math
 import os
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from ..chains.model import PointMass
 from ..core.errors import InputError
@@ -109,7 +111,21 @@ _PATH_HELP = (
 
 @dataclass(frozen=True)
 class Param:
-    """A free parameter: its ``path``, quantity ``kind``, SI range and SI ``unit``."""
+    """A free parameter: its ``path``, quantity ``kind``, SI range and SI ``unit``.
+
+    Attributes
+    ----------
+    path : str
+        Parameter path in the walker file, e.g. ``"legs.left.masses.1.at"``.
+    kind : str
+        Quantity kind: ``"angle"``, ``"acceleration"``, ``"mass"`` or ``"length"``.
+    lower : float
+        Lower end of the range, in ``unit``.
+    upper : float
+        Upper end of the range, in ``unit``.
+    unit : str
+        The SI unit of the range: ``"rad"``, ``"m/s^2"``, ``"kg"`` or ``"m"``.
+    """
 
     path: str
     kind: str
@@ -128,7 +144,20 @@ def _m(path: str) -> re.Match[str]:
 
 def walker_parts(w: Walker) -> dict[str, Any]:
     """A walker as a plain mutable dict (SI): slope, gravity, hip, legs[side] = {length,
-    masses: [[mass, along, across], ...]}."""
+    masses: [[mass, along, across], ...]}.
+
+    Parameters
+    ----------
+    w : Walker
+        The walker.
+
+    Returns
+    -------
+    dict
+        ``slope`` (rad), ``gravity`` (m/s²), ``hip`` (hip mass, kg) and ``legs``:
+        ``"left"``/``"right"`` to ``{"length": m, "masses": [[kg, m, m], ...]}`` (mass, along
+        and across from the hip).
+    """
     return {
         "slope": w.slope,
         "gravity": w.gravity,
@@ -170,7 +199,25 @@ def _get(parts: dict[str, Any], path: str) -> float:
 
 def build_walker(parts: dict[str, Any], name: str = "") -> Walker:
     """A :class:`Walker` from :func:`walker_parts`-style data (``ValueError`` if impossible:
-    a mass off its leg, a non-positive mass or length, a leg without inertia, ...)."""
+    a mass off its leg, a non-positive mass or length, a leg without inertia, ...).
+
+    Parameters
+    ----------
+    parts : dict
+        The walker in the form :func:`walker_parts` returns (SI).
+    name : str
+        Name of the walker.
+
+    Returns
+    -------
+    Walker
+        The walker.
+
+    Raises
+    ------
+    ValueError
+        If the data make no walker.
+    """
     legs = {}
     for s in (LEFT, RIGHT):
         lg = parts["legs"][s]
@@ -195,64 +242,177 @@ def build_walker(parts: dict[str, Any], name: str = "") -> Walker:
 
 @dataclass(frozen=True, eq=False)
 class Space:
-    """A parsed search space bound to its base walker (see the module docstring)."""
+    """A parsed search space bound to its base walker (see the module docstring).
+
+    Attributes
+    ----------
+    source : str
+        Where the space came from (file name), for error messages.
+    params : tuple of Param
+        The free parameters, in the order of a candidate's values.
+    fixed : dict of str to float
+        Parameter path to the value (SI) it is held at instead of BASE's.
+    objectives : dict of str to float
+        Objective name (see :data:`OBJECTIVES`) to its weight in the scalar fitness.
+    thresholds : dict of str to float
+        Objective name to the largest value (fraction) a match may have.
+    search : dict
+        The ``[search]`` table's defaults of the command's options (``method``, ``budget``,
+        ``chunk_size``, ``seed``, ``grid_levels``, ``population``, ``sigma``), as given.
+    raw : dict
+        The parsed SPACE.toml data.
+    base_parts : dict
+        The BASE walker as :func:`walker_parts` returns it.
+    """
 
     source: str
     params: tuple[Param, ...]
-    fixed: dict[str, Any]
-    objectives: dict[str, Any]
-    thresholds: dict[str, Any]
+    fixed: dict[str, float]
+    objectives: dict[str, float]
+    thresholds: dict[str, float]
     search: dict[str, Any]
     raw: dict[str, Any] = field(repr=False)
     base_parts: dict[str, Any] = field(repr=False)
 
     @property
     def dim(self) -> int:
+        """Number of free parameters d.
+
+        Returns
+        -------
+        int
+            ``len(params)``.
+        """
         return len(self.params)
 
     @property
     def names(self) -> list[str]:
+        """The free parameters' paths.
+
+        Returns
+        -------
+        list of str
+            The paths, in the order of a candidate's values.
+        """
         return [p.path for p in self.params]
 
     @property
-    def lower(self) -> np.ndarray:
+    def lower(self) -> npt.NDArray[np.float64]:
+        """Lower ends of the ranges.
+
+        Returns
+        -------
+        numpy.ndarray, shape (d,)
+            Each free parameter's lower bound (SI).
+        """
         return np.array([p.lower for p in self.params])
 
     @property
-    def upper(self) -> np.ndarray:
+    def upper(self) -> npt.NDArray[np.float64]:
+        """Upper ends of the ranges.
+
+        Returns
+        -------
+        numpy.ndarray, shape (d,)
+            Each free parameter's upper bound (SI).
+        """
         return np.array([p.upper for p in self.params])
 
-    def from_unit(self, u: np.ndarray) -> np.ndarray:
-        """Points of the unit cube (n, d) -> parameter values (SI)."""
+    def from_unit(self, u: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """Points of the unit cube (n, d) -> parameter values (SI).
+
+        Parameters
+        ----------
+        u : array_like, shape (n, d) or (d,)
+            Points of the unit cube, 0 at ``lower`` and 1 at ``upper``.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n, d)
+            The parameter values (SI).
+        """
         u = np.atleast_2d(np.asarray(u, dtype=float))
-        out: np.ndarray = self.lower + u * (self.upper - self.lower)
+        out: npt.NDArray[np.float64] = self.lower + u * (self.upper - self.lower)
         return out
 
-    def to_unit(self, x: np.ndarray) -> np.ndarray:
+    def to_unit(self, x: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """Parameter values (SI) -> points of the unit cube; the inverse of :meth:`from_unit`.
+
+        Parameters
+        ----------
+        x : array_like, shape (n, d) or (d,)
+            Parameter values (SI).
+
+        Returns
+        -------
+        numpy.ndarray, shape (n, d)
+            The points, 0 at ``lower`` and 1 at ``upper``.
+        """
         x = np.atleast_2d(np.asarray(x, dtype=float))
-        out: np.ndarray = (x - self.lower) / (self.upper - self.lower)
+        out: npt.NDArray[np.float64] = (x - self.lower) / (self.upper - self.lower)
         return out
 
-    def parts(self, values: Any) -> dict[str, Any]:
-        """BASE with ``fixed`` and then the free ``values`` (SI, in :attr:`names` order)."""
+    def parts(self, values: Iterable[float]) -> dict[str, Any]:
+        """BASE with ``fixed`` and then the free ``values`` (SI, in :attr:`names` order).
+
+        Parameters
+        ----------
+        values : iterable of float, length d
+            The free parameters' values (SI).
+
+        Returns
+        -------
+        dict
+            The candidate in the form of :func:`walker_parts`.
+        """
         p = _copy_parts(self.base_parts)
         for path, v in self.fixed.items():
             _set(p, path, v)
-        for prm, v in zip(self.params, values, strict=False):
+        for prm, v in zip(self.params, values, strict=True):
             _set(p, prm.path, float(v))
         return p
 
-    def walker(self, values: Any, name: str = "") -> Walker:
-        """The candidate walker at ``values`` (raises ``ValueError`` when impossible)."""
+    def walker(self, values: Iterable[float], name: str = "") -> Walker:
+        """The candidate walker at ``values`` (raises ``ValueError`` when impossible).
+
+        Parameters
+        ----------
+        values : iterable of float, length d
+            The free parameters' values (SI).
+        name : str
+            Name of the walker.
+
+        Returns
+        -------
+        Walker
+            The candidate.
+
+        Raises
+        ------
+        ValueError
+            If the values make no walker (see :func:`build_walker`).
+        """
         return build_walker(self.parts(values), name=name)
 
-    def base_values(self) -> np.ndarray:
-        """BASE's own values of the free parameters."""
+    def base_values(self) -> npt.NDArray[np.float64]:
+        """BASE's own values of the free parameters.
+
+        Returns
+        -------
+        numpy.ndarray, shape (d,)
+            The values (SI), in :attr:`names` order.
+        """
         return np.array([_get(self.base_parts, p.path) for p in self.params])
 
     def t_max(self) -> float:
         """Step-time limit for every candidate: 20 natural time units √(L/g) of the longest
-        leg in the weakest gravity the space allows (one value for the whole search)."""
+        leg in the weakest gravity the space allows (one value for the whole search).
+
+        Returns
+        -------
+        float
+            The limit (s).
+        """
         L = max(self.base_parts["legs"][s]["length"] for s in (LEFT, RIGHT))
         g = self.base_parts["gravity"]
         for path, v in self.fixed.items():
@@ -268,6 +428,13 @@ class Space:
         return 20.0 * math.sqrt(L / g)
 
     def describe(self) -> list[dict[str, Any]]:
+        """The free parameters as table rows.
+
+        Returns
+        -------
+        list of dict
+            Per parameter: ``path``, ``lower`` and ``upper`` (SI) and ``unit``.
+        """
         return [
             {"path": p.path, "lower": p.lower, "upper": p.upper, "unit": p.unit}
             for p in self.params
@@ -347,7 +514,27 @@ def _fraction(value: Any, source: str, where: str) -> float:
 
 
 def space_from_dict(data: dict[str, Any], base: Walker, source: str = "<space>") -> Space:
-    """Validate parsed SPACE.toml ``data`` against ``base``; errors name ``source``."""
+    """Validate parsed SPACE.toml ``data`` against ``base``; errors name ``source``.
+
+    Parameters
+    ----------
+    data : dict
+        The parsed SPACE.toml (see the module docstring for the schema).
+    base : Walker
+        The BASE walker the space varies.
+    source : str
+        Name of the data's origin, used in error messages.
+
+    Returns
+    -------
+    Space
+        The validated space.
+
+    Raises
+    ------
+    passym.core.errors.InputError
+        On the first problem, naming ``source`` and the key.
+    """
     if not isinstance(data, dict):
         raise InputError(source, "", "expected a TOML table")
     for key, table in data.items():
@@ -384,7 +571,7 @@ def space_from_dict(data: dict[str, Any], base: Walker, source: str = "<space>")
         if any(q.path == p for q in params):
             raise InputError(source, where, "named twice")
         params.append(Param(p, kind, lo, hi, _UNIT[kind]))
-    fixed = {}
+    fixed: dict[str, float] = {}
     for path, v in data.get("fixed", {}).items():
         where = f'fixed."{path}"'
         p = _check_path(path, base, source, where)
@@ -468,5 +655,23 @@ def _check_on_leg(sp: Space, source: str) -> None:
 
 
 def load_space(path: str | os.PathLike[str], base: Walker) -> Space:
-    """Read and validate a SPACE.toml against the base walker."""
+    """Read and validate a SPACE.toml against the base walker.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The SPACE.toml file.
+    base : Walker
+        The BASE walker the space varies.
+
+    Returns
+    -------
+    Space
+        The validated space.
+
+    Raises
+    ------
+    passym.core.errors.InputError
+        If the file cannot be read or parsed, or on the first problem in it.
+    """
     return space_from_dict(read_toml(path), base, source=str(path))

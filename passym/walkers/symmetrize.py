@@ -77,7 +77,17 @@ LP_GRID = 401  #: candidate positions per allowed range in the exact (linear) pr
 
 @dataclass(frozen=True)
 class AddRange:
-    """Where masses may be added: on ``side``, ``lower..upper`` m from the hip."""
+    """Where masses may be added: on ``side``, ``lower..upper`` m from the hip.
+
+    Attributes
+    ----------
+    side : str
+        The leg, ``"left"`` or ``"right"``.
+    lower : float
+        Nearest allowed position, along the leg from the hip (m).
+    upper : float
+        Farthest allowed position, along the leg from the hip (m).
+    """
 
     side: str
     lower: float
@@ -86,7 +96,17 @@ class AddRange:
 
 @dataclass(frozen=True)
 class LiftRange:
-    """Allowed change of ``side``'s leg length (m; positive = a lift under that foot)."""
+    """Allowed change of ``side``'s leg length (m; positive = a lift under that foot).
+
+    Attributes
+    ----------
+    side : str
+        The leg, ``"left"`` or ``"right"``.
+    lower : float
+        Least length change (m; negative shortens the leg).
+    upper : float
+        Greatest length change (m).
+    """
 
     side: str
     lower: float
@@ -108,7 +128,25 @@ def _side_and_range(text: str, option: str) -> tuple[str, str, str]:
 
 
 def parse_add(text: str, option: str = "--add") -> AddRange:
-    """``"right:0.1 m..0.9 m"`` -> AddRange."""
+    """``"right:0.1 m..0.9 m"`` -> AddRange.
+
+    Parameters
+    ----------
+    text : str
+        ``SIDE:LOW..HIGH`` with units, e.g. ``"right:0.1 m..0.9 m"``.
+    option : str
+        The command-line option the text came from, named in errors.
+
+    Returns
+    -------
+    AddRange
+        The range (SI).
+
+    Raises
+    ------
+    passym.core.errors.InputError
+        If the text is malformed, a position is negative, or LOW is above HIGH.
+    """
     side, lo_s, hi_s = _side_and_range(text, option)
     lo = to_si(lo_s, "length", source=option, field=side)
     hi = to_si(hi_s, "length", source=option, field=side)
@@ -125,7 +163,25 @@ def parse_add(text: str, option: str = "--add") -> AddRange:
 
 
 def parse_lift(text: str, option: str = "--leg-length") -> LiftRange:
-    """``"right:-3 cm..+3 cm"`` -> LiftRange."""
+    """``"right:-3 cm..+3 cm"`` -> LiftRange.
+
+    Parameters
+    ----------
+    text : str
+        ``SIDE:LOW..HIGH`` with units, e.g. ``"right:-3 cm..+3 cm"``.
+    option : str
+        The command-line option the text came from, named in errors.
+
+    Returns
+    -------
+    LiftRange
+        The range (SI).
+
+    Raises
+    ------
+    passym.core.errors.InputError
+        If the text is malformed or LOW is not below HIGH.
+    """
     side, lo_s, hi_s = _side_and_range(text, option)
     lo = to_si(lo_s, "length", source=option, field=side)
     hi = to_si(hi_s, "length", source=option, field=side)
@@ -136,6 +192,18 @@ def parse_lift(text: str, option: str = "--leg-length") -> LiftRange:
 
 @dataclass(frozen=True)
 class Added:
+    """A point mass added on a leg's axis.
+
+    Attributes
+    ----------
+    side : str
+        The leg, ``"left"`` or ``"right"``.
+    mass : float
+        The added mass (kg).
+    at : float
+        Its position along the leg from the hip (m).
+    """
+
     side: str
     mass: float
     at: float
@@ -144,7 +212,29 @@ class Added:
 def with_additions(
     walker: Walker, added: Iterable[Added], lift: dict[str, float] | None = None, name: str = ""
 ) -> Walker:
-    """``walker`` with point masses ``added`` (on axis) and leg-length changes ``lift``."""
+    """``walker`` with point masses ``added`` (on axis) and leg-length changes ``lift``.
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+    added : iterable of Added
+        The masses to add (those with zero mass are skipped).
+    lift : dict of str to float or None
+        Side to leg-length change (m; positive lengthens the leg, a lift under its foot).
+    name : str
+        Name of the new walker (default: ``walker``'s).
+
+    Returns
+    -------
+    Walker
+        The walker with the additions.
+
+    Raises
+    ------
+    ValueError
+        If a mass (original or added) lies beyond the end of its (changed) leg.
+    """
     lift = lift or {}
     legs = {}
     for s in (LEFT, RIGHT):
@@ -173,11 +263,42 @@ def with_additions(
 class SymOption:
     """One way of symmetrising: ``kind`` "exact" (equal L, S1, S2: walks exactly like a
     symmetric walker), "steps" (equal steps by the dynamics, moments still differ) or
-    "closest" (the best the ranges allow, not symmetric)."""
+    "closest" (the best the ranges allow, not symmetric).
+
+    Attributes
+    ----------
+    kind : str
+        ``"exact"``, ``"steps"`` or ``"closest"``.
+    added : tuple of Added
+        The added masses (non-zero only).
+    lift : dict of str to float
+        Side to leg-length change (m), non-zero only.
+    total_added : float
+        Total added mass (kg).
+    walker : Walker
+        The walker with the additions.
+    asym_length : float
+        Step-length asymmetry of its gait (fraction, eq. 3.29; NaN without a gait).
+    asym_time : float
+        Step-time asymmetry of its gait (fraction, eq. 3.29; NaN without a gait).
+    gait : bool
+        Whether a stride limit cycle was found.
+    stable : bool
+        Whether that gait is stable (all stride |λ| < 1).
+    max_multiplier : float
+        Largest stride Floquet multiplier modulus (NaN without a gait).
+    conditions : dict of str to float
+        The remaining matching conditions (``"L_l = L_r"``, ...) to their relative
+        differences, see :func:`passym.walkers.match.matching_analysis`.
+    within_limit : bool
+        Whether ``total_added`` is within ``max_added``.
+    explanation : str
+        Why this option is what it is.
+    """
 
     kind: str
     added: tuple[Added, ...]
-    lift: dict[str, Any]
+    lift: dict[str, float]
     total_added: float
     walker: Walker = field(repr=False)
     asym_length: float
@@ -185,15 +306,30 @@ class SymOption:
     gait: bool
     stable: bool
     max_multiplier: float
-    conditions: dict[str, Any]
+    conditions: dict[str, float]
     within_limit: bool
     explanation: str
 
     @property
     def symmetric(self) -> bool:
+        """Whether the option has a gait with equal steps.
+
+        Returns
+        -------
+        bool
+            True if there is a gait and both asymmetries are within :data:`SYM_TOL`.
+        """
         return self.gait and abs(self.asym_length) <= SYM_TOL and abs(self.asym_time) <= SYM_TOL
 
     def as_dict(self) -> dict[str, Any]:
+        """JSON-ready form of the option.
+
+        Returns
+        -------
+        dict
+            The fields (SI; the asymmetries also in percent, non-finite values as None),
+            ``symmetric``, and the conditions as ``conditions_after``.
+        """
         return {
             "kind": self.kind,
             "added": [{"side": a.side, "mass": a.mass, "at": a.at} for a in self.added],
@@ -225,9 +361,31 @@ def _pct(v: Any) -> float | None:
 
 @dataclass(frozen=True)
 class SymmetrizeResult:
+    """Result of :func:`symmetrize`.
+
+    Attributes
+    ----------
+    walker : Walker
+        The walker as given.
+    before : dict
+        Its gait before: ``gait``, ``stable`` (bool), ``asym_length``, ``asym_time``
+        (fraction) and in percent, ``max_multiplier``, ``conditions`` and a ``note``.
+    needs : dict of str to float
+        Left minus right leg differences: ``L_l - L_r`` (m), ``S1_l - S1_r``,
+        ``C_l - C_r`` (kg m), ``S2_l - S2_r`` (kg m²), ``m_l - m_r`` (kg).
+    analysis : tuple of str
+        What the algebra says (see the module docstring).
+    options : tuple of SymOption
+        The options, symmetric-and-stable first, then within the limit, then by added mass.
+    max_added : float
+        The cap on the added mass (kg).
+    message : str
+        One line on the best option, or that there is none.
+    """
+
     walker: Walker = field(repr=False)
     before: dict[str, Any]
-    needs: dict[str, Any]
+    needs: dict[str, float]
     analysis: tuple[str, ...]
     options: tuple[SymOption, ...]
     max_added: float
@@ -235,12 +393,27 @@ class SymmetrizeResult:
 
     @property
     def best(self) -> SymOption | None:
+        """The first option that is symmetric, stable and within the limit.
+
+        Returns
+        -------
+        SymOption or None
+            That option, or None if there is none.
+        """
         for o in self.options:
             if o.symmetric and o.stable and o.within_limit:
                 return o
         return None
 
     def as_dict(self) -> dict[str, Any]:
+        """JSON-ready form of the result.
+
+        Returns
+        -------
+        dict
+            The fields (the walker by name, options via :meth:`SymOption.as_dict`), ``best``
+            as a 1-based option number or None, and the ``units`` used.
+        """
         b = self.best
         return {
             "walker": self.walker.name,
@@ -427,7 +600,7 @@ def _exact_masses(
     ms = masses(pos)
     if not (np.all(np.isfinite(ms)) and np.all(ms >= 0)):
         ms, pos = lp.x[sup], a[sup]
-    return [Added(sd, float(m), float(p)) for sd, m, p in zip(sides, ms, pos, strict=False)], ""
+    return [Added(sd, float(m), float(p)) for sd, m, p in zip(sides, ms, pos, strict=True)], ""
 
 
 def _range_of(
@@ -667,7 +840,7 @@ def _solve_steps(d: _Designs, starts: list[np.ndarray]) -> list[np.ndarray]:
                     fun,
                     v,
                     jac=jac,
-                    bounds=list(zip(d.lo, d.hi, strict=False)),
+                    bounds=list(zip(d.lo, d.hi, strict=True)),
                     constraints=cons,
                     method="SLSQP",
                     options={"maxiter": 40, "ftol": 1e-10},
@@ -719,6 +892,34 @@ def symmetrize(
 
     ``adds``: where masses may go; ``max_added`` (kg, default: the heavier leg's mass) caps
     the added mass; ``lifts``: allowed leg-length changes.
+
+    Parameters
+    ----------
+    walker : Walker
+        The (asymmetric) walker; it must have a gait.
+    adds : list of AddRange
+        Where masses may be added.
+    max_added : float or None
+        Cap on the total added mass (kg); default: the heavier leg's mass.
+    lifts : list of LiftRange or None
+        Allowed leg-length changes.
+    n_starts : int
+        Number of the Sobol scan's best points the numerical solve starts from.
+    seed : int
+        Seed of the scrambled Sobol scan.
+
+    Returns
+    -------
+    SymmetrizeResult
+        The analysis and the options, best first.
+
+    Raises
+    ------
+    passym.core.errors.InputError
+        If neither masses nor lifts are allowed, an add range starts beyond its leg, or
+        ``max_added`` is not a positive mass.
+    ValueError
+        If ``walker`` has no gait to start from.
     """
     lifts = list(lifts or [])
     adds = list(adds)
@@ -932,7 +1133,7 @@ def _same(
     (ma, la), (mb, lb) = norm(added_a, lift_a), norm(added_b, lift_b)
     if len(ma) != len(mb) or set(la) != set(lb):
         return False
-    for (sa, aa, wa), (sb, ab, wb) in zip(ma, mb, strict=False):
+    for (sa, aa, wa), (sb, ab, wb) in zip(ma, mb, strict=True):
         if sa != sb or abs(aa - ab) > 1e-5 or abs(wa - wb) > 1e-5 * max(scale, 1e-9):
             return False
     return all(abs(la[k] - lb[k]) <= 1e-6 for k in la)
