@@ -37,12 +37,18 @@ Both
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 from scipy.signal import find_peaks
 
 from .markers import nan_runs
+
+if TYPE_CHECKING:
+    from .c3d import ForcePlate
 
 SIDES = ("left", "right")
 KINDS = ("heel_strike", "toe_off")
@@ -50,7 +56,35 @@ KINDS = ("heel_strike", "toe_off")
 
 @dataclass
 class Contact:
-    """One loading of one plate; times on the file clock (s)."""
+    """One loading of one plate; times on the file clock (s).
+
+    Attributes
+    ----------
+    plate : int
+        1-based plate number.
+    start, stop : int
+        Analog sample range ``[start, stop)`` where the vertical force exceeds
+        ``contact_off``.
+    heel_strike : float or None
+        Upward ``contact_off`` crossing (s), or None if the plate was loaded when the
+        recording started.
+    toe_off : float or None
+        Downward ``contact_off`` crossing (s), or None if still loaded at the end.
+    peak : float
+        Peak vertical force of the contact (N).
+    side : str or None
+        ``"left"``, ``"right"`` or None (unassigned).
+    side_method : str
+        How the side was found (``"map"``, ``"cop"``, ``"heel over plate"``,
+        ``"lowest heel"``, ...).
+    clean_on, clean_off : bool
+        Whether the heel strike (toe-off) force event is usable: the foot was over
+        the plate and no second foot loaded it.
+    shared : bool
+        Whether the other foot struck or left while over this plate during the contact.
+    notes : list of str
+        Why an event of this contact was not used.
+    """
 
     plate: int
     start: int
@@ -67,11 +101,29 @@ class Contact:
 
     @property
     def complete(self) -> bool:
+        """Whether the contact has both its heel strike and its toe-off.
+
+        Returns
+        -------
+        bool
+            True when neither time is None.
+        """
         return self.heel_strike is not None and self.toe_off is not None
 
 
 def runs_true(mask: np.ndarray) -> list[tuple[int, int]]:
-    """``[start, stop)`` runs where ``mask`` is True."""
+    """``[start, stop)`` runs where ``mask`` is True.
+
+    Parameters
+    ----------
+    mask : numpy.ndarray, shape (n,)
+        Per-sample flags (cast to bool).
+
+    Returns
+    -------
+    list of tuple of int
+        ``(start, stop)`` of each run of True samples, in order.
+    """
     return nan_runs(~np.asarray(mask, bool))
 
 
@@ -85,7 +137,30 @@ def detect_contacts(
     min_swing: float = 0.02,
     plate: int = 0,
 ) -> list[Contact]:
-    """Contacts of one plate from its vertical force ``fz`` (N) sampled at times ``t`` (s)."""
+    """Contacts of one plate from its vertical force ``fz`` (N) sampled at times ``t`` (s).
+
+    Parameters
+    ----------
+    fz : numpy.ndarray, shape (n,)
+        Low-passed vertical ground reaction force (N); NaN counts as unloaded.
+    t : numpy.ndarray, shape (n,)
+        Sample times on the file clock (s).
+    on : float, optional
+        Force a contact must reach to count (N).
+    off : float, optional
+        Force threshold that bounds a contact and times its events (N).
+    min_contact : float, optional
+        Shorter contacts are ignored (s).
+    min_swing : float, optional
+        Unloadings shorter than this are bridged (s).
+    plate : int, optional
+        Plate number stored in each contact.
+
+    Returns
+    -------
+    list of Contact
+        Contacts in time order, sides not yet assigned.
+    """
     f = np.where(np.isfinite(fz), fz, 0.0)
     n = len(f)
     runs = [r for r in runs_true(f > off)]
@@ -117,7 +192,22 @@ def detect_contacts(
 
 
 def plate_status(force: np.ndarray, on: float = 50.0) -> tuple[str, str]:
-    """``("dead" | "unloaded" | "ok", reason)`` from a plate's raw lab-frame force."""
+    """``("dead" | "unloaded" | "ok", reason)`` from a plate's raw lab-frame force.
+
+    Parameters
+    ----------
+    force : numpy.ndarray, shape (n, 3)
+        Ground reaction force (N), lab frame.
+    on : float, optional
+        Contact threshold (N): a plate whose vertical force never exceeds it is unloaded.
+
+    Returns
+    -------
+    status : str
+        ``"dead"`` (no or flat signal), ``"unloaded"`` or ``"ok"``.
+    reason : str
+        Why, for a status other than ``"ok"`` (else ``""``).
+    """
     if force.size == 0 or not np.isfinite(force).any():
         return "dead", "no force samples"
     fz = force[:, 2]
@@ -132,21 +222,49 @@ def plate_status(force: np.ndarray, on: float = 50.0) -> tuple[str, str]:
 # --------------------------------------------------------------------------- kinematics helpers
 
 
-def sample_at(traj: np.ndarray, t_pts: np.ndarray, times) -> np.ndarray:
-    """Linear interpolation of a ``(n, k)`` trajectory at ``times``; NaN near missing samples."""
+def sample_at(traj: np.ndarray, t_pts: np.ndarray, times: ArrayLike) -> np.ndarray:
+    """Linear interpolation of a ``(n, k)`` trajectory at ``times``; NaN near missing samples.
+
+    Parameters
+    ----------
+    traj : numpy.ndarray, shape (n, k)
+        Samples at ``t_pts`` (any unit, e.g. marker positions in m).
+    t_pts : numpy.ndarray, shape (n,)
+        Uniformly spaced sample times (s).
+    times : array_like, shape (m,) or scalar
+        Times to sample at (s).
+
+    Returns
+    -------
+    numpy.ndarray, shape (m, k)
+        Interpolated samples; NaN outside ``t_pts`` and next to missing samples.
+    """
     times = np.atleast_1d(np.asarray(times, float))
     x = (times - t_pts[0]) / (t_pts[1] - t_pts[0]) if len(t_pts) > 1 else np.zeros_like(times)
     i0 = np.clip(np.floor(x).astype(int), 0, len(t_pts) - 1)
     i1 = np.clip(i0 + 1, 0, len(t_pts) - 1)
     w = (x - i0)[:, None]
-    out = traj[i0] * (1 - w) + traj[i1] * w
+    out: np.ndarray = traj[i0] * (1 - w) + traj[i1] * w
     outside = (x < -1e-9) | (x > len(t_pts) - 1 + 1e-9)
     out[outside] = np.nan
     return out
 
 
 def pelvis_centre(m: dict[str, np.ndarray]) -> tuple[np.ndarray | None, str]:
-    """Mean of the pelvis markers present (four, else ASIS + sacrum, else two PSIS)."""
+    """Mean of the pelvis markers present (four, else ASIS + sacrum, else two PSIS).
+
+    Parameters
+    ----------
+    m : dict of str to numpy.ndarray
+        Marker role -> ``(n_frames, 3)`` trajectory (m).
+
+    Returns
+    -------
+    centre : numpy.ndarray, shape (n_frames, 3) or None
+        Pelvis centre (m), or None when no usable combination is present.
+    combo : str
+        The roles averaged, e.g. ``"LASI+RASI+LPSI+RPSI"`` (``""`` when none).
+    """
     for combo in (
         ("LASI", "RASI", "LPSI", "RPSI"),
         ("LASI", "RASI", "SACR"),
@@ -169,6 +287,22 @@ def walking_direction(
     From the pelvis (ASIS midpoint minus PSIS midpoint or sacrum), else from the pelvis
     travel, else from the force plates (the early-stance horizontal force brakes, so it
     points backwards). Within 10° of a lab axis it is snapped onto that axis.
+
+    Parameters
+    ----------
+    m : dict of str to numpy.ndarray
+        Marker role -> ``(n_frames, 3)`` trajectory (m).
+    pelvis : numpy.ndarray, shape (n_frames, 3) or None
+        Pelvis centre (m) from :func:`pelvis_centre`.
+    forces : list of tuple, optional
+        ``(force, contacts)`` per plate: ``(n_samples, 3)`` force (N) and its contacts.
+
+    Returns
+    -------
+    direction : numpy.ndarray, shape (2,) or None
+        Unit horizontal direction (lab x, y), or None when it cannot be found.
+    how : str
+        What it was found from (``"unknown"`` when None).
     """
     vec, how = None, ""
     front = [m[k] for k in ("LASI", "RASI") if k in m]
@@ -202,6 +336,18 @@ def walking_direction(
 
 
 def axis_name(d: np.ndarray) -> str:
+    """Name a horizontal direction: a lab axis, else its components.
+
+    Parameters
+    ----------
+    d : numpy.ndarray, shape (2,)
+        Unit horizontal direction (lab x, y).
+
+    Returns
+    -------
+    str
+        ``"+X"``, ``"-X"``, ``"+Y"``, ``"-Y"``, or ``"(dx, dy, 0)"`` to 3 decimals.
+    """
     if abs(d[0]) == 1.0 and d[1] == 0:
         return "+X" if d[0] > 0 else "-X"
     if abs(d[1]) == 1.0 and d[0] == 0:
@@ -229,7 +375,7 @@ def _extrema(
         return np.array([])
     spread = np.nanpercentile(x, 95) - np.nanpercentile(x, 5)
     prom = max(0.05, 0.25 * spread)
-    found = []
+    found: list[float] = []
     for s, e in runs_true(valid):
         if e - s < 5:
             continue
@@ -262,8 +408,27 @@ def zeni_events(
 ) -> dict[str, np.ndarray]:
     """Zeni heel strikes (max heel-pelvis AP) and toe-offs (min toe-pelvis AP), file clock.
 
-    ``raw`` may hold the unfiltered ``heel``, ``toe`` and ``pelvis`` for the refinement
-    described in :func:`_extrema`.
+    Parameters
+    ----------
+    heel, toe : numpy.ndarray, shape (n_frames, 3) or None
+        Filtered heel and toe trajectories (m) of one foot; a missing one gives no events
+        of its kind.
+    pelvis : numpy.ndarray, shape (n_frames, 3)
+        Filtered pelvis centre (m).
+    d : numpy.ndarray, shape (2,)
+        Unit horizontal walking direction.
+    t : numpy.ndarray, shape (n_frames,)
+        Point-frame times on the file clock (s).
+    min_stride : float, optional
+        Smallest time between two events of one kind (s).
+    raw : dict of str to numpy.ndarray or None, optional
+        The unfiltered ``"heel"``, ``"toe"`` and ``"pelvis"`` for the refinement
+        described in :func:`_extrema`.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        ``"heel_strike"`` and ``"toe_off"`` -> sorted event times (s), sub-frame.
     """
     raw = raw or {}
     out = {"heel_strike": np.array([]), "toe_off": np.array([])}
@@ -282,13 +447,31 @@ def zeni_events(
 
 def assign_sides(
     contacts: list[Contact],
-    plate,
+    plate: ForcePlate,
     t_analog: np.ndarray,
     t_pts: np.ndarray,
     feet: dict[str, dict[str, np.ndarray]],
     mapped: str | None = None,
 ) -> None:
-    """Set ``side`` and ``side_method`` of each contact on ``plate`` (in place)."""
+    """Set ``side`` and ``side_method`` of each contact on ``plate`` (in place).
+
+    Parameters
+    ----------
+    contacts : list of Contact
+        Contacts of ``plate``; updated in place.
+    plate : ForcePlate
+        The plate (its force, centre of pressure and outline are used).
+    t_analog : numpy.ndarray, shape (n_samples,)
+        Analog sample times (s).
+    t_pts : numpy.ndarray, shape (n_frames,)
+        Point-frame times (s).
+    feet : dict of str to dict of str to numpy.ndarray
+        Side -> ``{"heel": ..., "toe": ...}`` trajectories ``(n_frames, 3)`` (m), those
+        present.
+    mapped : str or None, optional
+        Side fixed by the marker map (``"left"``, ``"right"`` or ``"none"``); None
+        assigns automatically (see the module docstring).
+    """
     for c in contacts:
         if mapped is not None:
             c.side, c.side_method = (None if mapped == "none" else mapped), "map"
@@ -318,9 +501,11 @@ def assign_sides(
                 low[side] = float(np.median(a[okh, 2]))
         c.side, c.side_method = None, "unassigned"
         if len(dist) == 2:
-            a, b = sorted(dist, key=dist.get)
-            if dist[a] < 0.15 and (dist[b] > 1.5 * dist[a] or dist[b] - dist[a] > 0.05):
-                c.side, c.side_method = a, "cop"
+            near, far = sorted(dist, key=dist.__getitem__)
+            if dist[near] < 0.15 and (
+                dist[far] > 1.5 * dist[near] or dist[far] - dist[near] > 0.05
+            ):
+                c.side, c.side_method = near, "cop"
                 continue
         if len(over) == 2:
             inside = [s for s in SIDES if over[s] > 0.5]
@@ -328,7 +513,7 @@ def assign_sides(
                 c.side, c.side_method = inside[0], "heel over plate"
                 continue
         if len(low) == 2 and abs(low["left"] - low["right"]) > 0.02:
-            c.side, c.side_method = min(low, key=low.get), "lowest heel"
+            c.side, c.side_method = min(low, key=low.__getitem__), "lowest heel"
         elif len(dist) == 1:
             ((only, dv),) = dist.items()
             other = "right" if only == "left" else "left"
@@ -345,7 +530,8 @@ def _seg_dist(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         u = np.clip(np.sum((p - a) * ab, axis=1) / den, 0, 1)
     u = np.where(den > 0, u, 0.0)
     closest = a + u[:, None] * ab
-    return np.hypot(*(p - closest).T)
+    dist: np.ndarray = np.hypot(*(p - closest).T)
+    return dist
 
 
 # --------------------------------------------------------------------------- combination
@@ -353,16 +539,47 @@ def _seg_dist(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 @dataclass
 class EventSet:
-    """Final events per side and kind, each with the detector it came from."""
+    """Final events per side and kind, each with the detector it came from.
+
+    Attributes
+    ----------
+    times : dict of str to dict of str to list of float
+        ``times[side][kind]``: sorted event times (s, file clock).
+    sources : dict of str to dict of str to list of str
+        ``sources[side][kind][i]``: the detector of ``times[side][kind][i]`` (``"force"``
+        or ``"markers"``, possibly offset-corrected).
+    disagreement : dict of str to dict of str to list of dict
+        Every matched force/marker pair: ``force``, ``markers`` and ``difference``
+        (marker - force) times (s), ``plate``, and which one was ``used``.
+    rejected : list of dict
+        Force events not used: ``side``, ``kind``, ``time`` (s), ``plate``, ``reason``.
+    detectors : str
+        The detectors that gave events, e.g. ``"force plates + markers (Zeni et al. 2008)"``.
+    marker_offsets : dict of str to dict of str to dict
+        ``marker_offsets[side][kind]``: median marker - force ``offset`` (s, or None),
+        the number ``n`` of pairs it came from and the side (``from``) they were on.
+    """
 
     times: dict[str, dict[str, list[float]]]
     sources: dict[str, dict[str, list[str]]]
-    disagreement: dict[str, dict[str, list[dict]]]
-    rejected: list[dict]
+    disagreement: dict[str, dict[str, list[dict[str, Any]]]]
+    rejected: list[dict[str, Any]]
     detectors: str
-    marker_offsets: dict[str, dict[str, dict]] = field(default_factory=dict)
+    marker_offsets: dict[str, dict[str, dict[str, Any]]] = field(default_factory=dict)
 
     def sorted_all(self, kind: str) -> list[tuple[float, str]]:
+        """Events of one kind of both sides, in time order.
+
+        Parameters
+        ----------
+        kind : str
+            ``"heel_strike"`` or ``"toe_off"``.
+
+        Returns
+        -------
+        list of tuple of (float, str)
+            ``(time (s), side)`` pairs sorted by time.
+        """
         return sorted((t, s) for s in SIDES for t in self.times[s][kind])
 
 
@@ -374,7 +591,9 @@ def _match(force_t: list[float], marker_t: np.ndarray, tol: float) -> dict[int, 
         for j, mt in enumerate(marker_t)
         if abs(ft - mt) <= tol
     )
-    used_f, used_m, out = set(), set(), {}
+    used_f: set[int] = set()
+    used_m: set[int] = set()
+    out: dict[int, int] = {}
     for _, i, j in pairs:
         if i in used_f or j in used_m:
             continue
@@ -387,7 +606,7 @@ def _match(force_t: list[float], marker_t: np.ndarray, tol: float) -> dict[int, 
 def combine(
     contacts: list[Contact],
     marker: dict[str, dict[str, np.ndarray]],
-    marker_visible,
+    marker_visible: Callable[[str, str, float], bool],
     tol: float,
     min_pairs: int = 3,
 ) -> EventSet:
@@ -398,35 +617,56 @@ def combine(
     standing in for force times are corrected by the median marker - force offset of the
     clean matched pairs of that side and kind when there are at least ``min_pairs`` of
     them, else of the other side's (e.g. behind a dead plate); the offsets are reported.
+
+    Parameters
+    ----------
+    contacts : list of Contact
+        Force-plate contacts of all plates, sides assigned; ``clean_on``/``clean_off``
+        of rejected events are cleared in place.
+    marker : dict of str to dict of str to numpy.ndarray
+        ``marker[side][kind]``: marker event times (s), as from :func:`zeni_events`.
+    marker_visible : callable
+        ``marker_visible(side, kind, t) -> bool``.
+    tol : float
+        Largest force/marker time difference that still matches (s).
+    min_pairs : int, optional
+        Clean matched pairs needed for an offset correction.
+
+    Returns
+    -------
+    EventSet
+        The chosen events, their sources, disagreements, rejections and offsets.
     """
-    times = {s: {k: [] for k in KINDS} for s in SIDES}
-    sources = {s: {k: [] for k in KINDS} for s in SIDES}
-    disagreement = {s: {k: [] for k in KINDS} for s in SIDES}
-    offsets: dict[str, dict[str, dict]] = {s: {} for s in SIDES}
-    rejected: list[dict] = []
+    times: dict[str, dict[str, list[float]]] = {s: {k: [] for k in KINDS} for s in SIDES}
+    sources: dict[str, dict[str, list[str]]] = {s: {k: [] for k in KINDS} for s in SIDES}
+    disagreement: dict[str, dict[str, list[dict[str, Any]]]] = {
+        s: {k: [] for k in KINDS} for s in SIDES
+    }
+    offsets: dict[str, dict[str, dict[str, Any]]] = {s: {} for s in SIDES}
+    rejected: list[dict[str, Any]] = []
     have_force = any(c.side for c in contacts)
     have_markers = any(len(marker.get(s, {}).get(k, [])) for s in SIDES for k in KINDS)
 
-    def ftime(c: Contact, kind: str):
+    def _ftime(c: Contact, kind: str) -> float | None:
         return c.heel_strike if kind == "heel_strike" else c.toe_off
 
-    def fclean(c: Contact, kind: str) -> bool:
+    def _fclean(c: Contact, kind: str) -> bool:
         return c.clean_on if kind == "heel_strike" else c.clean_off
 
-    plan = {}
+    plan: dict[
+        tuple[str, str], tuple[list[tuple[float, Contact]], NDArray[np.float64], dict[int, int]]
+    ] = {}
     pairs: dict[tuple[str, str], list[float]] = {}
     for side in SIDES:
         for kind in KINDS:
             fev = [
-                (ftime(c, kind), c)
-                for c in contacts
-                if c.side == side and ftime(c, kind) is not None
+                (ft, c) for c in contacts if c.side == side and (ft := _ftime(c, kind)) is not None
             ]
             mt = np.asarray(marker.get(side, {}).get(kind, []), float)
             m = _match([t for t, _ in fev], mt, tol) if len(mt) else {}
             plan[(side, kind)] = (fev, mt, m)
             pairs[(side, kind)] = [
-                float(mt[j]) - fev[i][0] for i, j in m.items() if fclean(fev[i][1], kind)
+                float(mt[j]) - fev[i][0] for i, j in m.items() if _fclean(fev[i][1], kind)
             ]
     for side in SIDES:
         other = "right" if side == "left" else "left"
@@ -455,13 +695,13 @@ def combine(
                 else "markers (offset from the other side)"
             )
 
-            def mtime(j: int, mt=mt, off=off) -> float:
+            def _mtime(j: int, mt: NDArray[np.float64] = mt, off: float | None = off) -> float:
                 return float(mt[j]) - (off or 0.0)
 
             chosen: list[tuple[float, str]] = []
-            used_m = set()
+            used_m: set[int] = set()
             for i, (t, c) in enumerate(fev):
-                clean = fclean(c, kind)
+                clean = _fclean(c, kind)
                 if i in m:
                     j = m[i]
                     used_m.add(j)
@@ -477,7 +717,7 @@ def combine(
                     if clean:
                         chosen.append((t, "force"))
                     else:
-                        chosen.append((mtime(j), msrc))
+                        chosen.append((_mtime(j), msrc))
                         rejected.append(
                             {
                                 "side": side,
@@ -518,7 +758,7 @@ def combine(
                     chosen.append((t, "force"))
             for j in range(len(mt)):
                 if j not in used_m:
-                    chosen.append((mtime(j), msrc))
+                    chosen.append((_mtime(j), msrc))
             chosen.sort()
             times[side][kind] = [round(t, 5) for t, _ in chosen]
             sources[side][kind] = [s for _, s in chosen]
@@ -541,9 +781,21 @@ def _mark(c: Contact, kind: str) -> None:
         c.clean_off = False
 
 
-def disagreement_summary(ev: EventSet) -> dict:
-    """Mean, SD, max |.| and count of marker - force differences per side and kind (s)."""
-    out: dict = {}
+def disagreement_summary(ev: EventSet) -> dict[str, dict[str, dict[str, Any]]]:
+    """Mean, SD, max |.| and count of marker - force differences per side and kind (s).
+
+    Parameters
+    ----------
+    ev : EventSet
+        Combined events, from :func:`combine`.
+
+    Returns
+    -------
+    dict
+        ``out[side][kind]`` with ``n`` (pairs), ``mean``, ``sd`` (ddof 1) and ``max_abs``
+        of the marker - force differences (s; None when too few pairs).
+    """
+    out: dict[str, dict[str, dict[str, Any]]] = {}
     for side in SIDES:
         out[side] = {}
         for kind in KINDS:

@@ -32,6 +32,7 @@ import math
 import os
 import re
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -39,7 +40,7 @@ import numpy as np
 
 from ..core.errors import InputError
 from ..core.units import to_si
-from .c3d import G0, C3DTrial, read_c3d
+from .c3d import G0, C3DTrial, ForcePlate, read_c3d
 from .events import (
     KINDS,
     SIDES,
@@ -57,6 +58,11 @@ from .events import (
     zeni_events,
 )
 from .markers import MarkerMap, fill_gaps, load_marker_map, lowpass
+
+#: ``flag(code, message)``: records a warning in the report's ``flags``.
+_Flag = Callable[[str, str], None]
+#: Side -> ``{"heel": ..., "toe": ...}`` trajectories ``(n_frames, 3)`` (m), those present.
+_Feet = dict[str, dict[str, np.ndarray]]
 
 #: Parameters reported per step and per side, with their units.
 PARAMETERS: dict[str, str] = {
@@ -114,7 +120,18 @@ UNITS = {
 
 @dataclass
 class TrialAnalysis:
-    """The JSON-ready report plus the series the figure needs."""
+    """The JSON-ready report plus the series the figure needs.
+
+    Attributes
+    ----------
+    report : dict of str to object
+        JSON-ready result (plain floats, lists and dicts; non-finite values as None):
+        events, steps, per-side summaries, symmetry, definitions, settings and flags.
+    series : dict of str to object
+        NumPy series for the trial figure: point and analog times (s), low-passed plate
+        forces (N), heel and pelvis AP positions (m), the walking direction, events,
+        steps, the window (s) and the summary.
+    """
 
     report: dict[str, Any]
     series: dict[str, Any] = field(default_factory=dict)
@@ -135,6 +152,33 @@ def parse_window(
 
     A window longer than the file is an :class:`InputError` unless ``allow_short``, when it
     is clipped to the file and the flag message says so.
+
+    Parameters
+    ----------
+    text : str or None
+        ``"last 30 s"``, ``"first 10 s"``, ``"5 s..20 s"`` or ``"all"``; None, ``""``,
+        ``"all"`` and ``"whole"`` mean the whole file. Times carry units.
+    duration : float
+        Recorded span of the file (s).
+    source : str, optional
+        Names the input in error messages (e.g. the CLI option).
+    allow_short : bool, optional
+        Clip a window longer than the file instead of raising.
+    file : str, optional
+        File name for the messages.
+
+    Returns
+    -------
+    start, end : float
+        Window in elapsed time from the first frame (s), within ``[0, duration]``.
+    message : str or None
+        Flag message when the window was clipped, else None.
+
+    Raises
+    ------
+    InputError
+        If the window cannot be read, is empty or negative, or (without
+        ``allow_short``) is longer than the file.
     """
     if text is None or text.strip().lower() in ("", "all", "whole"):
         return 0.0, duration, None
@@ -176,7 +220,20 @@ def parse_window(
 
 
 def symmetry_metrics(left: float | None, right: float | None) -> dict[str, float | None]:
-    """All symmetry metrics of :data:`SYMMETRY_DEFINITIONS` for per-side values L, R."""
+    """All symmetry metrics of :data:`SYMMETRY_DEFINITIONS` for per-side values L, R.
+
+    Parameters
+    ----------
+    left, right : float or None
+        Per-side means L and R (any one unit).
+
+    Returns
+    -------
+    dict of str to float or None
+        Each metric of :data:`SYMMETRY_DEFINITIONS` (% except ``symmetry_ratio``); None
+        where a value is missing or non-finite or the metric is undefined (zero
+        denominator, or L, R not both positive for the logarithmic and angle metrics).
+    """
     out: dict[str, float | None] = {k: None for k in SYMMETRY_DEFINITIONS}
     if left is None or right is None or not (math.isfinite(left) and math.isfinite(right)):
         return out
@@ -217,18 +274,29 @@ def analyse_trial(
 
     Parameters
     ----------
-    path
+    path : str or os.PathLike
         The C3D file.
-    window
+    window : str or None, optional
         Elapsed-time window, e.g. ``"last 30 s"``; ``None`` = whole file.
-    markers
+    markers : MarkerMap or str or os.PathLike or None, optional
         A :class:`MarkerMap`, a TOML path, or ``None`` for the defaults.
-    body_mass
-        kg; overrides the file's subject mass (a disagreement > 5 % is flagged).
-    allow_short_window
+    body_mass : float or None, optional
+        Body mass (kg); overrides the file's subject mass (a disagreement > 5 % is flagged).
+    allow_short_window : bool, optional
         Clip a window longer than the file (flagged) instead of raising.
-    trial
+    trial : C3DTrial or None, optional
         An already-read trial (skips reading ``path``).
+
+    Returns
+    -------
+    TrialAnalysis
+        The JSON-ready report and the series for the figure.
+
+    Raises
+    ------
+    InputError
+        If the file cannot be read, the window is invalid, the lab vertical is not +Z,
+        no gait event can be detected, or a plate's side cannot be told.
     """
     mm = markers if isinstance(markers, MarkerMap) else load_marker_map(markers)
     st = mm.settings
@@ -236,6 +304,15 @@ def analyse_trial(
     flags: list[dict[str, str]] = []
 
     def flag(code: str, message: str) -> None:
+        """Record a warning in the report's ``flags``.
+
+        Parameters
+        ----------
+        code : str
+            Machine-readable flag code, e.g. ``"long_gap"``.
+        message : str
+            One-line explanation.
+        """
         flags.append({"code": code, "message": message})
 
     for note in tr.notes:
@@ -389,11 +466,11 @@ def analyse_trial(
             )
         by = {s: sum(c.side == s for c in cs) for s in SIDES}
         by["unassigned"] = sum(c.side is None for c in cs)
-        side = max(SIDES, key=lambda s: by[s]) if (by["left"] or by["right"]) else None
+        plate_side = max(SIDES, key=lambda s: by[s]) if (by["left"] or by["right"]) else None
         methods = sorted({c.side_method for c in cs if c.side})
         info.update(
             {
-                "side": side,
+                "side": plate_side,
                 "method": ", ".join(methods) or "unassigned",
                 "contacts": len(cs),
                 "contacts_by_side": by,
@@ -452,6 +529,23 @@ def analyse_trial(
             )
 
     def visible(side: str, kind: str, t: float) -> bool:
+        """Whether the markers the marker detector needs are visible around ``t``.
+
+        Parameters
+        ----------
+        side : str
+            ``"left"`` or ``"right"``.
+        kind : str
+            ``"heel_strike"`` (needs the heel) or ``"toe_off"`` (needs the toe).
+        t : float
+            Event time on the file clock (s).
+
+        Returns
+        -------
+        bool
+            True when that marker and the pelvis are finite throughout
+            ``t ± event_tolerance`` and that span lies within the recording.
+        """
         part = "heel" if kind == "heel_strike" else "toe"
         traj = feet[side].get(part)
         if traj is None or pelvis is None:
@@ -514,7 +608,7 @@ def analyse_trial(
         s: {
             k: [
                 src
-                for t, src in zip(ev.times[s][k], ev.sources[s][k], strict=False)
+                for t, src in zip(ev.times[s][k], ev.sources[s][k], strict=True)
                 if ws - 1e-9 <= t <= we + 1e-9
             ]
             for k in KINDS
@@ -601,7 +695,7 @@ def analyse_trial(
 # --------------------------------------------------------------------------- pieces
 
 
-def _clean_ends(c: Contact, plate, feet, t_pts) -> None:
+def _clean_ends(c: Contact, plate: ForcePlate, feet: _Feet, t_pts: np.ndarray) -> None:
     if c.side is None:
         return
     foot = feet.get(c.side, {})
@@ -626,13 +720,13 @@ def _unloaded_baseline(fz: np.ndarray, force: np.ndarray, on: float) -> np.ndarr
     cut = np.percentile(fz[ok], 20)
     low = ok & (fz <= cut)
     q1, q3 = np.percentile(fz[low], [25, 75])
-    base = np.median(force[low], axis=0)
+    base: np.ndarray = np.median(force[low], axis=0)
     if q3 - q1 > 10.0 or base[2] > 0.5 * on or abs(base[2]) <= 5.0:
         return None
     return base
 
 
-def _long_contacts(contacts, marker_ev) -> None:
+def _long_contacts(contacts: list[Contact], marker_ev: dict[str, dict[str, np.ndarray]]) -> None:
     """Without marker toe-offs, a contact much longer than its side's median holds two feet."""
     for side in SIDES:
         if len(marker_ev.get(side, {}).get("toe_off", [])):
@@ -640,9 +734,15 @@ def _long_contacts(contacts, marker_ev) -> None:
         cs = [c for c in contacts if c.side == side and c.complete]
         if len(cs) < 3:
             continue
-        dur = np.array([c.toe_off - c.heel_strike for c in cs])
+        dur = np.array(
+            [
+                c.toe_off - c.heel_strike
+                for c in cs
+                if c.toe_off is not None and c.heel_strike is not None
+            ]
+        )
         med = float(np.median(dur))
-        for c, x in zip(cs, dur, strict=False):
+        for c, x in zip(cs, dur, strict=True):
             if x > 1.4 * med:
                 c.clean_off = False
                 c.notes.append(
@@ -651,7 +751,9 @@ def _long_contacts(contacts, marker_ev) -> None:
                 )
 
 
-def _mark_shared(contacts, ev: EventSet, tr: C3DTrial, feet, t_pts) -> None:
+def _mark_shared(
+    contacts: list[Contact], ev: EventSet, tr: C3DTrial, feet: _Feet, t_pts: np.ndarray
+) -> None:
     """A contact is shared when the other foot strikes or leaves while over that plate."""
     plates = {p.index: p for p in tr.plates}
     for c in contacts:
@@ -672,7 +774,9 @@ def _mark_shared(contacts, ev: EventSet, tr: C3DTrial, feet, t_pts) -> None:
                         c.shared = True
 
 
-def _environment(setting: str, pelvis, feet, d, t_pts) -> tuple[str, str]:
+def _environment(
+    setting: str, pelvis: np.ndarray | None, feet: _Feet, d: np.ndarray, t_pts: np.ndarray
+) -> tuple[str, str]:
     if setting in ("treadmill", "overground"):
         return setting, "set in [processing] of the marker map"
     track = pelvis
@@ -692,7 +796,7 @@ def _environment(setting: str, pelvis, feet, d, t_pts) -> tuple[str, str]:
     return "overground", f"pelvis AP travel {span:.2f} m over {dur:.1f} s"
 
 
-def _body_mass(tr: C3DTrial, given: float | None, flag) -> tuple[float | None, str | None]:
+def _body_mass(tr: C3DTrial, given: float | None, flag: _Flag) -> tuple[float | None, str | None]:
     if given is not None:
         if tr.body_mass and abs(given - tr.body_mass) > 0.05 * tr.body_mass:
             flag(
@@ -707,17 +811,28 @@ def _body_mass(tr: C3DTrial, given: float | None, flag) -> tuple[float | None, s
     return None, None
 
 
-def _steps(ev: EventSet, contacts, plate_forces, heels, d, t_pts, ws, we, mass, flag) -> list[dict]:
+def _steps(
+    ev: EventSet,
+    contacts: list[Contact],
+    plate_forces: dict[int, np.ndarray],
+    heels: dict[str, np.ndarray | None],
+    d: np.ndarray,
+    t_pts: np.ndarray,
+    ws: float,
+    we: float,
+    mass: float | None,
+    flag: _Flag,
+) -> list[dict[str, Any]]:
     eps = 1e-6
 
     def inwin(t: float | None) -> bool:
         return t is not None and ws - eps <= t <= we + eps
 
-    by_hs = {}
-    for c in contacts:
-        if c.side and c.heel_strike is not None:
-            by_hs[(c.side, round(c.heel_strike, 5))] = c
-    steps = []
+    by_hs: dict[tuple[str, float], Contact] = {}
+    for ct in contacts:
+        if ct.side and ct.heel_strike is not None:
+            by_hs[(ct.side, round(ct.heel_strike, 5))] = ct
+    steps: list[dict[str, Any]] = []
     excluded = 0
     seq = sorted((t, s) for s in SIDES for t in ev.times[s]["heel_strike"])
     for k, (t, side) in enumerate(seq):
@@ -743,7 +858,7 @@ def _steps(ev: EventSet, contacts, plate_forces, heels, d, t_pts, ws, we, mass, 
             b = sample_at(heel_o, t_pts, [t])[0]
             if np.all(np.isfinite(a[:2])) and np.all(np.isfinite(b[:2])):
                 length = float((a[:2] - b[:2]) @ d)
-        step = {
+        step: dict[str, Any] = {
             "side": side,
             "heel_strike": round(t, 5),
             "length": length,
@@ -771,7 +886,7 @@ def _steps(ev: EventSet, contacts, plate_forces, heels, d, t_pts, ws, we, mass, 
                 and not c.shared
                 and step["source"] == "force"
             )
-            ok = ok and to is not None and abs(to - c.toe_off) < 1e-4
+            ok = ok and to is not None and c.toe_off is not None and abs(to - c.toe_off) < 1e-4
             if ok:
                 f = plate_forces[c.plate][c.start : c.stop]
                 fap = f[:, :2] @ d
@@ -824,13 +939,15 @@ def _landing(heel: np.ndarray, t_pts: np.ndarray, t: float, n: int = 4) -> np.nd
     i = int(np.ceil((t - t_pts[0]) / dt - 1e-9))
     seg = heel[i : i + n] if i >= 0 else heel[:0]
     if len(seg) < 2 or not np.isfinite(seg).all():
-        return sample_at(heel, t_pts, [t])[0]
+        at: np.ndarray = sample_at(heel, t_pts, [t])[0]
+        return at
     x = t_pts[i : i + len(seg)] - t
     coef = np.polyfit(x, seg, 1)
-    return coef[1]
+    landing: np.ndarray = coef[1]
+    return landing
 
 
-def _check_alternation(ev: EventSet, ws, we, flag) -> None:
+def _check_alternation(ev: EventSet, ws: float, we: float, flag: _Flag) -> None:
     seq = [(t, s) for t, s in ev.sorted_all("heel_strike") if ws <= t <= we]
     bad = [round(seq[i][0], 3) for i in range(1, len(seq)) if seq[i][1] == seq[i - 1][1]]
     if bad:
@@ -841,7 +958,16 @@ def _check_alternation(ev: EventSet, ws, we, flag) -> None:
         )
 
 
-def _speed(env, pelvis, feet, d, t_pts, ev: EventSet, ws, we) -> dict[str, Any]:
+def _speed(
+    env: str,
+    pelvis: np.ndarray | None,
+    feet: _Feet,
+    d: np.ndarray,
+    t_pts: np.ndarray,
+    ev: EventSet,
+    ws: float,
+    we: float,
+) -> dict[str, Any]:
     if env == "overground" and pelvis is not None:
         ap = pelvis[:, :2] @ d
         ok = np.isfinite(ap) & (t_pts >= ws) & (t_pts <= we)
