@@ -13,14 +13,19 @@ from __future__ import annotations
 
 import io
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
+import numpy.typing as npt
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from ..chains.model import Chain
+
+if TYPE_CHECKING:
+    from ..chains.simulate import Trajectory
 
 #: Line styles cycled so exactly overlapping curves stay visible: a wide solid line under
 #: progressively thinner dashed/dotted ones.
@@ -40,20 +45,46 @@ DIFF_FLOOR = 1e-16  # rad; |Δθ| below this is drawn at the floor (log scale)
 
 
 def new_figure(width: float = 8.0, height: float = 4.5) -> Figure:
-    """A constrained-layout figure attached to an Agg canvas (inches)."""
+    """A constrained-layout figure attached to an Agg canvas (inches).
+
+    Parameters
+    ----------
+    width : float, optional
+        Figure width (inches).
+    height : float, optional
+        Figure height (inches).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        An empty figure with constrained layout, drawn on a non-interactive Agg canvas.
+    """
     fig = Figure(figsize=(width, height), layout="constrained")
     FigureCanvasAgg(fig)
     return fig
 
 
 def to_png(fig: Figure, dpi: int = 100) -> bytes:
-    """Render ``fig`` to PNG bytes."""
+    """Render ``fig`` to PNG bytes.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure to render.
+    dpi : int, optional
+        Resolution (dots per inch).
+
+    Returns
+    -------
+    bytes
+        The PNG file's content.
+    """
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi)
     return buf.getvalue()
 
 
-def _style(k: int) -> dict:
+def _style(k: int) -> dict[str, Any]:
     ls, lw = STYLES[k % len(STYLES)]
     return {"linestyle": ls, "linewidth": lw, "color": f"C{k % 10}"}
 
@@ -63,16 +94,34 @@ def _link_axes(fig: Figure, n: int) -> list[Axes]:
     return list(axes)
 
 
-def _label(traj, k: int) -> str:
-    return getattr(traj, "name", "") or f"system {k + 1}"
+def _label(traj: object, k: int) -> str:
+    name: str = getattr(traj, "name", "")
+    return name or f"system {k + 1}"
 
 
-def overlay_figure(trajectories: Sequence, title: str = "", *, fig: Figure | None = None) -> Figure:
+def overlay_figure(
+    trajectories: Sequence[Trajectory], title: str = "", *, fig: Figure | None = None
+) -> Figure:
     """Joint angles (deg) vs time (s) of several runs from the same start, one subplot per link.
 
     Each run gets its own colour and line style (wide solid first, then thinner dashed and
     dotted ones) so curves that overlap exactly remain distinguishable; the legend names the
     systems (``Trajectory.name``).
+
+    Parameters
+    ----------
+    trajectories : sequence of passym.chains.simulate.Trajectory
+        The runs, all of the same number of links n; ``t`` (s) and ``theta`` (len(t), n),
+        absolute link angles (rad) from the downward vertical. At least one run.
+    title : str, optional
+        Figure title (none if empty).
+    fig : matplotlib.figure.Figure, optional
+        Empty figure to draw on; by default a new one sized for n panels.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel per link, angles in degrees against time in s, legend on the right.
     """
     n = trajectories[0].theta.shape[1]
     fig = fig or new_figure(10.5, 2.4 * n + 0.8)
@@ -90,13 +139,35 @@ def overlay_figure(trajectories: Sequence, title: str = "", *, fig: Figure | Non
     return fig
 
 
-def difference_figure(trajs: Sequence, title: str = "", *, fig: Figure | None = None) -> Figure:
+def difference_figure(
+    trajs: Sequence[Trajectory], title: str = "", *, fig: Figure | None = None
+) -> Figure:
     """|θ_k − θ_ref| (rad, log scale) vs time (s) of each run from the first (the reference).
 
     Thin lines are the instantaneous difference (it dips at every crossing), bold lines its
     running maximum. Runs with exactly matched coefficients stay at integration/round-off
     accuracy; mismatched chaotic runs grow exponentially to order one. Values below
     :data:`DIFF_FLOOR` are drawn at the floor.
+
+    Parameters
+    ----------
+    trajs : sequence of passym.chains.simulate.Trajectory
+        The reference run first, then the runs compared with it; all sampled at the same
+        times ``t`` (s), ``theta`` of shape (len(t), n) in rad.
+    title : str, optional
+        Figure title; default "difference from <reference name>".
+    fig : matplotlib.figure.Figure, optional
+        Empty figure to draw on; by default a new one sized for n panels.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel per link, |Δθ| in rad on a log axis against time in s.
+
+    Raises
+    ------
+    ValueError
+        If a run's ``theta`` has a different shape from the reference's.
     """
     ref = trajs[0]
     n = ref.theta.shape[1]
@@ -127,11 +198,13 @@ def difference_figure(trajs: Sequence, title: str = "", *, fig: Figure | None = 
     return fig
 
 
-def _link_points(chain: Chain, theta: Sequence[float]) -> tuple[list[np.ndarray], list[float]]:
+def _link_points(
+    chain: Chain, theta: Iterable[float]
+) -> tuple[list[npt.NDArray[np.float64]], list[float]]:
     """Pivot of every link (m) and each link's drawn length (m)."""
     pivots, drawn = [], []
     p = np.zeros(2)
-    for link, th in zip(chain.links, theta, strict=False):
+    for link, th in zip(chain.links, theta, strict=True):
         pivots.append(p.copy())
         reach = [q.along for q in link.masses] + ([link.rod.length] if link.rod else [])
         length = link.length if link.length is not None else max(reach + [0.0])
@@ -154,18 +227,42 @@ def chain_sketch(
     Links are grey lines from pivot to joint (the last to its farthest mass), point masses
     are discs whose area is proportional to their mass, the ground pivot a black triangle.
     Coordinates in cm.
+
+    Parameters
+    ----------
+    chain : passym.chains.model.Chain
+        The chain to draw (lengths and mass positions in m, masses in kg).
+    theta : sequence of float, optional
+        Absolute link angles (rad) from the downward vertical, one per link (length
+        ``chain.n``); default all zero.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; by default a new figure with one axes.
+    title : str, optional
+        Axes title; default ``chain.name``.
+    max_marker : float, optional
+        Marker area (points²) of the heaviest point mass; the others are scaled by mass.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure holding the axes.
+
+    Raises
+    ------
+    ValueError
+        If ``theta`` does not have one angle per link.
     """
-    theta = np.zeros(chain.n) if theta is None else np.asarray(theta, dtype=float)
+    angles = np.zeros(chain.n) if theta is None else np.asarray(theta, dtype=float)
     if ax is None:
         fig = new_figure(3.2, 4.0)
         ax = fig.add_subplot()
-    pivots, drawn = _link_points(chain, theta)
+    pivots, drawn = _link_points(chain, angles)
     heaviest = (
         max(q.mass for link in chain.links for q in link.masses)
         if any(link.masses for link in chain.links)
         else 1.0
     )
-    for i, (link, th) in enumerate(zip(chain.links, theta, strict=False)):
+    for i, (link, th) in enumerate(zip(chain.links, angles, strict=True)):
         along = np.array([math.sin(th), -math.cos(th)])
         across = np.array([math.cos(th), math.sin(th)])
         a, b = pivots[i], pivots[i] + drawn[i] * along
@@ -204,11 +301,32 @@ def chain_sketch(
     ax.set_ylabel("y (cm)")
     ax.grid(True, alpha=0.3)
     ax.set_title(chain.name if title is None else title, fontsize="small")
-    return ax.figure
+    return _figure_of(ax)
 
 
-def phase_portrait(traj, *, ax: Axes | None = None, title: str | None = None) -> Figure:
-    """Angular rate (deg/s) against angle (deg) of every link of one run."""
+def _figure_of(ax: Axes) -> Figure:
+    # The axes of these functions sit on a top-level Figure (never a SubFigure).
+    return cast(Figure, ax.figure)
+
+
+def phase_portrait(traj: Trajectory, *, ax: Axes | None = None, title: str | None = None) -> Figure:
+    """Angular rate (deg/s) against angle (deg) of every link of one run.
+
+    Parameters
+    ----------
+    traj : passym.chains.simulate.Trajectory
+        The run: ``theta`` and ``omega`` of shape (len(t), n), angles (rad) from the
+        downward vertical and their rates (rad/s). Its first state is marked with a dot.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; by default a new figure with one axes.
+    title : str, optional
+        Axes title; default the run's name.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure holding the axes.
+    """
     if ax is None:
         fig = new_figure(5.0, 4.2)
         ax = fig.add_subplot()
@@ -232,7 +350,7 @@ def phase_portrait(traj, *, ax: Axes | None = None, title: str | None = None) ->
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
     ax.set_title(_label(traj, 0) if title is None else title, fontsize="small")
-    return ax.figure
+    return _figure_of(ax)
 
 
 def _bars(
@@ -267,6 +385,20 @@ def kmc_bar_figure(
 
     Inertia-type coefficients (``M…``) on the left in g·cm², gravity-type (``G…``) on the
     right in g·cm; ``reference`` (SI, e.g. the printed table) is drawn as black bars.
+
+    Parameters
+    ----------
+    kmcs : mapping of str to mapping of str to float
+        ``{system: {kmc name: value}}`` in SI units: ``M…`` in kg·m², ``G…`` in kg·m.
+    title : str, optional
+        Figure title (none if empty).
+    reference : mapping of str to float, optional
+        ``{kmc name: value}`` (SI) drawn as a black bar over each group.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two panels: M coefficients (g·cm²) and G coefficients (g·cm).
     """
     names = list(dict.fromkeys(nm for v in kmcs.values() for nm in v))
     m_names = [nm for nm in names if nm.startswith("M")]

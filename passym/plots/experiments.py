@@ -10,29 +10,49 @@ and ``envelopes(link)``. Angles are drawn in degrees, frequencies in Hz.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from .chains import new_figure
 
-MODEL_STYLE = {
+if TYPE_CHECKING:  # for the annotations only: nothing is imported at run time
+    from ..experiments.analyse import Analysis
+
+MODEL_STYLE: dict[str, dict[str, Any]] = {
     "passive": {"color": "C3", "linestyle": (0, (6, 3)), "linewidth": 1.6},
     "damped": {"color": "C2", "linestyle": (0, (1, 1.5)), "linewidth": 2.0},
 }
 
 
-def _mstyle(key: str, k: int) -> dict:
+def _mstyle(key: str, k: int) -> dict[str, Any]:
     return MODEL_STYLE.get(key, {"color": f"C{4 + k}", "linestyle": "--", "linewidth": 1.4})
 
 
-def _axes(fig: Figure, n: int):
+def _axes(fig: Figure, n: int) -> list[Axes]:
     return list(fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0])
 
 
-def measurement_figure(an, title: str = "") -> Figure:
+def measurement_figure(an: Analysis, title: str = "") -> Figure:
     """Every aligned trial (thin grey), the mean ± one SD over trials (band), the filtered
-    mean (bold) and each model (dashed / dotted), one panel per link, against time."""
+    mean (bold) and each model (dashed / dotted), one panel per link, against time.
+
+    Parameters
+    ----------
+    an : passym.experiments.analyse.Analysis
+        The analysis (or any object with its attributes, see the module docstring): times
+        ``t`` (m,) in s since release, angles in rad of shape (m, n).
+    title : str, optional
+        Figure title (none if empty).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel per link, angles in degrees against time since release in s.
+    """
     n = an.filtered.shape[1]
     fig = new_figure(10.5, 2.5 * n + 0.9)
     axes = _axes(fig, n)
@@ -75,8 +95,21 @@ def measurement_figure(an, title: str = "") -> Figure:
     return fig
 
 
-def error_figure(an, title: str = "") -> Figure:
-    """Measurement − model (deg) against time for each model, one panel per link."""
+def error_figure(an: Analysis, title: str = "") -> Figure:
+    """Measurement − model (deg) against time for each model, one panel per link.
+
+    Parameters
+    ----------
+    an : passym.experiments.analyse.Analysis
+        The analysis: times ``t`` (m,) in s and each model's ``error`` (m, n) in rad.
+    title : str, optional
+        Figure title; default "measurement − model".
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel per link, errors in degrees against time since release in s.
+    """
     n = an.filtered.shape[1]
     fig = new_figure(10.5, 2.3 * n + 0.9)
     axes = _axes(fig, n)
@@ -92,9 +125,29 @@ def error_figure(an, title: str = "") -> Figure:
     return fig
 
 
-def spectrum_figure(an, link: int = 0, title: str = "", f_max: float | None = None) -> Figure:
+def spectrum_figure(
+    an: Analysis, link: int = 0, title: str = "", f_max: float | None = None
+) -> Figure:
     """Periodograms (log power) of the filtered measurement and of each model for one link,
-    with the measured peak and its uncertainty band."""
+    with the measured peak and its uncertainty band.
+
+    Parameters
+    ----------
+    an : passym.experiments.analyse.Analysis
+        The analysis: measured ``spectra`` and ``peaks`` per link, ``model_spectra(link)``.
+    link : int, optional
+        Link index (0-based).
+    title : str, optional
+        Axes title; default "spectrum of link <link + 1>".
+    f_max : float, optional
+        Upper end of the frequency axis (Hz); default four times the measured peak, at
+        least 3 Hz.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Power (rad²/Hz, log scale) against frequency (Hz).
+    """
     fig = new_figure(8.0, 4.0)
     ax = fig.add_subplot()
     sp, pk = an.spectra[link], an.peaks[link]
@@ -125,9 +178,25 @@ def spectrum_figure(an, link: int = 0, title: str = "", f_max: float | None = No
     return fig
 
 
-def envelope_figure(an, link: int = 0, title: str = "") -> Figure:
+def envelope_figure(an: Analysis, link: int = 0, title: str = "") -> Figure:
     """Sizes of the successive swing extremes (deg) against time: how fast the motion decays
-    in the measurement and in each model."""
+    in the measurement and in each model.
+
+    Parameters
+    ----------
+    an : passym.experiments.analyse.Analysis
+        The analysis: ``envelopes(link)`` gives the (times in s, |angle − rest| in rad) of
+        the extremes of the measurement and of each model.
+    link : int, optional
+        Link index (0-based).
+    title : str, optional
+        Axes title; default "decay envelope".
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Extreme sizes (deg) against time since release (s).
+    """
     fig = new_figure(8.0, 4.0)
     ax = fig.add_subplot()
     env = an.envelopes(link)
@@ -154,13 +223,32 @@ def envelope_figure(an, link: int = 0, title: str = "") -> Figure:
 
 
 def tracking_error_figure(
-    t: np.ndarray,
-    truth: np.ndarray,
-    tracked: np.ndarray,
-    lost: np.ndarray | None = None,
+    t: npt.NDArray[np.float64],
+    truth: npt.NDArray[np.float64],
+    tracked: npt.NDArray[np.float64],
+    lost: npt.NDArray[np.bool_] | None = None,
     title: str = "",
 ) -> Figure:
-    """Tracked − true angle (deg) per frame for each link; lost frames marked on the axis."""
+    """Tracked − true angle (deg) per frame for each link; lost frames marked on the axis.
+
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (m,)
+        Frame times (s).
+    truth : numpy.ndarray, shape (m, n)
+        True link angles (rad).
+    tracked : numpy.ndarray, shape (m, n)
+        Tracked link angles (rad).
+    lost : numpy.ndarray of bool, shape (m, n), optional
+        Frames where the tracker lost each link, marked on the zero line.
+    title : str, optional
+        Figure title; default "tracking error (tracked − true)".
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel per link, error in degrees against time in s.
+    """
     n = truth.shape[1]
     fig = new_figure(10.5, 2.0 * n + 0.9)
     axes = _axes(fig, n)
@@ -187,7 +275,24 @@ def tracking_error_figure(
 def amplitude_bar_figure(
     labels: Sequence[str], identical: Sequence[float], bearing: Sequence[float], title: str = ""
 ) -> Figure:
-    """End amplitudes (deg) of matched systems with identical torques vs the same bearing."""
+    """End amplitudes (deg) of matched systems with identical torques vs the same bearing.
+
+    Parameters
+    ----------
+    labels : sequence of str
+        System names, one per bar pair.
+    identical : sequence of float
+        End amplitude (rad) of each system with identical joint torques.
+    bearing : sequence of float
+        End amplitude (rad) of each system with the same (load-scaled Coulomb) bearing.
+    title : str, optional
+        Axes title; default "matched kinematics need matched torques".
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Paired bars of the end amplitudes in degrees.
+    """
     fig = new_figure(8.0, 3.6)
     ax = fig.add_subplot()
     x = np.arange(len(labels))

@@ -8,11 +8,15 @@ heel strikes are solid vertical lines, toe-offs dashed; the analysis window is s
 from __future__ import annotations
 
 import io
+from typing import TYPE_CHECKING
 
 import numpy as np
 from matplotlib.figure import Figure
 
 from .chains import new_figure
+
+if TYPE_CHECKING:
+    from ..gait.trial import TrialAnalysis
 
 SIDE_COLOUR = {"left": "C0", "right": "C3", None: "0.5"}
 BARS = (
@@ -25,10 +29,26 @@ BARS = (
 )
 
 
-def trial_figure(analysis, title: str = "", *, fig: Figure | None = None) -> Figure:
+def trial_figure(analysis: TrialAnalysis, title: str = "", *, fig: Figure | None = None) -> Figure:
     """Vertical and AP plate forces with events, heel AP trajectories and per-side bars.
 
     ``analysis`` is a :class:`passym.gait.trial.TrialAnalysis`.
+
+    Parameters
+    ----------
+    analysis : passym.gait.trial.TrialAnalysis
+        The analysed trial: its ``series`` (plate forces in N on the analog clock, heel and
+        pelvis AP positions in m, events and the analysis window in s) and its ``report``.
+    title : str, optional
+        Heading of the figure title; default the report's file name.
+    fig : matplotlib.figure.Figure, optional
+        Empty figure to draw on; by default a new 11 × 10 inch one.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three time panels (vertical GRF, AP GRF, heel AP position) above one bar panel per
+        measure (left/right mean ± SD).
     """
     s = analysis.series
     rep = analysis.report
@@ -124,7 +144,22 @@ def trial_figure(analysis, title: str = "", *, fig: Figure | None = None) -> Fig
 
 
 def figure_bytes(fig: Figure, fmt: str = "png", dpi: int = 110) -> bytes:
-    """Render ``fig`` in ``fmt`` (png, pdf or svg)."""
+    """Render ``fig`` in ``fmt`` (png, pdf or svg).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure to render.
+    fmt : str, optional
+        File format: ``"png"``, ``"pdf"`` or ``"svg"``.
+    dpi : int, optional
+        Resolution (dots per inch) of raster output.
+
+    Returns
+    -------
+    bytes
+        The rendered file's content.
+    """
     buf = io.BytesIO()
     fig.savefig(buf, format=fmt, dpi=dpi)
     return buf.getvalue()

@@ -68,6 +68,22 @@ def combination_bars(
     One panel per measure; one bar per setting (``L`` leg-length level, ``W`` weight level,
     ``D`` with the distraction device, orange), mean ± SD over subjects and repeats (the two
     baseline sessions 1 and 14 are pooled).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Per-session outcomes of :func:`passym.gait.study.run_study`: columns
+        ``leg_length``, ``weight``, ``distraction`` and ``<measure>_asym`` (%).
+    measures : sequence of str, optional
+        Measures to show (``step_length``, ``step_time``, ``vertical``, ``push_off``,
+        ``braking``); default every one with an ``_asym`` column in ``table``.
+    fig : matplotlib.figure.Figure, optional
+        Empty figure to draw on; by default a new one.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel of bars (asymmetry in %) per measure, two columns when more than two.
     """
     measures = list(measures or [m for m in _MEASURE_LABELS if f"{m}_asym" in table])
     settings = _settings(table)
@@ -77,7 +93,7 @@ def combination_bars(
     fig = fig or new_figure(11.0, 2.6 * nrows + 0.6)
     axes = np.atleast_1d(fig.subplots(nrows, ncols, squeeze=False)).ravel()
     x = np.arange(len(settings))
-    for ax, m in zip(axes, measures, strict=False):
+    for ax, m in zip(axes, measures, strict=False):  # spare panels are hidden below
         stats = [_mean_sd(_select(table, s)[f"{m}_asym"]) for s in settings]
         ax.bar(
             x,
@@ -113,6 +129,21 @@ def distraction_bars(
 
     One panel per measure; for each (leg length, weight) setting that has sessions with and
     without the device, a grey (conscious) and an orange (distracted) bar, mean ± SD.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Per-session outcomes of :func:`passym.gait.study.run_study`: columns
+        ``leg_length``, ``weight``, ``distraction`` and ``<measure>_asym`` (%).
+    measures : sequence of str, optional
+        Measures to show, one panel each.
+    fig : matplotlib.figure.Figure, optional
+        Empty figure to draw on; by default a new one.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel of paired bars (asymmetry in %) per measure.
     """
     pairs = [
         (lg, w)
@@ -124,7 +155,7 @@ def distraction_bars(
     axes = np.atleast_1d(fig.subplots(1, len(measures), squeeze=False)).ravel()
     x = np.arange(len(pairs))
     width = 0.38
-    for ax, m in zip(axes, measures, strict=False):
+    for ax, m in zip(axes, measures, strict=True):
         for k, device in enumerate(("none", "included")):
             stats = [_mean_sd(_select(table, (lg, w, device))[f"{m}_asym"]) for lg, w in pairs]
             ax.bar(
@@ -155,7 +186,23 @@ def leg_weight_3d(
     fig: Figure | None = None,
 ) -> Figure:
     """Fig 4.7: mean asymmetry over leg-length level × weight level (0 none, 1 small,
-    2 large), 3-D bars, sessions without the distraction device."""
+    2 large), 3-D bars, sessions without the distraction device.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Per-session outcomes of :func:`passym.gait.study.run_study`: columns
+        ``leg_length``, ``weight``, ``distraction`` and ``<measure>_asym`` (%).
+    measures : sequence of str, optional
+        Measures to show, one 3-D panel each.
+    fig : matplotlib.figure.Figure, optional
+        Empty figure to draw on; by default a new one.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One 3-D bar panel (mean asymmetry in %) per measure.
+    """
     conscious = table[table["distraction"].astype(str) == "none"]
     fig = fig or new_figure(5.4 * len(measures), 4.8)
     for k, m in enumerate(measures):
@@ -211,6 +258,22 @@ def force_curves(
     ``curves[i][side]`` is the vertical force (N) of the session in row position ``i`` of
     ``table``, sampled evenly from 0 to 100 % of stance; one panel per side (non-dominant,
     dominant), one line per setting, averaged over its sessions.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Per-session outcomes of :func:`passym.gait.study.run_study`: columns
+        ``leg_length``, ``weight``, ``distraction`` and ``<measure>_asym`` (%).
+    curves : mapping of int to mapping of str to numpy.ndarray
+        ``curves[i][side]``: vertical force (N), shape (k,), of the session in row position
+        ``i`` of ``table`` on side ``"nondominant"`` or ``"dominant"``.
+    fig : matplotlib.figure.Figure, optional
+        Empty figure to draw on; by default a new one.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two panels (non-dominant, dominant side): force (N) against stance (%).
     """
     fig = fig or new_figure(11.0, 4.2)
     axes = fig.subplots(1, 2, sharey=True)
@@ -220,7 +283,7 @@ def force_curves(
         tuple(str(v) for v in k)
         for k in table[["leg_length", "weight", "distraction"]].itertuples(index=False)
     ]
-    for ax, side in zip(axes, ("nondominant", "dominant"), strict=False):
+    for ax, side in zip(axes, ("nondominant", "dominant"), strict=True):
         for k, s in enumerate(settings):
             rows = [c[side] for i, c in curves.items() if side in c and keys[i] == s]
             if not rows:

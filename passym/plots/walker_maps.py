@@ -14,28 +14,59 @@ Slopes in degrees, angles in rad, rates in rad/s, lengths in m.
 from __future__ import annotations
 
 import math
+from collections.abc import Hashable
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
+import numpy.typing as npt
+from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
-from .chains import new_figure
+from .chains import _figure_of, new_figure
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from ..walkers.basin import BasinMap
+    from ..walkers.space import Space
+    from ..walkers.sweep import Continuation, Diagram, SweepResult
 
 __all__ = ["basin_figure", "bifurcation_figure", "floquet_figure", "sweep_figure"]
 
 
-def _ax(ax: Axes | None, width=8.0, height=4.5) -> Axes:
+def _ax(ax: Axes | None, width: float = 8.0, height: float = 4.5) -> Axes:
     return ax if ax is not None else new_figure(width, height).add_subplot()
 
 
-def bifurcation_figure(result, *, ax: Axes | None = None, title: str = "") -> Figure:
+def bifurcation_figure(
+    result: SweepResult | Diagram, *, ax: Axes | None = None, title: str = ""
+) -> Figure:
     """Step lengths of the iterated map against slope, from a
-    :class:`~passym.walkers.sweep.SweepResult` (or a ``Diagram``)."""
+    :class:`~passym.walkers.sweep.SweepResult` (or a ``Diagram``).
+
+    Parameters
+    ----------
+    result : passym.walkers.sweep.SweepResult or passym.walkers.sweep.Diagram
+        The sweep (its ``diagram`` and ``continuation``, either may be missing) or a bare
+        diagram; slopes in rad, step lengths in m.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; by default a new figure with one axes.
+    title : str, optional
+        Axes title; default "Bifurcation diagram".
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure holding the axes: step length (m) against slope (deg), the followed
+        period-one gait (solid where stable, dashed where not) and the period doubling.
+    """
     ax = _ax(ax)
-    dia = getattr(result, "diagram", result)
-    cont = getattr(result, "continuation", None)
+    # a SweepResult carries both (either may be None); a bare Diagram has no continuation
+    dia = cast("Diagram | None", getattr(result, "diagram", result))
+    cont = cast("Continuation | None", getattr(result, "continuation", None))
     if dia is not None:
         deg = np.degrees(dia.slopes)
         xs = np.repeat(deg, dia.lengths.shape[1])
@@ -76,13 +107,32 @@ def bifurcation_figure(result, *, ax: Axes | None = None, title: str = "") -> Fi
     ax.set_ylabel("step length (m)")
     ax.set_title(title or "Bifurcation diagram")
     ax.legend(loc="best", fontsize="small")
-    return ax.figure
+    return _figure_of(ax)
 
 
-def floquet_figure(result, *, ax: Axes | None = None, title: str = "") -> Figure:
-    """|λ| (solid) and Re λ (dotted) of every Floquet multiplier against slope."""
+def floquet_figure(
+    result: SweepResult | Continuation, *, ax: Axes | None = None, title: str = ""
+) -> Figure:
+    """|λ| (solid) and Re λ (dotted) of every Floquet multiplier against slope.
+
+    Parameters
+    ----------
+    result : passym.walkers.sweep.SweepResult or passym.walkers.sweep.Continuation
+        The sweep (its ``continuation`` is used) or a bare continuation: ``slopes`` (n,)
+        in rad, ``floquet`` (n, 3) complex multipliers.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; by default a new figure with one axes.
+    title : str, optional
+        Axes title; default "Floquet multipliers of the followed gait".
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure holding the axes: multipliers (dimensionless) against slope (deg), with
+        the ±1 lines and the period doubling (λ = −1) marked.
+    """
     ax = _ax(ax)
-    cont = getattr(result, "continuation", result)
+    cont = cast("Continuation", getattr(result, "continuation", result))
     deg = np.degrees(cont.slopes)
     for k in range(cont.floquet.shape[1]):
         lam = cont.floquet[:, k]
@@ -99,11 +149,24 @@ def floquet_figure(result, *, ax: Axes | None = None, title: str = "") -> Figure
     ax.set_ylabel("Floquet multiplier")
     ax.set_title(title or "Floquet multipliers of the followed gait")
     ax.legend(loc="best", fontsize="small", ncol=2)
-    return ax.figure
+    return _figure_of(ax)
 
 
-def sweep_figure(result, title: str = "") -> Figure:
-    """Bifurcation diagram above the Floquet multipliers (shared slope axis)."""
+def sweep_figure(result: SweepResult, title: str = "") -> Figure:
+    """Bifurcation diagram above the Floquet multipliers (shared slope axis).
+
+    Parameters
+    ----------
+    result : passym.walkers.sweep.SweepResult
+        The sweep (see :func:`bifurcation_figure` and :func:`floquet_figure`).
+    title : str, optional
+        Title of the upper panel; default "Bifurcation diagram".
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two panels sharing the slope axis (deg).
+    """
     fig = new_figure(8.0, 8.0)
     a1, a2 = fig.subplots(2, 1, sharex=True)
     bifurcation_figure(result, ax=a1, title=title or "Bifurcation diagram")
@@ -115,8 +178,26 @@ _BASIN_COLORS = {-1: "0.85", 0: "white", 1: "#1f77b4", 2: "#ff7f0e"}
 _BASIN_NAMES = {-1: "invalid", 0: "falls", 1: "converges to the gait", 2: "neither"}
 
 
-def basin_figure(bm, *, ax: Axes | None = None, title: str = "") -> Figure:
-    """Basin map of a :class:`~passym.walkers.basin.BasinMap` on (φ_st, φ̇_st)."""
+def basin_figure(bm: BasinMap, *, ax: Axes | None = None, title: str = "") -> Figure:
+    """Basin map of a :class:`~passym.walkers.basin.BasinMap` on (φ_st, φ̇_st).
+
+    Parameters
+    ----------
+    bm : passym.walkers.basin.BasinMap
+        The basin: grid ``phi_st`` (n1,) in rad and ``rate_st`` (n2,) in rad/s, ``label``
+        (n2, n1) codes (−1 invalid, 0 falls, 1 converges to the gait, 2 neither), and the
+        gait's section point ``cycle.x``.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; by default a new 7 × 6 inch figure.
+    title : str, optional
+        Axes title; default names the swing rate, step limit and tolerance of the map.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure holding the axes: the label map over post-impact stance angle (rad) and
+        rate (rad/s), the gait marked with a cross.
+    """
     ax = _ax(ax, 7.0, 6.0)
     codes = [-1, 0, 1, 2]
     cmap = ListedColormap([_BASIN_COLORS[c] for c in codes])
@@ -136,7 +217,7 @@ def basin_figure(bm, *, ax: Axes | None = None, title: str = "") -> Figure:
     x = bm.cycle.x
     ax.plot([x[0]], [x[1]], "k+", markersize=12, mew=1.5, label="gait")
     present = [c for c in codes if np.any(bm.label == c)]
-    handles = [
+    handles: list[Artist] = [
         Patch(facecolor=_BASIN_COLORS[c], edgecolor="0.3", label=_BASIN_NAMES[c]) for c in present
     ]
     handles.append(ax.lines[-1])
@@ -148,11 +229,38 @@ def basin_figure(bm, *, ax: Axes | None = None, title: str = "") -> Figure:
         or f"Basin of attraction (φ̇_sw = {bm.rate_sw:.4g} rad/s, "
         f"{bm.max_steps} steps, tol {bm.tol:g})"
     )
-    return ax.figure
+    return _figure_of(ax)
 
 
-def pareto_figure(df, space, front, chosen, floor: float = 1e-12):
-    """Search candidates: KMC residual vs gait distance, Pareto front and the chosen match."""
+def pareto_figure(
+    df: pd.DataFrame,
+    space: Space,
+    front: npt.NDArray[np.intp],
+    chosen: Hashable | None,
+    floor: float = 1e-12,
+) -> Figure:
+    """Search candidates: KMC residual vs gait distance, Pareto front and the chosen match.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        Search results, one row per candidate: ``status``, ``kmc_residual`` and
+        ``gait_distance`` (relative, dimensionless), ``stable`` and ``index``.
+    space : passym.walkers.space.Space
+        The search space; its ``thresholds`` (``kmc``, ``gait``) are drawn as lines.
+    front : numpy.ndarray of int, shape (k,)
+        Positions of the Pareto-front candidates among the rows of ``df`` whose status is
+        ``"ok"`` (:func:`passym.walkers.search.pareto_front`).
+    chosen : hashable or None
+        Index label in ``df`` of the chosen candidate, marked with a star; None for none.
+    floor : float, optional
+        Values below this are drawn at it (log axes).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Gait distance against KMC residual on log axes.
+    """
     from .chains import new_figure
 
     fig = new_figure(7.5, 5.5)

@@ -18,24 +18,39 @@ import os
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
 from matplotlib.animation import PillowWriter
+from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from ..walkers.model import LEFT, RIGHT, Walker, other
-from .chains import new_figure
+from .chains import _figure_of, new_figure
+
+if TYPE_CHECKING:
+    from ..walkers.gait import StepTrajectory
+
+_Vec = npt.NDArray[np.float64]
+#: A line style: a matplotlib name ("-") or an (offset, dash pattern) tuple.
+_LineStyle = str | tuple[int, tuple[int, ...]]
 
 #: Colour of a step by its stance leg (and of that leg in sketches).
 SIDE_COLOURS = {LEFT: "C0", RIGHT: "C3"}
 
 
-def _walker_angles(walker: Walker, y: np.ndarray) -> np.ndarray:
+def _wrap(a: _Vec) -> _Vec:
+    """Angles (rad) wrapped into [−π, π)."""
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def _walker_angles(walker: Walker, y: npt.ArrayLike) -> _Vec:
     """(n, 4) chain states -> (n, 4) walker angles and rates ``[φ_st, φ_sw, φ̇_st, φ̇_sw]``."""
     y = np.atleast_2d(np.asarray(y, dtype=float))
-    wrap = lambda a: (a + math.pi) % (2 * math.pi) - math.pi  # noqa: E731
+    wrap = _wrap
     g = walker.slope
     return np.column_stack((wrap(y[:, 0] - math.pi + g), wrap(y[:, 1] + g), y[:, 2], y[:, 3]))
 
@@ -44,7 +59,7 @@ def _label(walker: Walker, default: str) -> str:
     return walker.name or default
 
 
-def _common_grid(ta: np.ndarray, tb: np.ndarray) -> np.ndarray:
+def _common_grid(ta: _Vec, tb: _Vec) -> _Vec:
     """Times (s) covered by both samplings, at the finer of the two spacings."""
     end = min(ta[-1], tb[-1])
     spacing = [float(np.min(np.diff(t))) for t in (ta, tb) if t.size > 1]
@@ -53,27 +68,30 @@ def _common_grid(ta: np.ndarray, tb: np.ndarray) -> np.ndarray:
     return np.linspace(0.0, end, n)
 
 
-def _resample(t: np.ndarray, phi: np.ndarray, grid: np.ndarray) -> np.ndarray:
+def _resample(t: _Vec, phi: _Vec, grid: _Vec) -> _Vec:
     return np.column_stack([np.interp(grid, t, phi[:, i]) for i in range(phi.shape[1])])
 
 
-def _pairs(trajs_a: Sequence, trajs_b: Sequence | None) -> list[tuple[int, object, object]]:
+def _pairs(
+    trajs_a: Sequence[StepTrajectory], trajs_b: Sequence[StepTrajectory] | None
+) -> list[tuple[int, StepTrajectory, StepTrajectory]]:
     """Step pairs whose angle difference is drawn: matching steps of two walks, or, for one
     walk, each step and the next (opposite stance) one, i.e. the gait's left/right asymmetry."""
     if trajs_b is not None:
+        # the walks may differ in length (one fell): pair the steps both have
         return [(k, a, b) for k, (a, b) in enumerate(zip(trajs_a, trajs_b, strict=False))]
     return [
         (k, a, b)
-        for k, (a, b) in enumerate(zip(trajs_a[:-1], trajs_a[1:], strict=False))
+        for k, (a, b) in enumerate(zip(trajs_a[:-1], trajs_a[1:], strict=True))
         if a.stance != b.stance
     ]
 
 
 def joint_angle_overlay(
     walker_a: Walker,
-    trajs_a: Sequence,
+    trajs_a: Sequence[StepTrajectory],
     walker_b: Walker | None = None,
-    trajs_b: Sequence | None = None,
+    trajs_b: Sequence[StepTrajectory] | None = None,
     *,
     title: str = "",
     fig: Figure | None = None,
@@ -89,14 +107,30 @@ def joint_angle_overlay(
 
     Parameters
     ----------
-    walker_a, trajs_a
-        The walker and its sampled steps (:func:`passym.walkers.gait.sample_walk`).
-    walker_b, trajs_b
-        Optional second walker and its steps, for comparison.
+    walker_a : passym.walkers.model.Walker
+        The walker (its slope converts chain angles to walker angles).
+    trajs_a : sequence of passym.walkers.gait.StepTrajectory
+        Its sampled steps (:func:`passym.walkers.gait.sample_walk`): times ``t`` (s) from
+        each step's impact and chain states ``y`` (len(t), 4), angles in rad and rates in
+        rad/s. At least one step.
+    walker_b : passym.walkers.model.Walker, optional
+        Second walker, for comparison; give it together with ``trajs_b``.
+    trajs_b : sequence of passym.walkers.gait.StepTrajectory, optional
+        The second walker's sampled steps.
+    title : str, optional
+        Figure title; default "joint angles: <A>" (" vs <B>").
+    fig : matplotlib.figure.Figure, optional
+        Empty figure to draw on; by default a new 9 × 7.5 inch one.
 
     Returns
     -------
     matplotlib.figure.Figure
+        Three panels sharing the time axis (s): φ_st, φ_sw and their difference, in degrees.
+
+    Raises
+    ------
+    ValueError
+        If only one of ``walker_b`` and ``trajs_b`` is given, or ``trajs_a`` is empty.
     """
     if (walker_b is None) != (trajs_b is None):
         raise ValueError("give both walker_b and trajs_b, or neither")
@@ -104,8 +138,10 @@ def joint_angle_overlay(
         raise ValueError("no steps to plot")
     fig = fig or new_figure(9.0, 7.5)
     ax_st, ax_sw, ax_d = fig.subplots(3, 1, sharex=True)
-    runs = [(walker_a, trajs_a, "-", 1.8)]
-    if walker_b is not None:
+    runs: list[tuple[Walker, Sequence[StepTrajectory], _LineStyle, float]] = [
+        (walker_a, trajs_a, "-", 1.8)
+    ]
+    if walker_b is not None and trajs_b is not None:
         runs.append((walker_b, trajs_b, (0, (5, 3)), 1.4))
     for walker, trajs, ls, lw in runs:
         for tr in trajs:
@@ -168,24 +204,52 @@ def joint_angle_overlay(
 
 
 def joint_angle_figure(
-    walker: Walker, trajectories: Sequence, *, compare: tuple | None = None, title: str = ""
+    walker: Walker,
+    trajectories: Sequence[StepTrajectory],
+    *,
+    compare: tuple[Walker, Sequence[StepTrajectory]] | None = None,
+    title: str = "",
 ) -> Figure:
     """Joint angles of one walk, steps overlaid by stance side; ``compare=(walker_b, trajs_b)``
-    adds a second walker dashed. See :func:`joint_angle_overlay`."""
+    adds a second walker dashed. See :func:`joint_angle_overlay`.
+
+    Parameters
+    ----------
+    walker : passym.walkers.model.Walker
+        The walker.
+    trajectories : sequence of passym.walkers.gait.StepTrajectory
+        Its sampled steps (times in s, chain states in rad and rad/s).
+    compare : tuple of (Walker, sequence of StepTrajectory), optional
+        A second walker and its sampled steps, drawn dashed.
+    title : str, optional
+        Figure title (see :func:`joint_angle_overlay`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure of :func:`joint_angle_overlay`.
+    """
     wb, tb = compare if compare is not None else (None, None)
     return joint_angle_overlay(walker, trajectories, wb, tb, title=title)
 
 
-def _points(walker: Walker, state: np.ndarray, foot_x: float, stance: str):
+def _along(th: float) -> _Vec:
+    """Unit vector along a link at angle ``th`` (rad) from the downward vertical."""
+    return np.array([math.sin(th), -math.cos(th)])
+
+
+def _points(
+    walker: Walker, state: _Vec, foot_x: float, stance: str
+) -> tuple[_Vec, _Vec, _Vec, dict[str, list[tuple[_Vec, float]]]]:
     """World positions (m) of the stance foot, hip, swing foot, and the leg masses."""
     g = walker.slope
     foot = foot_x * np.array([math.cos(g), -math.sin(g)])
     th1, th2 = float(state[0]), float(state[1])
-    e = lambda th: np.array([math.sin(th), -math.cos(th)])  # noqa: E731  along the link
+    e = _along  # along the link
     L_st, L_sw = walker.leg(stance).length, walker.leg(other(stance)).length
     hip = foot + L_st * e(th1)
     swing_foot = hip + L_sw * e(th2)
-    masses = {}
+    masses: dict[str, list[tuple[_Vec, float]]] = {}
     for side, th in ((stance, th1), (other(stance), th2)):
         d = -e(th) if side == stance else e(th)  # hip -> foot
         rot = np.array([-d[1], d[0]])
@@ -196,14 +260,14 @@ def _points(walker: Walker, state: np.ndarray, foot_x: float, stance: str):
 
 
 def _draw_walker(
-    ax: Axes, walker: Walker, state: np.ndarray, foot_x: float, stance: str, max_marker: float
-) -> list:
+    ax: Axes, walker: Walker, state: npt.ArrayLike, foot_x: float, stance: str, max_marker: float
+) -> list[Artist]:
     """Legs, masses and feet of the walker (no slope); returns the artists drawn."""
     foot, hip, swing_foot, masses = _points(walker, np.asarray(state, dtype=float), foot_x, stance)
     heaviest = max(
         [walker.hip_mass] + [p.mass for side in (LEFT, RIGHT) for p in walker.leg(side).masses]
     )
-    art: list = []
+    art: list[Artist] = []
     for side, end, lw, alpha in ((stance, foot, 4.0, 1.0), (other(stance), swing_foot, 2.2, 0.55)):
         c = SIDE_COLOURS[side]
         art += ax.plot(
@@ -284,6 +348,32 @@ def walker_frame(
     colour, hip dark grey) are discs of area proportional to mass, relative to the heaviest,
     the stance foot a black triangle. Coordinates in metres, world frame (x forward, y up).
     Returns the axes' figure.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Axes to draw on.
+    walker : passym.walkers.model.Walker
+        The walker (leg lengths in m, masses in kg, slope γ in rad).
+    state : sequence of float
+        Chain state ``[θ1, θ2, θ̇1, θ̇2]``: stance- and swing-link angles (rad) from the
+        downward vertical and their rates (rad/s); only the angles are drawn.
+    foot_x : float, optional
+        Position of the stance foot down the slope (m).
+    stance : str, optional
+        Stance leg, ``"left"`` or ``"right"``.
+    max_marker : float, optional
+        Marker area (points²) of the heaviest point mass; the others are scaled by mass.
+    slope_extent : float, optional
+        Length of slope drawn either side of the stance foot (m); default 2.5 leg lengths.
+    time : float, optional
+        Time (s) shown in the axes title with the walker's name and stance side; no title
+        if None.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure holding the axes.
     """
     L = max(walker.left.length, walker.right.length)
     span = slope_extent if slope_extent is not None else 2.5 * L
@@ -296,12 +386,15 @@ def walker_frame(
         ax.set_title(
             f"{walker.name or 'walker'}: {stance} stance, t = {time:.2f} s", fontsize="small"
         )
-    return ax.figure
+    return _figure_of(ax)
 
 
-def _frames(trajectories: Sequence, fps: float, frames_per_step: int | None):
+def _frames(
+    trajectories: Sequence[StepTrajectory], fps: float, frames_per_step: int | None
+) -> list[tuple[int, float, float, _Vec]]:
     """(step index, time within the step, global time, chain state) of every frame."""
-    out, t0 = [], 0.0
+    out: list[tuple[int, float, float, _Vec]] = []
+    t0 = 0.0
     for k, tr in enumerate(trajectories):
         T = float(tr.t[-1])
         if frames_per_step is not None:
@@ -317,7 +410,7 @@ def _frames(trajectories: Sequence, fps: float, frames_per_step: int | None):
 
 def animate_walk(
     walker: Walker,
-    trajectories: Sequence,
+    trajectories: Sequence[StepTrajectory],
     path: str | os.PathLike[str],
     fps: float = 30,
     *,
@@ -335,10 +428,36 @@ def animate_walk(
     a temporary file in the same folder and renamed into place, so a half-written file never
     appears at ``path``.
 
+    Parameters
+    ----------
+    walker : passym.walkers.model.Walker
+        The walker.
+    trajectories : sequence of passym.walkers.gait.StepTrajectory
+        Its sampled steps: times ``t`` (s) from each impact, chain states ``y`` (len(t), 4)
+        in rad and rad/s, ``stance`` side and stance-foot position ``foot_x`` (m). At least
+        one step.
+    path : str or os.PathLike
+        The GIF file to write (its folder is created if needed).
+    fps : float, optional
+        Frames per second of the GIF (and of the real-time sampling), positive.
+    dpi : int, optional
+        Resolution of the frames (dots per inch).
+    frames_per_step : int, optional
+        Fixed number of frames per step instead of real-time sampling.
+    window : float, optional
+        Half-width of the view around the hip (m); default 1.2 leg lengths.
+    size : tuple of (float, float), optional
+        Figure width and height (inches).
+
     Returns
     -------
     pathlib.Path
         The written file.
+
+    Raises
+    ------
+    ValueError
+        If ``fps`` is not positive or there are no steps.
     """
     if fps <= 0:
         raise ValueError(f"fps must be positive, got {fps}")
@@ -357,12 +476,13 @@ def animate_walk(
     end = trajectories[-1].foot_x + 2 * L
     _draw_slope(ax, walker, -half - L, end + half + L, marks=0.5)  # ticks every 0.5 m
     label = fig.text(0.5, 0.95, "", ha="center", va="center", fontsize="small")
-    writer = PillowWriter(fps=fps)
+    # matplotlib's stubs say int, but PillowWriter only uses 1000 / fps (the frame duration)
+    writer = PillowWriter(fps=fps)  # type: ignore[arg-type]
     fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".gif", dir=p.parent)
     os.close(fd)
     try:
         with writer.saving(fig, tmp, dpi):
-            drawn: list = []
+            drawn: list[Artist] = []
             for k, _t, t_total, y in frames:
                 tr = trajectories[k]
                 for artist in drawn:
@@ -389,18 +509,39 @@ def animate_walk(
     return p
 
 
-def phase_portrait_figure(walker: Walker, trajectories: Sequence, *, title: str = "") -> Figure:
+def phase_portrait_figure(
+    walker: Walker, trajectories: Sequence[StepTrajectory], *, title: str = ""
+) -> Figure:
     """Limit-cycle phase portrait: each leg's angle φ (deg) against its rate φ̇ (deg/s).
 
     One panel per leg (left, right). A leg's angle is continuous through an impact (it only
     changes role), its rate jumps: stance phases are drawn solid, swing phases dashed, the
     impact jumps as thin grey lines, and the first state as a dot. A periodic gait closes on
     itself; a period-one symmetric gait draws the same loop in both panels.
+
+    Parameters
+    ----------
+    walker : passym.walkers.model.Walker
+        The walker (its slope converts chain angles to walker angles).
+    trajectories : sequence of passym.walkers.gait.StepTrajectory
+        Its sampled steps, in walking order (chain states in rad and rad/s). At least one.
+    title : str, optional
+        Figure title; default "phase portrait: <walker name>".
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two panels (left and right leg): rate (deg/s) against angle (deg).
+
+    Raises
+    ------
+    ValueError
+        If there are no steps.
     """
     if not trajectories:
         raise ValueError("no steps to plot")
     fig = new_figure(9.0, 4.2)
-    axes = dict(zip((LEFT, RIGHT), fig.subplots(1, 2, sharey=True), strict=False))
+    axes = dict(zip((LEFT, RIGHT), fig.subplots(1, 2, sharey=True), strict=True))
     last: dict[str, tuple[float, float]] = {}
     for k, tr in enumerate(trajectories):
         phi = np.degrees(_walker_angles(walker, tr.y))
