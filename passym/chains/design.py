@@ -21,9 +21,11 @@ the pivot, ``c{i},{p}`` its offset across (1-based, as in the thesis's m_ip, l_i
 from __future__ import annotations
 
 import re
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import NDArray
 from scipy.optimize import least_squares, minimize
 
 from .coefficients import coefficients
@@ -33,10 +35,32 @@ from .model import Chain, Link, PointMass
 _NAME = re.compile(r"^(m|l|c)_?(\d+),?(\d+)$")
 DESIGN_TOL = 1e-9
 
+FloatArray = NDArray[np.float64]
+#: A residual function of the design variables: ``fn(x) -> residuals``.
+ResidualFn = Callable[[FloatArray], FloatArray]
+
+
+def _lengths(chain: Chain) -> tuple[float, ...]:
+    """Link lengths l_1..l_{n-1} (m); :class:`Chain` guarantees they are set."""
+    return tuple(link.length or 0.0 for link in chain.links[:-1])
+
 
 @dataclass(frozen=True)
 class Parameter:
-    """One design variable: kind 'm' (kg), 'l' along (m) or 'c' across (m) of mass p on link i."""
+    """One design variable: kind 'm' (kg), 'l' along (m) or 'c' across (m) of mass p on link i.
+
+    Attributes
+    ----------
+    kind : str
+        ``"m"`` mass (kg), ``"l"`` distance along the link from its pivot (m) or ``"c"``
+        offset across it (m).
+    link : int
+        0-based link index.
+    index : int
+        0-based index of the point mass on its link.
+    lower, upper : float
+        Bounds of the variable (kg or m, as ``kind``).
+    """
 
     kind: str
     link: int  # 0-based
@@ -46,11 +70,43 @@ class Parameter:
 
     @property
     def name(self) -> str:
+        """The parameter's name, 1-based.
+
+        Returns
+        -------
+        str
+            E.g. ``"m1,2"`` for mass 2 on link 1.
+        """
         return f"{self.kind}{self.link + 1},{self.index + 1}"
 
 
 def parse_name(name: str, n: int, k: int) -> tuple[str, int, int]:
-    """'m1,2' / 'm12' / 'm_12' -> ('m', 0, 1); checks the indices against n links, k masses."""
+    """'m1,2' / 'm12' / 'm_12' -> ('m', 0, 1); checks the indices against n links, k masses.
+
+    Parameters
+    ----------
+    name : str
+        Parameter name: kind ``m``, ``l`` or ``c``, then the 1-based link and mass indices
+        (the comma may be left out when both are below 10).
+    n : int
+        Number of links.
+    k : int
+        Number of point masses per link.
+
+    Returns
+    -------
+    kind : str
+        ``"m"``, ``"l"`` or ``"c"``.
+    link : int
+        0-based link index.
+    index : int
+        0-based mass index.
+
+    Raises
+    ------
+    ValueError
+        On a malformed or ambiguous name or an index out of range.
+    """
     m = _NAME.match(name.strip())
     if not m:
         raise ValueError(f"{name!r} is not a design parameter (use m1,2, l1,2 or c1,2)")
@@ -63,12 +119,26 @@ def parse_name(name: str, n: int, k: int) -> tuple[str, int, int]:
     return kind, i, p
 
 
-def target_vector(chain: Chain, names: list[str]) -> np.ndarray:
+def target_vector(chain: Chain, names: list[str]) -> FloatArray:
+    """The KMCs ``names`` of ``chain`` as an array (a name the chain lacks counts as 0).
+
+    Parameters
+    ----------
+    chain : Chain
+        The chain.
+    names : list of str
+        KMC names, e.g. from :func:`~passym.chains.independence.independent_names`.
+
+    Returns
+    -------
+    numpy.ndarray, shape (len(names),)
+        The values (kg·m² for M, kg·m for G).
+    """
     kmc = coefficients(chain).kmc()
     return np.array([kmc.get(nm, 0.0) for nm in names])
 
 
-def _kmc_scales(chain: Chain, names: list[str]) -> np.ndarray:
+def _kmc_scales(chain: Chain, names: list[str]) -> FloatArray:
     """Magnitude each KMC residual is measured against (partners: their pair's magnitude)."""
     kmc = coefficients(chain).kmc()
     out = []
@@ -77,12 +147,32 @@ def _kmc_scales(chain: Chain, names: list[str]) -> np.ndarray:
             out.append(np.hypot(kmc[nm[:-1]], kmc.get(nm, 0.0)))
         else:
             out.append(abs(kmc[nm]))
-    return np.maximum(np.array(out), 1e-300)
+    scales: FloatArray = np.maximum(np.array(out), 1e-300)
+    return scales
 
 
 @dataclass(frozen=True)
 class Layout:
-    """Maps a parameter vector to a chain of K masses per link with fixed link lengths."""
+    """Maps a parameter vector to a chain of K masses per link with fixed link lengths.
+
+    Attributes
+    ----------
+    n : int
+        Number of links.
+    k : int
+        Number of point masses per link.
+    lengths : tuple of float
+        The n − 1 link lengths (m).
+    off_axis : bool
+        Whether offsets across the links are design variables.
+    gravity : float
+        Gravitational acceleration of the built chains (m/s²).
+    free : tuple of Parameter
+        The design variables, in the order of the parameter vector.
+    fixed : dict, default {}
+        ``(kind, link, index)`` (0-based) -> fixed value (kg or m) of every variable that is
+        not free.
+    """
 
     n: int
     k: int
@@ -90,11 +180,23 @@ class Layout:
     off_axis: bool
     gravity: float
     free: tuple[Parameter, ...]
-    fixed: dict = field(default_factory=dict)  # (kind, i, p) -> value
+    fixed: dict[tuple[str, int, int], float] = field(default_factory=dict)  # (kind, i, p) -> value
 
-    def build(self, x: np.ndarray) -> Chain:
+    def build(self, x: FloatArray) -> Chain:
+        """The chain of the parameter vector ``x``.
+
+        Parameters
+        ----------
+        x : numpy.ndarray, shape (len(free),)
+            Values of the free parameters (kg or m), in the order of ``free``.
+
+        Returns
+        -------
+        Chain
+            ``k`` point masses per link, the fixed link lengths and ``gravity``.
+        """
         vals = dict(self.fixed)
-        for prm, v in zip(self.free, x, strict=False):
+        for prm, v in zip(self.free, x, strict=True):
             vals[(prm.kind, prm.link, prm.index)] = float(v)
         links = []
         for i in range(self.n):
@@ -108,7 +210,21 @@ class Layout:
 
 @dataclass(frozen=True)
 class Design:
-    """One designed chain with its KMC residuals (relative to the target's)."""
+    """One designed chain with its KMC residuals (relative to the target's).
+
+    Attributes
+    ----------
+    chain : Chain
+        The designed chain.
+    residuals : dict of str to float
+        Relative residual of each independent KMC against the target (dimensionless).
+    max_residual : float
+        The largest of ``residuals``.
+    rounded : Chain or None, default None
+        The design rounded to workshop precision, when asked for.
+    rounded_residuals : dict of str to float or None, default None
+        The residuals of ``rounded``.
+    """
 
     chain: Chain
     residuals: dict[str, float]
@@ -118,11 +234,38 @@ class Design:
 
     @property
     def rounded_max_residual(self) -> float | None:
+        """The largest residual of the rounded design.
+
+        Returns
+        -------
+        float or None
+            ``max(rounded_residuals)``; ``None`` without a rounded design.
+        """
         return max(self.rounded_residuals.values()) if self.rounded_residuals else None
 
 
 @dataclass(frozen=True)
 class DesignResult:
+    """Outcome of :func:`design_matched`.
+
+    Attributes
+    ----------
+    status : str
+        ``"ok"``, ``"partial"`` (fewer designs than asked) or ``"infeasible"``.
+    message : str
+        One-line summary.
+    designs : tuple of Design
+        The matched designs found.
+    family_dimension : int
+        Dimension of the solution family at the first solution (or at the best attempt).
+    free_parameters : tuple of str
+        Names of the design variables.
+    equations : tuple of str
+        The KMC names that were matched.
+    closest : Design or None, default None
+        The best attempt when infeasible.
+    """
+
     status: str  # "ok", "partial" (fewer than asked), "infeasible"
     message: str
     designs: tuple[Design, ...]
@@ -132,8 +275,10 @@ class DesignResult:
     closest: Design | None = None
 
 
-def _residual_fn(layout: Layout, names: list[str], target: np.ndarray, scales: np.ndarray):
-    def fn(x: np.ndarray) -> np.ndarray:
+def _residual_fn(
+    layout: Layout, names: list[str], target: FloatArray, scales: FloatArray
+) -> ResidualFn:
+    def fn(x: FloatArray) -> FloatArray:
         kmc = coefficients(layout.build(x)).kmc()
         vals = np.array([kmc.get(nm, 0.0) for nm in names])
         return (vals - target) / scales
@@ -144,22 +289,37 @@ def _residual_fn(layout: Layout, names: list[str], target: np.ndarray, scales: n
 def _residual_dict(chain: Chain, target: Chain, names: list[str]) -> dict[str, float]:
     a = np.array([coefficients(chain).kmc().get(nm, 0.0) for nm in names])
     t = target_vector(target, names)
-    return dict(zip(names, (np.abs(a - t) / _kmc_scales(target, names)).tolist(), strict=False))
+    return dict(zip(names, (np.abs(a - t) / _kmc_scales(target, names)).tolist(), strict=True))
 
 
 def round_chain(chain: Chain, mass_step: float, length_step: float) -> Chain:
-    """Round every mass to ``mass_step`` (kg) and mass position to ``length_step`` (m)."""
+    """Round every mass to ``mass_step`` (kg) and mass position to ``length_step`` (m).
 
-    def r(v: float, step: float) -> float:
+    Parameters
+    ----------
+    chain : Chain
+        The chain.
+    mass_step : float
+        Mass step (kg); 0 leaves masses as they are. A mass never rounds below one step.
+    length_step : float
+        Step of the positions along and across (m); 0 leaves them as they are.
+
+    Returns
+    -------
+    Chain
+        The rounded chain (link lengths, rods, gravity and name unchanged).
+    """
+
+    def _r(v: float, step: float) -> float:
         return float(np.round(v / step) * step) if step > 0 else v
 
     links = tuple(
         Link(
             tuple(
                 PointMass(
-                    max(r(p.mass, mass_step), mass_step or p.mass),
-                    r(p.along, length_step),
-                    r(p.across, length_step),
+                    max(_r(p.mass, mass_step), mass_step or p.mass),
+                    _r(p.along, length_step),
+                    _r(p.across, length_step),
                 )
                 for p in link.masses
             ),
@@ -184,22 +344,49 @@ def default_layout(
     Default bounds: masses in [1e-4, 2] × the target's total mass, positions in [0, l_i] on
     links with a length and [0, ``max_last_length``] on the last (default 1.2 × the farthest
     mass of the target's last link); offsets across within ±l_i/2.
+
+    Parameters
+    ----------
+    target : Chain
+        The chain whose link lengths, gravity and axis layout the design keeps.
+    k : int
+        Number of point masses per link.
+    fixed : dict of str to float or None, default None
+        Parameter name (e.g. ``"m1,1"``) -> SI value held fixed (kg or m).
+    bounds : dict of str to (float, float) or None, default None
+        Per-kind (``"m"``, ``"l"``, ``"c"``) or per-name ``(lower, upper)`` in SI; positions
+        along are always capped at the link's reach.
+    max_last_length : float or None, default None
+        Farthest position allowed on the last link (m).
+
+    Returns
+    -------
+    Layout
+        The free parameters with their bounds and the fixed values (offsets are fixed at 0
+        for an on-axis target).
+
+    Raises
+    ------
+    ValueError
+        On a bad parameter name or an empty bounds interval.
     """
     n = target.n
     fixed = dict(fixed or {})
     bounds = dict(bounds or {})
     total = target.total_mass
-    lengths = tuple(link.length for link in target.links[:-1])
+    lengths = _lengths(target)
     last = max_last_length or 1.2 * max(
         [p.along for p in target.links[-1].masses]
         + ([target.links[-1].rod.length] if target.links[-1].rod else [])
     )
-    fixed_vals: dict = {}
+    fixed_vals: dict[tuple[str, int, int], float] = {}
     for nm, v in fixed.items():
         fixed_vals[parse_name(nm, n, k)] = v
-    kind_bounds = {kind: bounds.pop(kind) for kind in ("m", "l", "c") if kind in bounds}
+    kind_bounds: dict[str, tuple[float, float]] = {
+        kind: bounds.pop(kind) for kind in ("m", "l", "c") if kind in bounds
+    }
     named_bounds = {parse_name(nm, n, k): b for nm, b in bounds.items()}
-    free = []
+    free: list[Parameter] = []
     kinds = ("m", "l", "c") if target.has_off_axis else ("m", "l")
     for i in range(n):
         reach = lengths[i] if i < n - 1 else last
@@ -227,7 +414,7 @@ def default_layout(
     return Layout(n, k, lengths, target.has_off_axis, target.gravity, tuple(free), fixed_vals)
 
 
-def _random_start(layout: Layout, rng: np.random.Generator) -> np.ndarray:
+def _random_start(layout: Layout, rng: np.random.Generator) -> FloatArray:
     x = []
     for prm in layout.free:
         if prm.kind == "m" and prm.lower > 0:
@@ -237,7 +424,7 @@ def _random_start(layout: Layout, rng: np.random.Generator) -> np.ndarray:
     return np.array(x)
 
 
-def _solve_from(fn, x0: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+def _solve_from(fn: ResidualFn, x0: FloatArray, lo: FloatArray, hi: FloatArray) -> FloatArray:
     x_scale = np.maximum(np.abs(x0), 1e-3 * (hi - lo))
     sol = least_squares(
         fn,
@@ -250,13 +437,27 @@ def _solve_from(fn, x0: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarra
         gtol=1e-15,
         max_nfev=2000,
     )
-    return sol.x
+    x: FloatArray = sol.x
+    return x
 
 
-def family_dimension(fn, x: np.ndarray) -> int:
+def family_dimension(fn: ResidualFn, x: FloatArray) -> int:
     """Dimension of the solution family of ``fn(x) = 0`` at a solution ``x``: the number of
     unknowns minus the numerical rank (gap 1e-7) of the central-difference Jacobian, each
-    column scaled by its variable's magnitude."""
+    column scaled by its variable's magnitude.
+
+    Parameters
+    ----------
+    fn : callable
+        ``fn(x) -> residuals``, a NumPy array of any length.
+    x : numpy.ndarray, shape (p,)
+        A solution (any units: each Jacobian column is scaled by ``|x_k|``).
+
+    Returns
+    -------
+    int
+        ``p`` minus the numerical rank of the Jacobian (0 for an isolated solution).
+    """
     h = 1e-7 * np.maximum(np.abs(x), 1e-6)
     cols = [
         (fn(x + e) - fn(x - e)) / (2 * hh) * max(abs(xx), 1e-6)
@@ -283,13 +484,25 @@ def design_matched(
 
     Parameters
     ----------
-    fixed
+    target : Chain
+        The chain to match; its link lengths and gravity are kept.
+    k : int
+        Number of point masses per link of the designs.
+    count : int, default 5
+        Number of different designs wanted.
+    seed : int, default 0
+        Seed of the random starts.
+    fixed : dict of str to float or None, default None
         Parameter name -> SI value held fixed (e.g. ``{"m1,1": 0.035}``).
-    bounds
+    bounds : dict of str to (float, float) or None, default None
         Per-kind (``"m"``, ``"l"``, ``"c"``) or per-name ``(lower, upper)`` in SI.
-    round_to
+    max_last_length : float or None, default None
+        Farthest position allowed on the last link (m); see :func:`default_layout`.
+    round_to : (float, float) or None, default None
         ``(mass step kg, length step m)``: also report each design rounded to workshop
         precision and the KMC error the rounding leaves.
+    max_starts : int or None, default None
+        Number of random starts tried at most (default ``40 * count + 40``).
 
     Returns
     -------
@@ -305,9 +518,10 @@ def design_matched(
     lo = np.array([p.lower for p in layout.free])
     hi = np.array([p.upper for p in layout.free])
     rng = np.random.default_rng(seed)
-    found: list[np.ndarray] = []
-    best_x, best_cost = None, np.inf
-    family = None
+    found: list[FloatArray] = []
+    best_x: FloatArray | None = None
+    best_cost = np.inf
+    family: int | None = None
     for _ in range(max_starts or 40 * count + 40):
         if len(found) >= count:
             break
@@ -366,7 +580,13 @@ def _value_of(chain: Chain, prm: Parameter) -> float:
     return {"m": p.mass, "l": p.along, "c": p.across}[prm.kind]
 
 
-def _make_design(chain: Chain, target: Chain, names, round_to, idx: int) -> Design:
+def _make_design(
+    chain: Chain,
+    target: Chain,
+    names: Sequence[str],
+    round_to: tuple[float, float] | None,
+    idx: int,
+) -> Design:
     base = target.name or "target"
     chain = Chain(chain.links, gravity=chain.gravity, name=f"design {idx} matched to {base}")
     res = _residual_dict(chain, target, list(names))
@@ -380,7 +600,15 @@ def _make_design(chain: Chain, target: Chain, names, round_to, idx: int) -> Desi
 
 @dataclass(frozen=True)
 class Addition:
-    """A mass to add on ``link`` (0-based) somewhere in [``lower``, ``upper``] along it (m)."""
+    """A mass to add on ``link`` (0-based) somewhere in [``lower``, ``upper``] along it (m).
+
+    Attributes
+    ----------
+    link : int
+        0-based link index.
+    lower, upper : float
+        Allowed distances from the link's pivot along the link (m).
+    """
 
     link: int
     lower: float
@@ -389,6 +617,27 @@ class Addition:
 
 @dataclass(frozen=True)
 class AdditionResult:
+    """Outcome of :func:`design_additions`.
+
+    Attributes
+    ----------
+    status : str
+        ``"ok"`` or ``"infeasible"``.
+    message : str
+        One-line summary.
+    chain : Chain
+        The existing chain with the added masses (the closest one when infeasible).
+    added : tuple of PointMass or None
+        Per :class:`Addition`, the mass to add (kg, at m along the link); ``None`` when
+        it is not needed.
+    total_added : float
+        Total added mass (kg).
+    scale : float
+        Factor on the target's KMCs that was matched (1 unless ``up_to_scale``).
+    residuals : dict of str to float
+        Relative residual of each independent KMC (dimensionless).
+    """
+
     status: str  # "ok" or "infeasible"
     message: str
     chain: Chain  # existing + added masses (the closest one when infeasible)
@@ -412,16 +661,44 @@ def design_additions(
 
     Minimises the total added mass subject to every independent KMC matching (or matching
     ``scale × target`` for a free ``scale`` when ``up_to_scale``, valid for passive motion).
+
+    Parameters
+    ----------
+    existing : Chain
+        The chain to add to; it must have the target's link lengths.
+    target : Chain
+        The chain whose KMCs are to be matched.
+    additions : list of Addition
+        Where masses may be added (on-axis, one per entry).
+    max_added : float or None, default None
+        Upper bound of each added mass (kg); default 5 × the target's total mass.
+    up_to_scale : bool, default False
+        Match ``scale × target`` for a free ``scale`` in [0.1, 10].
+    seed : int, default 0
+        Seed of the random starts.
+    starts : int, default 20
+        Number of random starts.
+
+    Returns
+    -------
+    AdditionResult
+        The masses to add and the resulting chain; ``"infeasible"`` (with the closest
+        attempt) when no additions within the limits match, or when the link lengths differ.
+
+    Raises
+    ------
+    ValueError
+        When the chains have different numbers of links.
     """
     if existing.n != target.n:
         raise ValueError("existing and target chains have different numbers of links")
-    for i, (a, b) in enumerate(zip(existing.links[:-1], target.links[:-1], strict=False)):
-        if abs(a.length - b.length) > 1e-12 * max(a.length, b.length):
+    for i, (la, lb) in enumerate(zip(_lengths(existing), _lengths(target), strict=True)):
+        if abs(la - lb) > 1e-12 * max(la, lb):
             names = independent_names(target.n, target.has_off_axis)
             return AdditionResult(
                 "infeasible",
-                f"link {i + 1} lengths differ ({a.length:g} vs "
-                f"{b.length:g} m); M{i + 1},{i + 2}/G{i + 2} equals the link "
+                f"link {i + 1} lengths differ ({la:g} vs "
+                f"{lb:g} m); M{i + 1},{i + 2}/G{i + 2} equals the link "
                 "length, which adding masses cannot change",
                 existing,
                 tuple(None for _ in additions),
@@ -435,15 +712,15 @@ def design_additions(
     scales = _kmc_scales(target, names)
     cap = max_added or 5 * target.total_mass
 
-    def build(x: np.ndarray) -> Chain:
+    def _build(x: FloatArray) -> Chain:
         links = [list(link.masses) for link in existing.links]
-        for add, m, a in zip(additions, x[0::2], x[1::2], strict=False):
+        for add, m, a in zip(additions, x[0::2], x[1::2], strict=True):
             if m > 0:
                 links[add.link].append(PointMass(float(m), float(a)))
         return Chain(
             tuple(
                 Link(tuple(ms), old.length, old.rod)
-                for ms, old in zip(links, existing.links, strict=False)
+                for ms, old in zip(links, existing.links, strict=True)
             ),
             gravity=existing.gravity,
             name=f"{existing.name or 'existing'} + added masses",
@@ -451,20 +728,20 @@ def design_additions(
 
     base = coefficients(existing).kmc()
     base_vals = np.array([base.get(nm, 0.0) for nm in names])
-    lengths = [link.length for link in existing.links[:-1]]
+    lengths = list(_lengths(existing))
 
-    def kmc_of(x: np.ndarray) -> np.ndarray:
+    def _kmc_of(x: FloatArray) -> FloatArray:
         # linear in each added mass at its position, so masses may reach 0 in the optimiser
         vals = base_vals.copy()
         for add, m, a in zip(
-            additions, x[0 : 2 * len(additions) : 2], x[1 : 2 * len(additions) : 2], strict=False
+            additions, x[0 : 2 * len(additions) : 2], x[1 : 2 * len(additions) : 2], strict=True
         ):
             vals = vals + m * _unit_contribution(lengths, existing.n, add.link, float(a), names)
         return vals
 
-    def eq(x: np.ndarray) -> np.ndarray:
+    def _eq(x: FloatArray) -> FloatArray:
         s = x[-1] if up_to_scale else 1.0
-        return (kmc_of(x) - s * t) / scales
+        return (_kmc_of(x) - s * t) / scales
 
     lo = np.concatenate([[0.0, a.lower] for a in additions] + ([[0.1]] if up_to_scale else []))
     hi = np.concatenate([[cap, a.upper] for a in additions] + ([[10.0]] if up_to_scale else []))
@@ -472,57 +749,59 @@ def design_additions(
     span = hi - lo
     n_add = len(additions)
 
-    def total(x: np.ndarray) -> float:
+    def _total(x: FloatArray) -> float:
         return float(np.sum(x[0 : 2 * n_add : 2]))
 
-    def eq_u(u: np.ndarray) -> np.ndarray:  # work in the unit box for good scaling
-        return eq(lo + u * span)
+    def _eq_u(u: FloatArray) -> FloatArray:  # work in the unit box for good scaling
+        return _eq(lo + u * span)
 
-    best, best_key = None, (np.inf, np.inf)
+    best: FloatArray | None = None
+    best_key: tuple[float, float] = (np.inf, np.inf)
     for _ in range(starts):
         # first reach the constraint surface, then slide along it to the least added mass
         u = least_squares(
-            eq_u, rng.uniform(0, 1, lo.size), bounds=(0, 1), xtol=1e-15, ftol=1e-15, gtol=1e-15
+            _eq_u, rng.uniform(0, 1, lo.size), bounds=(0, 1), xtol=1e-15, ftol=1e-15, gtol=1e-15
         ).x
-        if np.max(np.abs(eq_u(u))) < 1e-8:
+        if np.max(np.abs(_eq_u(u))) < 1e-8:
             sol = minimize(
-                lambda v: total(lo + v * span) / cap,
+                lambda v: _total(lo + v * span) / cap,
                 u,
                 method="SLSQP",
                 bounds=[(0, 1)] * lo.size,
-                constraints=[{"type": "eq", "fun": eq_u}],
+                constraints=[{"type": "eq", "fun": _eq_u}],
                 options={"maxiter": 500, "ftol": 1e-15},
             )
-            if np.max(np.abs(eq_u(np.clip(sol.x, 0, 1)))) < 1e-8:
+            if np.max(np.abs(_eq_u(np.clip(sol.x, 0, 1)))) < 1e-8:
                 u = np.clip(sol.x, 0, 1)
         x = lo + u * span
-        r = float(np.max(np.abs(eq(x))))
-        key = (0.0 if r < 1e-8 else r, total(x))
+        r = float(np.max(np.abs(_eq(x))))
+        key = (0.0 if r < 1e-8 else r, _total(x))
         if key < best_key:
             best, best_key = x, key
+    assert best is not None  # starts >= 1
     feasible = best_key[0] == 0.0
     s = float(best[-1]) if up_to_scale else 1.0
-    chain = build(best[: 2 * len(additions)])
+    chain = _build(best[: 2 * len(additions)])
     added = tuple(
         PointMass(float(m), float(a)) if m > 1e-12 else None
         for m, a in zip(
-            best[0 : 2 * len(additions) : 2], best[1 : 2 * len(additions) : 2], strict=False
+            best[0 : 2 * len(additions) : 2], best[1 : 2 * len(additions) : 2], strict=True
         )
     )
-    res = dict(zip(names, np.abs(eq(best)).tolist(), strict=False))
+    res = dict(zip(names, np.abs(_eq(best)).tolist(), strict=True))
     msg = (
-        f"matched with {total(best):.6g} kg added"
+        f"matched with {_total(best):.6g} kg added"
         if feasible
         else f"no additions within the limits match the target (closest max residual {best_key[0]:.3g})"
     )
     return AdditionResult(
-        "ok" if feasible else "infeasible", msg, chain, added, total(best), s, res
+        "ok" if feasible else "infeasible", msg, chain, added, _total(best), s, res
     )
 
 
 def _unit_contribution(
     lengths: list[float], n: int, link: int, along: float, names: list[str]
-) -> np.ndarray:
+) -> FloatArray:
     """KMC increments from a 1 kg on-axis mass at ``along`` on ``link`` (KMCs are linear in it).
 
     It adds ``P_j`` = along (j = link) or l_j (j < link), ``J_j = P_j·(P_j if j = link else l_j)``
