@@ -4,8 +4,8 @@ heel-strike events, joined by the impact map.
 Heel strike (the standard compass-gait rule; foot scuffing ignored): a step has two phases.
 Phase A runs from the impact until the swing foot passes the stance foot along the slope
 (the mid-stance crossing, taken 1 % of the swing leg's length ahead of the stance foot so
-that a foot grazing the slope beside the stance foot is not a heel strike); the swing foot may dip below the slope during this phase (scuffing),
-which is ignored. Phase B then runs until the swing foot's height above the slope falls
+that a foot grazing the slope beside the stance foot is not a heel strike); the swing foot
+may dip below the slope during this phase (scuffing), which is ignored. Phase B then runs until the swing foot's height above the slope falls
 through zero: that is the heel strike, located on the integrator's dense output to 1e-12 s.
 A swing foot that is below the slope at mid-stance (e.g. a longer swing leg) must first
 come up through it; only the downward crossing counts, and only with the foot still past
@@ -21,8 +21,9 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import NDArray
 
-from ..chains.coefficients import coefficients
+from ..chains.coefficients import ChainCoefficients, coefficients
 from ..chains.dynamics import energy, mass_matrix
 from ..chains.simulate import chain_rhs
 from ..chains.simulate import pack as pack_chain
@@ -36,18 +37,49 @@ RTOL = 1e-10
 
 @dataclass(frozen=True, eq=False)
 class Phase:
-    """Everything the compiled kernels need for one stance side of one walker."""
+    """Everything the compiled kernels need for one stance side of one walker.
+
+    Attributes
+    ----------
+    stance : str
+        ``"left"`` or ``"right"``: the leg on the ground.
+    p : numpy.ndarray, shape (k,)
+        The swing chain's packed parameters (:func:`passym.chains.simulate.pack`) followed
+        by ``[L_st, L_sw, sin γ, cos γ]`` (leg lengths in m), as the guards of
+        :mod:`passym.walkers.contact` expect.
+    parts : numpy.ndarray, shape (n, 4)
+        Swing-chain particles, rows ``(link, along, across, mass)`` (m, kg), see
+        :meth:`passym.walkers.model.Walker.particles`.
+    length_stance, length_swing : float
+        Stance and swing leg lengths (m).
+    coeffs : passym.chains.coefficients.ChainCoefficients
+        Coefficients of the swing-phase chain (for energies).
+    """
 
     stance: str
-    p: np.ndarray  # chain parameters + [L_st, L_sw, sin γ, cos γ]
-    parts: np.ndarray  # swing-chain particles (link, along, across, mass)
+    p: NDArray[np.float64]  # chain parameters + [L_st, L_sw, sin γ, cos γ]
+    parts: NDArray[np.float64]  # swing-chain particles (link, along, across, mass)
     length_stance: float
     length_swing: float
-    coeffs: object
+    coeffs: ChainCoefficients
 
 
 def phase(walker: Walker, stance: str) -> Phase:
-    """Compiled-kernel data for ``walker`` standing on ``stance``."""
+    """Compiled-kernel data for ``walker`` standing on ``stance``.
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+    stance : str
+        ``"left"`` or ``"right"``: the leg on the ground.
+
+    Returns
+    -------
+    Phase
+        The swing chain's packed parameters with the walker's geometry, its particles and
+        coefficients (passive: no torques).
+    """
     chain = walker.swing_chain(stance)
     c = coefficients(chain)
     L_st, L_sw = walker.leg(stance).length, walker.leg(other(stance)).length
@@ -58,6 +90,18 @@ def phase(walker: Walker, stance: str) -> Phase:
 
 
 def phases(walker: Walker) -> dict[str, Phase]:
+    """Both stance sides' kernel data.
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+
+    Returns
+    -------
+    dict of str to Phase
+        ``{"left": phase(walker, "left"), "right": phase(walker, "right")}``.
+    """
     return {side: phase(walker, side) for side in ("left", "right")}
 
 
@@ -65,14 +109,41 @@ def phases(walker: Walker) -> dict[str, Phase]:
 class Step:
     """One step. ``y_start``/``y_end``: chain states [θ1, θ2, θ̇1, θ̇2] just after the previous
     impact and just before this step's heel strike (rad, rad/s); ``y_next``: just after it,
-    in the next stance's chain."""
+    in the next stance's chain.
+
+    Attributes
+    ----------
+    stance : str
+        ``"left"`` or ``"right"``: the leg on the ground during the step.
+    time : float
+        Duration of the step (s), or the time of the fall.
+    length : float
+        Step length (m): distance of the swing foot ahead of the stance foot along the slope
+        at the heel strike; NaN for a fall.
+    y_start : numpy.ndarray, shape (4,)
+        Chain state of the ``stance`` chain at the start of the step (rad, rad/s).
+    y_end : numpy.ndarray, shape (4,)
+        Chain state just before the heel strike, or at the fall (rad, rad/s).
+    y_next : numpy.ndarray, shape (4,) or None
+        Chain state of the next stance chain just after the impact (rad, rad/s); None for a
+        fall.
+    energy_lost : float
+        Kinetic energy lost in the impact (J); NaN for a fall.
+    energy : float
+        Total mechanical energy of the swing chain at ``y_end`` (J; potential energy zero
+        with every link hanging straight down).
+    fell : bool
+        Whether the step ended in a fall instead of a heel strike.
+    fall_reason : str
+        Why it fell (see :data:`passym.walkers.stepper.FALL_REASONS`); empty otherwise.
+    """
 
     stance: str
     time: float
     length: float
-    y_start: np.ndarray
-    y_end: np.ndarray
-    y_next: np.ndarray | None
+    y_start: NDArray[np.float64]
+    y_end: NDArray[np.float64]
+    y_next: NDArray[np.float64] | None
     energy_lost: float
     energy: float
     fell: bool = False
@@ -80,16 +151,38 @@ class Step:
 
     @property
     def landing(self) -> str:
-        """The leg whose heel strike ends this step (the swing leg): names the step."""
+        """The leg whose heel strike ends this step (the swing leg): names the step.
+
+        Returns
+        -------
+        str
+            ``"left"`` or ``"right"``: the other leg than :attr:`stance`.
+        """
         return other(self.stance)
 
 
-def kinetic_energy(ph: Phase, y: np.ndarray) -> float:
+def kinetic_energy(ph: Phase, y: NDArray[np.float64]) -> float:
+    """Kinetic energy ``½ θ̇ᵀ M(θ) θ̇`` of the swing-phase chain.
+
+    Parameters
+    ----------
+    ph : Phase
+        Kernel data of the stance side whose chain ``y`` belongs to.
+    y : numpy.ndarray, shape (4,)
+        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` (rad, rad/s).
+
+    Returns
+    -------
+    float
+        Kinetic energy (J).
+    """
     M = mass_matrix(ph.coeffs.Mc, ph.coeffs.Ms, y[:2])
     return 0.5 * float(y[2:] @ M @ y[2:])
 
 
-def _fall(ph: Phase, y0: np.ndarray, t: float, y: np.ndarray, reason: str) -> Step:
+def _fall(
+    ph: Phase, y0: NDArray[np.float64], t: float, y: NDArray[np.float64], reason: str
+) -> Step:
     return Step(
         ph.stance,
         t,
@@ -105,12 +198,35 @@ def _fall(ph: Phase, y0: np.ndarray, t: float, y: np.ndarray, reason: str) -> St
 
 
 def take_step(
-    ph: Phase, next_ph: Phase, y0: np.ndarray, *, t_max: float = 5.0, rtol: float = RTOL
+    ph: Phase,
+    next_ph: Phase,
+    y0: NDArray[np.float64],
+    *,
+    t_max: float = 5.0,
+    rtol: float = RTOL,
 ) -> Step:
     """Integrate one step from post-impact state ``y0`` (chain state of ``ph``).
 
     The heel-strike rule is :func:`passym.walkers.stepper.step_to_heelstrike`, shared with
     the batch kernels.
+
+    Parameters
+    ----------
+    ph : Phase
+        Kernel data of this step's stance side.
+    next_ph : Phase
+        Kernel data of the other side (the next stance), for the impact map.
+    y0 : numpy.ndarray, shape (4,)
+        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of ``ph``'s chain at the start (rad, rad/s).
+    t_max : float
+        Longest step before it counts as a fall (s).
+    rtol : float
+        Relative tolerance of the integrator (absolute tolerance ``rtol · 1e-2``).
+
+    Returns
+    -------
+    Step
+        The step, ending with the impact into ``next_ph``'s chain, or with a fall.
     """
     y0 = np.ascontiguousarray(y0, dtype=float)
     code, t, y = heel_strike_step(
@@ -141,7 +257,21 @@ def take_step(
 
 @dataclass(frozen=True)
 class Walk:
-    """A walk of several steps; ``fell`` and ``fall_reason`` describe how it ended."""
+    """A walk of several steps; ``fell`` and ``fall_reason`` describe how it ended.
+
+    Attributes
+    ----------
+    walker_name : str
+        :attr:`Walker.name` of the walker.
+    steps : tuple of Step
+        The steps in order; the last one is the fall when ``fell``.
+    fell : bool
+        Whether the walk ended in a fall (rather than after the requested steps).
+    fall_reason : str
+        Why it fell; empty otherwise.
+    start_stance : str
+        ``"left"`` or ``"right"``: the stance leg of the first step.
+    """
 
     walker_name: str
     steps: tuple[Step, ...]
@@ -150,11 +280,33 @@ class Walk:
     start_stance: str
 
     def lengths(self, side: str) -> list[float]:
-        """Lengths (m) of the ``side`` steps: those ending with the ``side`` foot landing."""
+        """Lengths (m) of the ``side`` steps: those ending with the ``side`` foot landing.
+
+        Parameters
+        ----------
+        side : str
+            ``"left"`` or ``"right"``: the landing foot.
+
+        Returns
+        -------
+        list of float
+            Step lengths (m) of the completed ``side`` steps, in order (falls left out).
+        """
         return [s.length for s in self.steps if s.landing == side and not s.fell]
 
     def times(self, side: str) -> list[float]:
-        """Times (s) of the ``side`` steps: those ending with the ``side`` foot landing."""
+        """Times (s) of the ``side`` steps: those ending with the ``side`` foot landing.
+
+        Parameters
+        ----------
+        side : str
+            ``"left"`` or ``"right"``: the landing foot.
+
+        Returns
+        -------
+        list of float
+            Step durations (s) of the completed ``side`` steps, in order (falls left out).
+        """
         return [s.time for s in self.steps if s.landing == side and not s.fell]
 
     def asymmetry(self) -> dict[str, float | None]:
@@ -162,6 +314,12 @@ class Walk:
 
         A left step is one that ends with the left foot landing (the clinical convention, as
         in :mod:`passym.gait`): it is taken standing on the right leg.
+
+        Returns
+        -------
+        dict of str to float or None
+            ``"length"`` and ``"time"``: the asymmetry as a fraction (multiply by 100 for
+            %); None where the walk has no completed step on one side.
         """
         out: dict[str, float | None] = {}
         for what, get in (("length", self.lengths), ("time", self.times)):
@@ -176,7 +334,7 @@ class Walk:
 
 def walk(
     walker: Walker,
-    y0: np.ndarray,
+    y0: NDArray[np.float64],
     *,
     stance: str = LEFT,
     steps: int = 10,
@@ -184,7 +342,31 @@ def walk(
     rtol: float = RTOL,
     ph: dict[str, Phase] | None = None,
 ) -> Walk:
-    """Walk up to ``steps`` steps from post-impact chain state ``y0`` on ``stance``."""
+    """Walk up to ``steps`` steps from post-impact chain state ``y0`` on ``stance``.
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+    y0 : numpy.ndarray, shape (4,)
+        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the ``stance`` chain just after an impact
+        (rad, rad/s), e.g. from :func:`start_state`.
+    stance : str
+        ``"left"`` or ``"right"``: the stance leg of the first step.
+    steps : int
+        Number of steps to walk (fewer if the walker falls).
+    t_max : float
+        Longest step before it counts as a fall (s).
+    rtol : float
+        Relative tolerance of the integrator.
+    ph : dict of str to Phase, optional
+        Precomputed :func:`phases` of ``walker`` (computed when None).
+
+    Returns
+    -------
+    Walk
+        The steps taken, and whether and why the walker fell.
+    """
     ph = ph or phases(walker)
     out = []
     y, side = np.asarray(y0, dtype=float), stance
@@ -193,6 +375,7 @@ def walk(
         out.append(s)
         if s.fell:
             return Walk(walker.name, tuple(out), True, s.fall_reason, stance)
+        assert s.y_next is not None  # only a fall has no next state
         y, side = s.y_next, other(side)
     return Walk(walker.name, tuple(out), False, "", stance)
 
@@ -204,9 +387,36 @@ def start_state(
     rate_st: float,
     rate_sw: float,
     phi_sw: float | None = None,
-) -> np.ndarray:
+) -> NDArray[np.float64]:
     """Post-impact chain state from walker angles; ``phi_sw`` defaults to the angle that puts
-    the swing foot on the slope behind the stance foot (both feet down, as after an impact)."""
+    the swing foot on the slope behind the stance foot (both feet down, as after an impact).
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+    stance : str
+        ``"left"`` or ``"right"``: the leg on the ground.
+    phi_st : float
+        Stance leg angle from the slope normal (rad, counter-clockwise positive: leaning
+        back is positive).
+    rate_st, rate_sw : float
+        Angular rates of the stance and swing legs (rad/s); walker and chain rates are
+        equal (the angles differ by constants).
+    phi_sw : float, optional
+        Swing leg angle from the slope normal (rad); by default ``−acos(L_st cos φ_st /
+        L_sw)``, the swing foot on the slope behind the stance foot.
+
+    Returns
+    -------
+    numpy.ndarray, shape (4,)
+        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the ``stance`` chain (rad, rad/s).
+
+    Raises
+    ------
+    ValueError
+        If ``phi_sw`` is not given and the swing leg cannot reach the slope.
+    """
     L_st, L_sw = walker.leg(stance).length, walker.leg(other(stance)).length
     if phi_sw is None:
         ratio = L_st * math.cos(phi_st) / L_sw
@@ -217,27 +427,71 @@ def start_state(
     return np.array([th1, th2, rate_st, rate_sw])
 
 
-def walker_angles(walker: Walker, y: np.ndarray) -> tuple[float, float, float, float]:
-    """(φ_st, φ_sw, φ̇_st, φ̇_sw) of a chain state."""
+def walker_angles(walker: Walker, y: NDArray[np.float64]) -> tuple[float, float, float, float]:
+    """(φ_st, φ_sw, φ̇_st, φ̇_sw) of a chain state.
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker (its slope is used).
+    y : numpy.ndarray, shape (4,)
+        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` (rad, rad/s).
+
+    Returns
+    -------
+    tuple of (float, float, float, float)
+        Leg angles from the slope normal (rad, wrapped to [−π, π)) and their rates (rad/s).
+    """
     a, b = to_walker_angles(walker, float(y[0]), float(y[1]))
     return a, b, float(y[2]), float(y[3])
 
 
 @dataclass(frozen=True, eq=False)
 class StepTrajectory:
-    """Sampled swing phase of one step: ``t`` (s), ``y`` (len(t), 4) chain states."""
+    """Sampled swing phase of one step: ``t`` (s), ``y`` (len(t), 4) chain states.
+
+    Attributes
+    ----------
+    stance : str
+        ``"left"`` or ``"right"``: the leg on the ground.
+    t : numpy.ndarray, shape (m,)
+        Sample times from the start of the step (s).
+    y : numpy.ndarray, shape (m, 4)
+        Chain states ``[θ1, θ2, θ̇1, θ̇2]`` at ``t`` (rad, rad/s).
+    foot_x : float
+        Position of the stance foot along the slope from the first stance foot (m).
+    extra : dict
+        Free-form extra data (empty by default).
+    """
 
     stance: str
-    t: np.ndarray
-    y: np.ndarray
+    t: NDArray[np.float64]
+    y: NDArray[np.float64]
     foot_x: float = 0.0  # world position of the stance foot along the slope (m)
-    extra: dict = field(default_factory=dict)
+    extra: dict[str, object] = field(default_factory=dict)
 
 
 def sample_walk(
     walker: Walker, w: Walk, *, rate: float = 200.0, rtol: float = RTOL
 ) -> list[StepTrajectory]:
-    """Re-integrate each step of ``w`` on a grid of ``rate`` Hz (plus its end) for figures."""
+    """Re-integrate each step of ``w`` on a grid of ``rate`` Hz (plus its end) for figures.
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker that walked ``w``.
+    w : Walk
+        The walk to sample (each step restarts from its ``y_start``).
+    rate : float
+        Sampling rate (Hz).
+    rtol : float
+        Relative tolerance of the integrator (absolute tolerance ``rtol · 1e-2``).
+
+    Returns
+    -------
+    list of StepTrajectory
+        One sampled trajectory per step, with the stance foot's position along the slope.
+    """
     ph = phases(walker)
     out, x = [], 0.0
     for s in w.steps:

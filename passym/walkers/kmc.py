@@ -1,7 +1,8 @@
 """The walker's kinematically matched coefficients (KMCs): what decides how it walks.
 
-Derivation (first principles; the printed walker formulas of the thesis carry typos)
-------------------------------------------------------------------------------------
+Notes
+-----
+**Derivation** (first principles; the printed walker formulas of the thesis carry typos).
 Per leg k (``l`` left, ``r`` right) with point masses at ``a`` along the leg from the hip
 and ``c`` across it, let
 
@@ -67,10 +68,13 @@ on the printed formulas calls the exact pair base.toml / asymmetric.toml up to 2
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ..chains.coefficients import coefficients
 from ..chains.model import PointMass
@@ -101,12 +105,34 @@ REDUCED_UNITS = {
 # coefficients and reduced quantities
 # ---------------------------------------------------------------------------------------------
 def has_off_axis(walker: Walker) -> bool:
-    """Whether any leg mass sits off its leg's axis."""
+    """Whether any leg mass sits off its leg's axis.
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+
+    Returns
+    -------
+    bool
+        True when some point mass of either leg has a non-zero ``across`` offset.
+    """
     return any(p.across != 0 for side in SIDES for p in walker.leg(side).masses)
 
 
 def coefficient_names(off_axis: bool = False) -> list[str]:
-    """``L.M1,1 … R.G2`` (and the partners ``L.M1,2s, L.G1c, L.G2c, R.…`` off axis)."""
+    """``L.M1,1 … R.G2`` (and the partners ``L.M1,2s, L.G1c, L.G2c, R.…`` off axis).
+
+    Parameters
+    ----------
+    off_axis : bool
+        Include the off-axis partners (``M1,2s``, ``G1c``, ``G2c``) and the across moments.
+
+    Returns
+    -------
+    list of str
+        The 10 (16 off axis) coefficient names, left-stance chain first.
+    """
     names = [f"{PREFIX[s]}.{n}" for s in SIDES for n in CHAIN_NAMES]
     if off_axis:
         names += [f"{PREFIX[s]}.{n}" for s in SIDES for n in PARTNER_NAMES]
@@ -114,7 +140,21 @@ def coefficient_names(off_axis: bool = False) -> list[str]:
 
 
 def kmc_values(walker: Walker, off_axis: bool | None = None) -> dict[str, float]:
-    """Both stance chains' coefficients (SI, G without g), computed from the swing chains."""
+    """Both stance chains' coefficients (SI, G without g), computed from the swing chains.
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+    off_axis : bool, optional
+        Include the off-axis partners; by default only when a mass sits off its leg's axis
+        (:func:`has_off_axis`).
+
+    Returns
+    -------
+    dict of str to float
+        Coefficients by name (:func:`coefficient_names` order): M in kg·m², G in kg·m.
+    """
     off = has_off_axis(walker) if off_axis is None else off_axis
     out: dict[str, float] = {}
     partners: dict[str, float] = {}
@@ -137,13 +177,39 @@ def kmc_values(walker: Walker, off_axis: bool | None = None) -> dict[str, float]
 
 
 def leg_moments(leg: Leg) -> dict[str, float]:
-    """Length, mass, S1 = Σ m a, C = Σ m c and S2 = Σ m (a² + c²) of one leg about the hip."""
+    """Length, mass, S1 = Σ m a, C = Σ m c and S2 = Σ m (a² + c²) of one leg about the hip.
+
+    Parameters
+    ----------
+    leg : Leg
+        The leg.
+
+    Returns
+    -------
+    dict of str to float
+        ``L`` (m), ``m`` (kg), ``S1`` (kg·m), ``C`` (kg·m) and ``S2`` (kg·m²).
+    """
     s1, c1 = leg.first_moment
     return {"L": leg.length, "m": leg.mass, "S1": s1, "C": c1, "S2": leg.second_moment}
 
 
 def reduced_quantities(walker: Walker, off_axis: bool | None = None) -> dict[str, float]:
-    """The 7 (9 off axis) quantities the walker's motion depends on (see the module docstring)."""
+    """The 7 (9 off axis) quantities the walker's motion depends on (see the module docstring).
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+    off_axis : bool, optional
+        Include the off-axis partners; by default only when a mass sits off its leg's axis
+        (:func:`has_off_axis`).
+
+    Returns
+    -------
+    dict of str to float
+        ``M_tot``, ``L_l``, ``L_r``, ``S1_l``, ``S2_l``, ``S1_r``, ``S2_r`` (and ``C_l``,
+        ``C_r`` off axis), in the units of :data:`REDUCED_UNITS`.
+    """
     off = has_off_axis(walker) if off_axis is None else off_axis
     lm, rm = leg_moments(walker.left), leg_moments(walker.right)
     out = {
@@ -161,7 +227,19 @@ def reduced_quantities(walker: Walker, off_axis: bool | None = None) -> dict[str
 
 
 def kmc_from_reduced(q: dict[str, float]) -> dict[str, float]:
-    """The coefficients written out from the reduced quantities (the hand formulas)."""
+    """The coefficients written out from the reduced quantities (the hand formulas).
+
+    Parameters
+    ----------
+    q : dict of str to float
+        Reduced quantities as from :func:`reduced_quantities` (units of
+        :data:`REDUCED_UNITS`); with ``C_l`` and ``C_r`` the partners are written too.
+
+    Returns
+    -------
+    dict of str to float
+        Both stance chains' coefficients (M in kg·m², G in kg·m, without g).
+    """
     out: dict[str, float] = {}
     for st, sw, p in (("l", "r", "L"), ("r", "l", "R")):
         L = q[f"L_{st}"]
@@ -179,7 +257,21 @@ def kmc_from_reduced(q: dict[str, float]) -> dict[str, float]:
 
 
 def reduced_from_kmc(k: dict[str, float]) -> dict[str, float]:
-    """Invert :func:`kmc_from_reduced` from the independent coefficients."""
+    """Invert :func:`kmc_from_reduced` from the independent coefficients.
+
+    Parameters
+    ----------
+    k : dict of str to float
+        Walker coefficients (M in kg·m², G in kg·m). Read: ``L.M1,2``, ``L.M2,2``,
+        ``L.G1``, ``L.G2``, ``R.M1,2``, ``R.M2,2``, ``R.G2`` (and ``L.G1c``, ``R.G1c`` when
+        present); the others are not used.
+
+    Returns
+    -------
+    dict of str to float
+        The reduced quantities (see :func:`reduced_quantities`; units of
+        :data:`REDUCED_UNITS`), with ``C_l``, ``C_r`` when ``k`` has the partners.
+    """
     L_l = k["L.M1,2"] / k["L.G2"]
     L_r = k["R.M1,2"] / k["R.G2"]
     S1_l, S2_l, S1_r, S2_r = k["R.G2"], k["R.M2,2"], k["L.G2"], k["L.M2,2"]
@@ -202,6 +294,16 @@ def independent_names(off_axis: bool = False) -> list[str]:
 
     From them: S1_r = L.G2, S2_r = L.M2,2, L_l = L.M1,2/L.G2, S2_l = R.M2,2,
     S1_l = (S2_l − L.M1,1 + L_l L.G1)/L_l, M_tot = (L.G1 + S1_l)/L_l, L_r = R.M1,2/S1_l.
+
+    Parameters
+    ----------
+    off_axis : bool
+        Include the off-axis partners (``M1,2s``, ``G1c``, ``G2c``) and the across moments.
+
+    Returns
+    -------
+    list of str
+        The 7 (9 off axis) coefficient names.
     """
     names = ["L.M1,1", "L.M1,2", "L.M2,2", "L.G1", "L.G2", "R.M1,2", "R.M2,2"]
     if off_axis:
@@ -210,7 +312,19 @@ def independent_names(off_axis: bool = False) -> list[str]:
 
 
 def relations(off_axis: bool = False) -> list[str]:
-    """The identities the coefficients obey (L_l = L.M1,2/L.G2, L_r = R.M1,2/R.G2)."""
+    """The identities the coefficients obey (L_l = L.M1,2/L.G2, L_r = R.M1,2/R.G2).
+
+    Parameters
+    ----------
+    off_axis : bool
+        Include the off-axis partners (``M1,2s``, ``G1c``, ``G2c``) and the across moments.
+
+    Returns
+    -------
+    list of str
+        3 (7 off axis) identities as readable text, each optionally followed by three spaces
+        and a comment in parentheses.
+    """
     out = [
         "L.M1,1 - L_l*L.G1 = R.M2,2 - L_l*R.G2   (= S2_l - L_l*S1_l, the trailing left leg)",
         "R.M1,1 - L_r*R.G1 = L.M2,2 - L_r*L.G2   (= S2_r - L_r*S1_r, the trailing right leg)",
@@ -227,7 +341,21 @@ def relations(off_axis: bool = False) -> list[str]:
 
 
 def relation_residuals(k: dict[str, float]) -> dict[str, float]:
-    """Relative residual of each identity in :func:`relations` for the coefficients ``k``."""
+    """Relative residual of each identity in :func:`relations` for the coefficients ``k``.
+
+    Parameters
+    ----------
+    k : dict of str to float
+        Walker coefficients (M in kg·m², G in kg·m); off axis when ``L.G1c`` is present.
+
+    Returns
+    -------
+    dict of str to float
+        Identity text (without its comment) to ``|a − b| / max(|a|, |b|, |s|)``
+        (dimensionless), with ``s`` the identity's reference magnitude: M1,1 for the
+        trailing-leg identities, the pair's magnitude for the partners, none for M_tot; 0
+        where the denominator vanishes.
+    """
     off = "L.G1c" in k
     L_l, L_r = k["L.M1,2"] / k["L.G2"], k["R.M1,2"] / k["R.G2"]
     pairs = [
@@ -243,14 +371,26 @@ def relation_residuals(k: dict[str, float]) -> dict[str, float]:
             (k["R.G1c"], -k["L.G2c"], math.hypot(k["R.G1"], k["R.G1c"])),
         ]
     out = {}
-    for rel, (a, b, scale) in zip(relations(off), pairs, strict=False):
+    for rel, (a, b, scale) in zip(relations(off), pairs, strict=True):
         den = max(abs(a), abs(b)) if scale is None else max(abs(scale), abs(a), abs(b))
         out[rel.split("   ")[0]] = 0.0 if den == 0 else abs(a - b) / den
     return out
 
 
 def counts(off_axis: bool = False) -> dict[str, int]:
-    """Coefficients (both chains), independent quantities, and ratios for passive motion."""
+    """Coefficients (both chains), independent quantities, and ratios for passive motion.
+
+    Parameters
+    ----------
+    off_axis : bool
+        Count for a walker with off-axis masses.
+
+    Returns
+    -------
+    dict of str to int
+        ``coefficients`` (10 or 16), ``n_relations`` (3 or 7), ``independent`` (7 or 9) and
+        ``passive_ratios`` (6 or 8: the common mass scale drops out).
+    """
     n_coef = 16 if off_axis else 10
     independent = 9 if off_axis else 7
     return {
@@ -265,26 +405,51 @@ def counts(off_axis: bool = False) -> dict[str, int]:
 # the impact written in coefficients
 # ---------------------------------------------------------------------------------------------
 def impact_matrices(
-    k: dict[str, float], stance: str, y_minus: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    k: dict[str, float], stance: str, y_minus: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """``(Q_pre, Q_post, y_plus_angles)`` of the heel strike ending a ``stance`` step, from the
     coefficients only: rows = [whole walker about the new contact, trailing leg about the hip],
-    so that ``Q_pre θ̇⁻ = Q_post θ̇⁺`` (chain rates of the old and new stance chains)."""
+    so that ``Q_pre θ̇⁻ = Q_post θ̇⁺`` (chain rates of the old and new stance chains).
+
+    Parameters
+    ----------
+    k : dict of str to float
+        Walker coefficients (:func:`kmc_values`; M in kg·m², G in kg·m); missing partners
+        count as 0.
+    stance : str
+        ``"left"`` or ``"right"``: the stance leg of the step that ends.
+    y_minus : numpy.ndarray, shape (4,)
+        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the old stance chain just before the heel
+        strike (rad, rad/s); only the angles are used.
+
+    Returns
+    -------
+    Q_pre : numpy.ndarray, shape (2, 2)
+        Map from the old chain's rates to the two angular momenta (kg·m²).
+    Q_post : numpy.ndarray, shape (2, 2)
+        Map from the new chain's rates to the same momenta (kg·m²).
+    y_plus_angles : numpy.ndarray, shape (2,)
+        New chain angles ``θ1⁺`` in [0, 2π) and ``θ2⁺`` in [−π, π) (rad).
+    """
     o, n = PREFIX[stance], PREFIX[other(stance)]
-    get = lambda p, nm: k.get(f"{p}.{nm}", 0.0)  # noqa: E731
-    L1 = get(o, "M1,2") / get(o, "G2")  # old stance leg
-    L2 = get(n, "M1,2") / get(n, "G2")  # old swing leg = new stance leg
+
+    def _get(p: str, nm: str) -> float:
+        """Coefficient ``nm`` of chain ``p`` (``"L"`` or ``"R"``), 0.0 when absent."""
+        return k.get(f"{p}.{nm}", 0.0)
+
+    L1 = _get(o, "M1,2") / _get(o, "G2")  # old stance leg
+    L2 = _get(n, "M1,2") / _get(n, "G2")  # old swing leg = new stance leg
     th1, th2 = float(y_minus[0]), float(y_minus[1])
     d = th1 - th2
     cd, sd = math.cos(d), math.sin(d)
-    trailing = get(o, "M1,1") - L1 * get(o, "G1")
+    trailing = _get(o, "M1,1") - L1 * _get(o, "G1")
     q_pre = np.array(
         [
             [
                 trailing
-                + cd * (get(o, "M1,2") - L2 * get(o, "G1"))
-                + sd * (get(o, "M1,2s") + L2 * get(o, "G1c")),
-                get(o, "M2,2") - L2 * get(o, "G2"),
+                + cd * (_get(o, "M1,2") - L2 * _get(o, "G1"))
+                + sd * (_get(o, "M1,2s") + L2 * _get(o, "G1c")),
+                _get(o, "M2,2") - L2 * _get(o, "G2"),
             ],
             [trailing, 0.0],
         ]
@@ -292,13 +457,32 @@ def impact_matrices(
     n1 = (th2 + math.pi) % (2 * math.pi)
     n2 = (th1 + 2 * math.pi) % (2 * math.pi) - math.pi
     dp = n1 - n2
-    m12 = get(n, "M1,2") * math.cos(dp) + get(n, "M1,2s") * math.sin(dp)
-    q_post = np.array([[get(n, "M1,1") + m12, m12 + get(n, "M2,2")], [m12, get(n, "M2,2")]])
+    m12 = _get(n, "M1,2") * math.cos(dp) + _get(n, "M1,2s") * math.sin(dp)
+    q_post = np.array([[_get(n, "M1,1") + m12, m12 + _get(n, "M2,2")], [m12, _get(n, "M2,2")]])
     return q_pre, q_post, np.array([n1, n2])
 
 
-def impact_from_kmc(k: dict[str, float], stance: str, y_minus: np.ndarray) -> np.ndarray:
-    """Post-impact state of the new stance chain, computed from the coefficients alone."""
+def impact_from_kmc(
+    k: dict[str, float], stance: str, y_minus: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """Post-impact state of the new stance chain, computed from the coefficients alone.
+
+    Parameters
+    ----------
+    k : dict of str to float
+        Walker coefficients as from :func:`kmc_values` (M in kg·m², G in kg·m, without g).
+    stance : str
+        ``"left"`` or ``"right"``: the stance leg of the step that ends.
+    y_minus : numpy.ndarray, shape (4,)
+        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the old stance chain just before the heel
+        strike (rad, rad/s).
+
+    Returns
+    -------
+    numpy.ndarray, shape (4,)
+        Chain state of the new stance chain just after the impact (rad, rad/s); equals
+        :func:`passym.walkers.contact.impact` for a point-mass walker.
+    """
     q_pre, q_post, ang = impact_matrices(k, stance, y_minus)
     w = np.linalg.solve(q_post, q_pre @ np.asarray(y_minus[2:4], dtype=float))
     return np.concatenate((ang, w))
@@ -309,7 +493,25 @@ def impact_from_kmc(k: dict[str, float], stance: str, y_minus: np.ndarray) -> np
 # ---------------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class WalkerRankCheck:
-    """Numerical ranks at one generic walker (two masses per leg, hip mass, leg lengths)."""
+    """Numerical ranks at one generic walker (two masses per leg, hip mass, leg lengths).
+
+    Attributes
+    ----------
+    off_axis : bool
+        Whether the walker's masses sit off the leg axes (and the partners are counted).
+    parameters : int
+        Number of physical parameters varied (11, or 15 off axis).
+    outputs : int
+        Rows of the stride-map Jacobian (6 per start: two step times and the final state).
+    rank_coefficients : int
+        Rank of the coefficients' Jacobian with respect to the parameters.
+    rank_with_torque : int
+        Rank of the stride map's Jacobian with a known hip torque (expected 7, 9 off axis).
+    rank_passive : int
+        Rank of the passive stride map's Jacobian (expected 6, 8 off axis).
+    singular_values_with_torque, singular_values_passive : tuple of float
+        Singular values of those Jacobians relative to the largest, descending.
+    """
 
     off_axis: bool
     parameters: int
@@ -320,7 +522,15 @@ class WalkerRankCheck:
     singular_values_with_torque: tuple[float, ...]
     singular_values_passive: tuple[float, ...]
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready summary (the singular values are left out).
+
+        Returns
+        -------
+        dict of str to Any
+            The counts and ranks by field name, and ``what``: a sentence saying what was
+            measured.
+        """
         return {
             "off_axis": self.off_axis,
             "parameters": self.parameters,
@@ -335,8 +545,26 @@ class WalkerRankCheck:
         }
 
 
-def generic_walker(x: np.ndarray, off_axis: bool, slope: float = math.radians(3.0)) -> Walker:
-    """Walker from ``[hip, (m, a[, c]) × 2 left, × 2 right, L_l, L_r]``."""
+def generic_walker(
+    x: NDArray[np.float64], off_axis: bool, slope: float = math.radians(3.0)
+) -> Walker:
+    """Walker from ``[hip, (m, a[, c]) × 2 left, × 2 right, L_l, L_r]``.
+
+    Parameters
+    ----------
+    x : numpy.ndarray, shape (11,) or (15,)
+        Hip mass (kg); for each leg (left, then right) two masses as ``(m, a)`` or, off axis,
+        ``(m, a, c)`` (kg, m along from the hip, m across); then the leg lengths (m).
+    off_axis : bool
+        Whether ``x`` holds the across offsets ``c`` (15 entries) or not (11).
+    slope : float
+        Slope angle (rad).
+
+    Returns
+    -------
+    Walker
+        The walker (standard gravity, no name).
+    """
     per = 3 if off_axis else 2
     legs = []
     k = 1
@@ -352,7 +580,7 @@ def generic_walker(x: np.ndarray, off_axis: bool, slope: float = math.radians(3.
 
 def _phases(walker: Walker, hip_torque: float) -> dict[str, Phase]:
     torque = TorqueModel(constant=(0.0, hip_torque))
-    out = {}
+    out: dict[str, Phase] = {}
     for side in SIDES:
         c = coefficients(walker.swing_chain(side))
         L_st, L_sw = walker.leg(side).length, walker.leg(other(side)).length
@@ -364,20 +592,46 @@ def _phases(walker: Walker, hip_torque: float) -> dict[str, Phase]:
 
 
 def stride_map(
-    walker: Walker, y0: np.ndarray, *, hip_torque: float = 0.0, rtol: float = 1e-12
-) -> np.ndarray:
-    """``[t_left, t_right, y⁺ (4)]``: a left step then a right step from left-stance ``y0``."""
+    walker: Walker, y0: NDArray[np.float64], *, hip_torque: float = 0.0, rtol: float = 1e-12
+) -> NDArray[np.float64]:
+    """``[t_left, t_right, y⁺ (4)]``: a left step then a right step from left-stance ``y0``.
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+    y0 : numpy.ndarray, shape (4,)
+        Post-impact chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the left-stance chain (rad, rad/s).
+    hip_torque : float
+        Constant torque at the hip joint (N·m; on the swing leg, and its reaction on the
+        stance leg, see :class:`passym.chains.torques.TorqueModel`).
+    rtol : float
+        Relative tolerance of the integrator.
+
+    Returns
+    -------
+    numpy.ndarray, shape (6,)
+        Durations of the left-stance and right-stance steps (s), then the chain state of the
+        left-stance chain after the second impact (rad, rad/s).
+
+    Raises
+    ------
+    RuntimeError
+        If either step falls.
+    """
     ph = _phases(walker, hip_torque)
     a = take_step(ph[LEFT], ph[RIGHT], y0, rtol=rtol)
     if a.fell:
         raise RuntimeError(f"left step fell: {a.fall_reason}")
+    assert a.y_next is not None  # only a fall has no next state
     b = take_step(ph[RIGHT], ph[LEFT], a.y_next, rtol=rtol)
     if b.fell:
         raise RuntimeError(f"right step fell: {b.fall_reason}")
+    assert b.y_next is not None
     return np.concatenate(([a.time, b.time], b.y_next))
 
 
-def _svd_rank(J: np.ndarray, gap: float = 1e-7) -> tuple[int, np.ndarray]:
+def _svd_rank(J: NDArray[np.float64], gap: float = 1e-7) -> tuple[int, NDArray[np.float64]]:
     # finite differences of strides integrated at rtol 1e-12 leave ~1e-11 relative noise in
     # null directions; the true directions of a generic walker sit above 1e-5
     s = np.linalg.svd(J, compute_uv=False)
@@ -397,16 +651,37 @@ def rank_check(
     every physical parameter (central differences, columns scaled by the parameter) has a
     clear gap in its singular values. Expected: 7 with a known hip torque, 6 passive (9 and 8
     off axis), equal to :func:`counts`.
+
+    Parameters
+    ----------
+    off_axis : bool
+        Use a walker with masses off the leg axes (15 parameters instead of 11).
+    seed : int
+        Seed of the random walker and starts.
+    starts : int
+        Number of post-impact starts whose strides make the Jacobian's rows.
+    hip_torque : float
+        Known constant hip torque (N·m) of the "with torque" rank.
+
+    Returns
+    -------
+    WalkerRankCheck
+        The ranks and singular values (cached per argument set).
+
+    Raises
+    ------
+    RuntimeError
+        If no start completes a stride for the generic walker.
     """
     rng = np.random.default_rng(seed)
-    x0 = [rng.uniform(8.0, 12.0)]
+    x0_list = [rng.uniform(8.0, 12.0)]
     for _side in SIDES:
         for a_lo, a_hi in ((0.15, 0.4), (0.5, 0.8)):
-            x0 += [rng.uniform(2.0, 3.0), rng.uniform(a_lo, a_hi)]
+            x0_list += [rng.uniform(2.0, 3.0), rng.uniform(a_lo, a_hi)]
             if off_axis:
-                x0.append(rng.uniform(-0.04, 0.04))
-    x0 += [rng.uniform(0.97, 1.0), rng.uniform(0.97, 1.0)]
-    x0 = np.array(x0)
+                x0_list.append(rng.uniform(-0.04, 0.04))
+    x0_list += [rng.uniform(0.97, 1.0), rng.uniform(0.97, 1.0)]
+    x0 = np.array(x0_list)
     w0 = generic_walker(x0, off_axis)
     y_starts: list[np.ndarray] = []
     for _ in range(200 * starts):
@@ -429,14 +704,14 @@ def rank_check(
     if len(y_starts) < starts:
         raise RuntimeError("no start completes a stride for the generic walker; try another seed")
 
-    def out(x: np.ndarray, torque: float) -> np.ndarray:
+    def _out(x: NDArray[np.float64], torque: float) -> NDArray[np.float64]:
         w = generic_walker(x, off_axis)
         return np.concatenate([stride_map(w, y, hip_torque=torque) for y in y_starts])
 
-    def coef(x: np.ndarray) -> np.ndarray:
+    def _coef(x: NDArray[np.float64]) -> NDArray[np.float64]:
         return np.array(list(kmc_values(generic_walker(x, off_axis), off_axis).values()))
 
-    def jac(fn) -> np.ndarray:
+    def _jac(fn: Callable[[NDArray[np.float64]], NDArray[np.float64]]) -> NDArray[np.float64]:
         cols = []
         for i in range(x0.size):
             h = 1e-5 * max(abs(x0[i]), 1e-2)
@@ -446,9 +721,9 @@ def rank_check(
             cols.append((fn(xp) - fn(xm)) / (2 * h) * max(abs(x0[i]), 1e-2))
         return np.array(cols).T
 
-    r_c, _ = _svd_rank(jac(coef), 1e-8)
-    J_t = jac(lambda x: out(x, hip_torque))
-    J_p = jac(lambda x: out(x, 0.0))
+    r_c, _ = _svd_rank(_jac(_coef), 1e-8)
+    J_t = _jac(lambda x: _out(x, hip_torque))
+    J_p = _jac(lambda x: _out(x, 0.0))
     r_t, s_t = _svd_rank(J_t)
     r_p, s_p = _svd_rank(J_p)
     return WalkerRankCheck(
@@ -466,7 +741,7 @@ def rank_check(
 # ---------------------------------------------------------------------------------------------
 # the complete set
 # ---------------------------------------------------------------------------------------------
-def walker_kmc(walker: Walker, *, check: bool = True) -> dict:
+def walker_kmc(walker: Walker, *, check: bool = True) -> dict[str, Any]:
     """Everything that decides the walker's motion, as one JSON-ready dict (SI units).
 
     Keys: ``kmc`` (both stance chains, G without g; partners when a mass is off axis),
@@ -474,6 +749,19 @@ def walker_kmc(walker: Walker, *, check: bool = True) -> dict:
     ``units``, ``independent_set``, ``relations`` and their ``relation_residuals``,
     ``coefficients``/``independent``/``passive_ratios`` counts, ``thesis_table_3_4`` and,
     when ``check``, ``numerical_check`` (:func:`rank_check` for this kind of walker).
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+    check : bool
+        Add ``numerical_check`` (a :func:`rank_check`; takes seconds the first time).
+
+    Returns
+    -------
+    dict of str to Any
+        The keys above, plus ``name``, ``off_axis``, ``leg_masses`` (hip, left, right; kg),
+        ``reduced_units``, ``n_relations`` and ``notes``.
     """
     off = has_off_axis(walker)
     k = kmc_values(walker, off)
@@ -530,7 +818,7 @@ TABLE_3_4 = {
 }
 
 
-def thesis_table_3_4(walker: Walker, stance: str = LEFT) -> dict[str, dict]:
+def thesis_table_3_4(walker: Walker, stance: str = LEFT) -> dict[str, dict[str, Any]]:
     """The thesis's coefficients a…k for a ``stance`` step, recomputed from first principles.
 
     The thesis measures both leg angles along foot→hip, so its cos(θ1 − θ2) is minus ours:
@@ -541,6 +829,20 @@ def thesis_table_3_4(walker: Walker, stance: str = LEFT) -> dict[str, dict]:
         Q_pre  = [[f cos + g, h], [g, 0]]          Q_post = [[j + k cos, i + k cos], [j, k cos]]
 
     Off-axis partners have no letter in the thesis (its legs are on axis).
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+    stance : str
+        ``"left"`` or ``"right"``: the stance leg of the step (default left).
+
+    Returns
+    -------
+    dict of str to dict
+        Per letter ``"a"`` … ``"k"``: ``value`` (float; kg·m for d and e, kg·m² otherwise,
+        off-axis partners ignored), ``table_3_4`` (the thesis's entry) and ``kmc`` (the
+        expression in our coefficients).
     """
     k = kmc_values(walker, off_axis=False)
     o, n = PREFIX[stance], PREFIX[other(stance)]
@@ -589,7 +891,25 @@ def _thesis_symbols(walker: Walker, stance: str) -> dict[str, float]:
 
 
 def printed_formulas(walker: Walker, stance: str = LEFT) -> dict[str, float]:
-    """Eqs 3.11-3.13, 3.16-3.17 and 3.23-3.28 exactly as printed, in the thesis's symbols."""
+    """Eqs 3.11-3.13, 3.16-3.17 and 3.23-3.28 exactly as printed, in the thesis's symbols.
+
+    Parameters
+    ----------
+    walker : Walker
+        A walker with at most two on-axis masses per leg.
+    stance : str
+        ``"left"`` or ``"right"``: the stance leg of the step (default left).
+
+    Returns
+    -------
+    dict of str to float
+        Letters ``"a"`` … ``"k"`` (kg·m for d and e, kg·m² otherwise), typos included.
+
+    Raises
+    ------
+    ValueError
+        If a leg has more than two masses or a mass off its axis.
+    """
     s = _thesis_symbols(walker, stance)
     mh, LL, LR = s["mh"], s["LL"], s["LR"]
     m11, m12, m21, m22 = s["m11"], s["m12"], s["m21"], s["m22"]
@@ -619,6 +939,23 @@ def appendix_b_formulas(walker: Walker, stance: str = LEFT) -> dict[str, float]:
     Per leg X, thigh masses mt1X at a2X and mt2X at a2X + b2X from the hip; the sums
     (a1X + b1X + b2X + c1X + c2X) and (a1X + b1X + c1X + c2X) are those masses' distances from
     the foot. The stance leg is "L" (length LL), the swing leg "R".
+
+    Parameters
+    ----------
+    walker : Walker
+        A walker with at most two on-axis masses per leg.
+    stance : str
+        ``"left"`` or ``"right"``: the stance leg of the step (default left).
+
+    Returns
+    -------
+    dict of str to float
+        Letters ``"f"``, ``"g"``, ``"h"``, ``"j"``, ``"k"``, ``"i"`` (kg·m²).
+
+    Raises
+    ------
+    ValueError
+        If a leg has more than two masses or a mass off its axis.
     """
     s = _thesis_symbols(walker, stance)
     mh, LL, LR = s["mh"], s["LL"], s["LR"]
@@ -644,7 +981,29 @@ def appendix_b_q_post_12(
 ) -> float:
     """Eq. B.8 (Q_post1,2 before simplification) at thesis angles q1, q2, read literally
     (``corrected=False``) or with its parenthesis moved and the sign of its first mt1L term
-    reversed (``corrected=True``), which then equals ``i + k cos(q1 − q2)`` (B.18, B.17)."""
+    reversed (``corrected=True``), which then equals ``i + k cos(q1 − q2)`` (B.18, B.17).
+
+    Parameters
+    ----------
+    walker : Walker
+        A walker with at most two on-axis masses per leg.
+    q1, q2 : float
+        The thesis's leg angles (rad).
+    corrected : bool
+        Evaluate the corrected form instead of the literal print.
+    stance : str
+        ``"left"`` or ``"right"``: the stance leg of the step (default left).
+
+    Returns
+    -------
+    float
+        Q_post1,2 (kg·m²).
+
+    Raises
+    ------
+    ValueError
+        If a leg has more than two masses or a mass off its axis.
+    """
     s = _thesis_symbols(walker, stance)
     mh, LR = s["mh"], s["LR"]
     mt1L, mt2L = s["m21"], s["m22"]
@@ -693,20 +1052,38 @@ TABLE_TYPOS = (
 )
 
 
-def printed_formula_check(walker: Walker, stance: str = LEFT) -> dict[str, dict]:
+def printed_formula_check(walker: Walker, stance: str = LEFT) -> dict[str, dict[str, Any]]:
     """Each printed formula (3.11-3.28 and B.13-B.18) against the derivation, with the typo.
 
     Returns per letter ``derived``, ``printed`` (eq. 3.x), ``rel_diff``, ``appendix_b``
     (where B gives it) and its ``rel_diff_b``, and ``typo`` (None where the print is right).
+
+    Parameters
+    ----------
+    walker : Walker
+        A walker with at most two on-axis masses per leg.
+    stance : str
+        ``"left"`` or ``"right"``: the stance leg of the step (default left).
+
+    Returns
+    -------
+    dict of str to dict
+        Per letter ``"a"`` … ``"k"`` the entries above (values in kg·m or kg·m², relative
+        differences dimensionless, ``typo`` a str or None).
+
+    Raises
+    ------
+    ValueError
+        If a leg has more than two masses or a mass off its axis.
     """
     derived = {n: v["value"] for n, v in thesis_table_3_4(walker, stance).items()}
     printed = printed_formulas(walker, stance)
     appb = appendix_b_formulas(walker, stance)
-    out = {}
+    out: dict[str, dict[str, Any]] = {}
     for name, d in derived.items():
         p = printed[name]
         den = max(abs(d), abs(p))
-        row = {
+        row: dict[str, Any] = {
             "derived": d,
             "printed": p,
             "rel_diff": 0.0 if den == 0 else abs(p - d) / den,
@@ -725,7 +1102,24 @@ def printed_formula_mismatch(a: Walker, b: Walker) -> dict[str, dict[str, dict[s
     """Per stance and letter, the relative difference of walkers ``a`` and ``b`` by the printed
     formulas (``printed``) and by the derivation (``derived``). For an exact pair the derived
     differences vanish while the printed ones need not: matching on the printed formulas
-    rejects exact matches (e.g. base.toml vs asymmetric.toml differ by up to ~22.5 % in j)."""
+    rejects exact matches (e.g. base.toml vs asymmetric.toml differ by up to ~22.5 % in j).
+
+    Parameters
+    ----------
+    a, b : Walker
+        The two walkers (each with at most two on-axis masses per leg).
+
+    Returns
+    -------
+    dict
+        ``out[stance][letter] = {"printed": d_p, "derived": d_d}`` for stance ``"left"``
+        and ``"right"``: relative differences ``|x − y| / max(|x|, |y|)`` (0 when both vanish).
+
+    Raises
+    ------
+    ValueError
+        If a leg has more than two masses or a mass off its axis.
+    """
     out: dict[str, dict[str, dict[str, float]]] = {}
     for st in SIDES:
         pa, pb = printed_formulas(a, st), printed_formulas(b, st)
