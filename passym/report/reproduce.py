@@ -21,6 +21,7 @@ import time
 from collections.abc import Callable, Sequence
 from datetime import UTC, datetime
 from pathlib import Path
+from typing import Any, cast
 
 import numpy as np
 
@@ -46,7 +47,21 @@ TITLE = "passym: reproduction of the thesis results"
 
 
 def jsonable(value: object) -> object:
-    """``value`` with numpy scalars/arrays, tuples and Paths made JSON-ready; NaN/inf -> None."""
+    """``value`` with numpy scalars/arrays, tuples and Paths made JSON-ready; NaN/inf -> None.
+
+    Parameters
+    ----------
+    value : object
+        Nested dicts, lists and tuples of numbers (Python or numpy), arrays, paths and other
+        values.
+
+    Returns
+    -------
+    object
+        The same structure with dict keys as str, tuples and arrays as lists, numpy scalars
+        as Python bool/int/float, non-finite floats as None and paths as POSIX strings;
+        other values unchanged.
+    """
     if isinstance(value, dict):
         return {str(k): jsonable(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
@@ -70,21 +85,22 @@ def reproduce(
     *,
     progress: Progress | None = None,
     chapters: Sequence[ChapterBuilder] | None = None,
-) -> dict:
+) -> dict[str, Any]:
     """Build every chapter into ``out_dir`` and write ``out_dir/index.html``.
 
     Parameters
     ----------
-    out_dir
+    out_dir : pathlib.Path
         Output folder (created if needed); existing files of the same names are replaced.
-    progress
-        Optional ``progress(message)`` called at each stage.
-    chapters
-        Chapter builders to run (default :data:`CHAPTERS`).
+    progress : callable, optional
+        ``progress(message)`` called at each stage.
+    chapters : sequence of callable, optional
+        Chapter builders ``build(out_dir, progress) -> Chapter`` to run (default
+        :data:`CHAPTERS`).
 
     Returns
     -------
-    dict
+    dict of str to object
         JSON-ready summary: version, date, elapsed seconds, the index path and each
         chapter's summary under ``chapters[key]``.
     """
@@ -106,18 +122,21 @@ def reproduce(
     ]
     html = document(TITLE, [c.section for c in built], meta=meta)
     index = write_atomic(out_dir / "index.html", html)
-    summary = jsonable(
-        {
-            "version": passym.__version__,
-            "date": now.isoformat(),
-            "elapsed_s": elapsed,
-            "out_dir": out_dir.as_posix(),
-            "index": index.as_posix(),
-            "chapters": {
-                c.key: {"title": c.section.title, "headings": c.section.headings(), **c.summary}
-                for c in built
-            },
-        }
+    summary = cast(  # jsonable maps a dict to a dict
+        "dict[str, Any]",
+        jsonable(
+            {
+                "version": passym.__version__,
+                "date": now.isoformat(),
+                "elapsed_s": elapsed,
+                "out_dir": out_dir.as_posix(),
+                "index": index.as_posix(),
+                "chapters": {
+                    c.key: {"title": c.section.title, "headings": c.section.headings(), **c.summary}
+                    for c in built
+                },
+            }
+        ),
     )
     write_atomic(out_dir / "summary.json", json.dumps(summary, indent=2) + "\n")
     report(f"report written to {index} in {elapsed:.1f} s")
