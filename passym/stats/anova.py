@@ -5,8 +5,10 @@ coded ``C(x, Sum)``, i.e. sum-to-zero "sigma-restricted" effects) and returns th
 thesis appendix C: one row per term with ``Source, Sum Sq., d.f., Mean Sq., F, Prob>F``,
 then ``Error`` and ``Total``.
 
-Models
-------
+Notes
+-----
+Models:
+
 ``"linear"``
     Main effects only, ``y ~ A + B + C`` (anovan's default ``'linear'``).
 ``"interaction"``
@@ -44,7 +46,23 @@ _SSTYPE_NOTE = {
 @dataclass(frozen=True)
 class AnovaRow:
     """One line of the table. ``ms``, ``f`` and ``p`` are ``None`` where anovan leaves them
-    blank (``f`` and ``p`` on Error, all three on Total)."""
+    blank (``f`` and ``p`` on Error, all three on Total).
+
+    Attributes
+    ----------
+    source : str
+        The term (``"A"``, ``"A*B"``), ``"Error"`` or ``"Total"``.
+    ss : float
+        Sum of squares (response unit squared).
+    df : int
+        Degrees of freedom.
+    ms : float or None
+        Mean square ``ss / df``.
+    f : float or None
+        F statistic ``ms / MSE``.
+    p : float or None
+        ``P(F > f)`` under the null hypothesis.
+    """
 
     source: str
     ss: float
@@ -54,18 +72,24 @@ class AnovaRow:
     p: float | None
 
     def as_dict(self) -> dict[str, Any]:
-        """Plain JSON-ready values; a non-finite number becomes ``None``."""
+        """Plain JSON-ready values; a non-finite number becomes ``None``.
 
-        def clean(v: float | None) -> float | None:
+        Returns
+        -------
+        dict of str to Any
+            ``source``, ``ss``, ``df``, ``ms``, ``f`` and ``p``.
+        """
+
+        def _clean(v: float | None) -> float | None:
             return None if v is None or not math.isfinite(v) else float(v)
 
         return {
             "source": self.source,
-            "ss": clean(self.ss),
+            "ss": _clean(self.ss),
             "df": int(self.df),
-            "ms": clean(self.ms),
-            "f": clean(self.f),
-            "p": clean(self.p),
+            "ms": _clean(self.ms),
+            "f": _clean(self.f),
+            "p": _clean(self.p),
         }
 
 
@@ -75,21 +99,27 @@ class Anova:
 
     Attributes
     ----------
-    response, factors
-        Column names as given.
-    model, sstype
-        ``"linear"``/``"interaction"`` and 1, 2 or 3.
-    rows
+    response : str
+        Name of the response column, as given.
+    factors : tuple of str
+        Names of the factor columns, as given.
+    model : str
+        ``"linear"`` or ``"interaction"``.
+    sstype : int
+        Type of sums of squares: 1, 2 or 3.
+    rows : tuple of AnovaRow
         Term rows in model order, then ``Error`` and ``Total``.
-    levels
+    levels : mapping of str to tuple of str
         The levels of each factor (as text), in the order used for coding.
-    nobs, dropped
+    nobs, dropped : int
         Observations used, and rows skipped because the response was missing (NaN), as
         anovan skips them.
-    terms
+    terms : tuple of tuple of str
         The model's terms as tuples of factor names, in table order.
-    fit
+    fit : statsmodels RegressionResults
         The statsmodels OLS results (used by :mod:`passym.stats.posthoc`).
+    internal : mapping of str to str
+        Factor name -> the column name (``f0``, ``f1``, ...) used in the fitted formula.
     """
 
     response: str
@@ -106,36 +136,93 @@ class Anova:
 
     @property
     def error(self) -> AnovaRow:
+        """The ``Error`` (residual) row.
+
+        Returns
+        -------
+        AnovaRow
+            The second-last row.
+        """
         return self.rows[-2]
 
     @property
     def total(self) -> AnovaRow:
+        """The ``Total`` (corrected total) row.
+
+        Returns
+        -------
+        AnovaRow
+            The last row.
+        """
         return self.rows[-1]
 
     @property
     def mse(self) -> float:
-        """Error mean square (the residual variance estimate)."""
+        """Error mean square (the residual variance estimate).
+
+        Returns
+        -------
+        float
+            ``Error`` row's mean square (response unit squared).
+        """
         return float(self.error.ms)  # type: ignore[arg-type]
 
     @property
     def df_error(self) -> int:
+        """Error degrees of freedom.
+
+        Returns
+        -------
+        int
+            ``Error`` row's d.f.
+        """
         return int(self.error.df)
 
     def row(self, source: str) -> AnovaRow:
-        """The row of ``source`` (``"A"``, ``"A*B"``, ``"Error"`` or ``"Total"``)."""
+        """The row of ``source`` (``"A"``, ``"A*B"``, ``"Error"`` or ``"Total"``).
+
+        Parameters
+        ----------
+        source : str
+            The source as printed in the table.
+
+        Returns
+        -------
+        AnovaRow
+            The matching row.
+
+        Raises
+        ------
+        KeyError
+            When no row has that source.
+        """
         for r in self.rows:
             if r.source == source:
                 return r
         raise KeyError(f"no source {source!r}; sources are {[r.source for r in self.rows]}")
 
     def to_frame(self) -> pd.DataFrame:
-        """The table with appendix C's headings (blank cells are NaN)."""
+        """The table with appendix C's headings (blank cells are NaN).
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per table line, columns :data:`HEADINGS`.
+        """
         data = [[r.source, r.ss, r.df, r.ms, r.f, r.p] for r in self.rows]
         return pd.DataFrame(data, columns=list(HEADINGS)).astype(
             {"Sum Sq.": float, "d.f.": int, "Mean Sq.": float, "F": float, "Prob>F": float}
         )
 
     def as_dict(self) -> dict[str, Any]:
+        """JSON-ready form of the table (the fitted model is left out).
+
+        Returns
+        -------
+        dict of str to Any
+            ``response``, ``factors``, ``model``, ``sstype``, ``nobs``, ``dropped``,
+            ``levels`` and ``table`` (the rows as :meth:`AnovaRow.as_dict`).
+        """
         return {
             "response": self.response,
             "factors": list(self.factors),
@@ -148,7 +235,18 @@ class Anova:
         }
 
     def format(self, title: str = "Analysis of Variance") -> str:
-        """Plain-text table laid out like anovan's figure (and thesis appendix C)."""
+        """Plain-text table laid out like anovan's figure (and thesis appendix C).
+
+        Parameters
+        ----------
+        title : str, default "Analysis of Variance"
+            First line of the text.
+
+        Returns
+        -------
+        str
+            The title, the aligned table and a line naming the type of sums of squares.
+        """
         cells = [list(HEADINGS)]
         for r in self.rows:
             cells.append(
@@ -167,7 +265,7 @@ class Anova:
             lines.append(
                 "  ".join(
                     c.ljust(w) if i == 0 else c.rjust(w)
-                    for i, (c, w) in enumerate(zip(row, widths, strict=False))
+                    for i, (c, w) in enumerate(zip(row, widths, strict=True))
                 ).rstrip()
             )
         lines.append("")
@@ -182,12 +280,36 @@ def _fmt_p(p: float) -> str:
 
 
 def term_name(term: Sequence[str]) -> str:
-    """anovan's name of a term: ``"A"`` or ``"A*B"``."""
+    """anovan's name of a term: ``"A"`` or ``"A*B"``.
+
+    Parameters
+    ----------
+    term : sequence of str
+        The factor names of the term.
+
+    Returns
+    -------
+    str
+        The names joined by ``*``.
+    """
     return "*".join(term)
 
 
 def model_terms(factors: Sequence[str], model: str) -> tuple[tuple[str, ...], ...]:
-    """The terms of ``model`` over ``factors``: main effects, then two-way interactions."""
+    """The terms of ``model`` over ``factors``: main effects, then two-way interactions.
+
+    Parameters
+    ----------
+    factors : sequence of str
+        Factor names, in model order.
+    model : str
+        ``"linear"`` (main effects only) or ``"interaction"``.
+
+    Returns
+    -------
+    tuple of tuple of str
+        One tuple of factor names per term.
+    """
     mains = tuple((f,) for f in factors)
     if model == "linear":
         return mains
@@ -275,7 +397,7 @@ def _prepare(
                 name,
                 f"has only one level{only}; a factor needs at least two (drop it from the factors)",
             )
-        mapping = dict(zip(lv, labels, strict=False))
+        mapping = dict(zip(lv, labels, strict=True))
         text = [mapping[v] for v in col]
         out[f"f{k}"] = pd.Categorical(text, categories=labels)
         levels[name] = tuple(labels)
@@ -295,7 +417,7 @@ def _check_cells(
 ) -> None:
     """An interaction needs every combination of its factors' levels."""
     a, b = (f"f{factors.index(t)}" for t in term)
-    seen = set(zip(frame[a], frame[b], strict=False))
+    seen = set(zip(frame[a], frame[b], strict=True))
     for la in frame[a].cat.categories:
         for lb in frame[b].cat.categories:
             if (la, lb) not in seen:
@@ -345,20 +467,20 @@ def anova(
 
     Parameters
     ----------
-    data
+    data : pandas.DataFrame
         One row per observation. Factor columns may hold text, numbers or categoricals (their
         values are only labels); the response must be numeric. Rows whose response is
         missing (NaN or blank) are skipped, as anovan skips NaN.
-    response
+    response : str
         Name of the numeric response column.
-    factors
+    factors : sequence of str
         Names of the factor columns, in model order (the order matters for Type I only).
-    model
+    model : {"linear", "interaction"}, default "linear"
         ``"linear"`` (main effects) or ``"interaction"`` (main effects and all two-way
         interactions).
-    sstype
+    sstype : {1, 2, 3}, default 3
         1, 2 or 3: sequential, hierarchical or constrained sums of squares (see Notes).
-    source
+    source : str, default "data"
         Named in error messages (e.g. the CSV file the data came from).
 
     Returns

@@ -27,7 +27,21 @@ from .anova import Anova
 @dataclass(frozen=True)
 class MarginalMean:
     """Population marginal mean of one group: the model's prediction averaged with equal
-    weights over the levels of the factors not in the group (an "LS-mean")."""
+    weights over the levels of the factors not in the group (an "LS-mean").
+
+    Attributes
+    ----------
+    group : str
+        Label of the group: the level, or ``"A=a,B=b"`` for a level combination.
+    levels : tuple of str
+        The group's level of each compared factor.
+    mean : float
+        The marginal mean (response unit).
+    se : float
+        Its standard error from the model's coefficient covariance (response unit).
+    n : int
+        Observations in the group.
+    """
 
     group: str
     levels: tuple[str, ...]
@@ -36,6 +50,13 @@ class MarginalMean:
     n: int
 
     def as_dict(self) -> dict[str, Any]:
+        """JSON-ready form.
+
+        Returns
+        -------
+        dict of str to Any
+            ``group``, ``levels`` (a list), ``mean``, ``se`` and ``n``.
+        """
         return {
             "group": self.group,
             "levels": list(self.levels),
@@ -48,7 +69,19 @@ class MarginalMean:
 @dataclass(frozen=True)
 class Comparison:
     """``diff = mean(group1) − mean(group2)`` with its simultaneous confidence interval and
-    Tukey–Kramer adjusted p-value."""
+    Tukey–Kramer adjusted p-value.
+
+    Attributes
+    ----------
+    group1, group2 : str
+        Labels of the two groups compared.
+    diff : float
+        ``mean(group1) − mean(group2)`` (response unit).
+    lower, upper : float
+        Simultaneous confidence interval of ``diff`` at level ``1 − alpha``.
+    p : float
+        Tukey–Kramer adjusted p-value.
+    """
 
     group1: str
     group2: str
@@ -58,6 +91,13 @@ class Comparison:
     p: float
 
     def as_dict(self) -> dict[str, Any]:
+        """JSON-ready form.
+
+        Returns
+        -------
+        dict of str to Any
+            ``group1``, ``group2``, ``diff``, ``lower``, ``upper`` and ``p``.
+        """
         return {
             "group1": self.group1,
             "group2": self.group2,
@@ -74,6 +114,27 @@ class Posthoc:
 
     ``q_crit`` is the upper-``alpha`` point of the studentized range for ``len(means)``
     groups on ``df_error`` degrees of freedom.
+
+    Attributes
+    ----------
+    response : str
+        The ANOVA's response column.
+    factors : tuple of str
+        The factors whose groups are compared.
+    alpha : float
+        Family-wise significance level.
+    df_error : int
+        Error degrees of freedom of the model.
+    mse : float
+        Error mean square of the model (response unit squared).
+    q_crit : float
+        Critical value of the studentized range.
+    means : tuple of MarginalMean
+        One per group.
+    comparisons : tuple of Comparison
+        All pairs, in multcompare order.
+    method : str, default "tukey-kramer"
+        The multiple-comparison method.
     """
 
     response: str
@@ -87,6 +148,13 @@ class Posthoc:
     method: str = "tukey-kramer"
 
     def as_dict(self) -> dict[str, Any]:
+        """JSON-ready form.
+
+        Returns
+        -------
+        dict of str to Any
+            The scalar fields, ``means`` and ``comparisons`` (as their ``as_dict``).
+        """
         return {
             "response": self.response,
             "factors": list(self.factors),
@@ -100,17 +168,37 @@ class Posthoc:
         }
 
     def rows(self) -> list[dict[str, Any]]:
-        """Flat comparison records that also name the factors (for JSON and CSV)."""
+        """Flat comparison records that also name the factors (for JSON and CSV).
+
+        Returns
+        -------
+        list of dict of str to Any
+            One record per comparison: ``factors`` (joined by ``*``) and the fields of
+            :meth:`Comparison.as_dict`.
+        """
         name = "*".join(self.factors)
         return [{"factors": name, **c.as_dict()} for c in self.comparisons]
 
     def to_frame(self) -> pd.DataFrame:
+        """The comparisons as a table.
+
+        Returns
+        -------
+        pandas.DataFrame
+            :meth:`rows` with columns ``factors, group1, group2, diff, lower, upper, p``.
+        """
         return pd.DataFrame(
             self.rows(), columns=["factors", "group1", "group2", "diff", "lower", "upper", "p"]
         )
 
     def significant(self) -> list[Comparison]:
-        """Comparisons with ``p < alpha`` (their interval excludes zero)."""
+        """Comparisons with ``p < alpha`` (their interval excludes zero).
+
+        Returns
+        -------
+        list of Comparison
+            The significant comparisons, in order.
+        """
         return [c for c in self.comparisons if c.p < self.alpha]
 
 
@@ -123,7 +211,7 @@ def _q_crit(alpha: float, k: int, df: int) -> float:
 def _group_label(factors: Sequence[str], levels: Sequence[str]) -> str:
     if len(factors) == 1:
         return str(levels[0])
-    return ",".join(f"{f}={lv}" for f, lv in zip(factors, levels, strict=False))
+    return ",".join(f"{f}={lv}" for f, lv in zip(factors, levels, strict=True))
 
 
 def _contrast_rows(
@@ -168,13 +256,13 @@ def tukey_kramer(result: Anova, factors: Sequence[str] | str, *, alpha: float = 
 
     Parameters
     ----------
-    result
+    result : Anova
         An :class:`~passym.stats.anova.Anova` (its model's coefficients, covariance, MSE and
         error d.f. are used).
-    factors
+    factors : str or sequence of str
         One factor name, or several: then the groups are their level combinations (like
         multcompare's ``'Dimension', [1 2]``).
-    alpha
+    alpha : float, default 0.05
         Family-wise significance level of the simultaneous intervals, in (0, 1).
 
     Returns
@@ -225,7 +313,7 @@ def tukey_kramer(result: Anova, factors: Sequence[str] | str, *, alpha: float = 
     q_crit = _q_crit(float(alpha), k, df_e)
 
     mm = []
-    for g, m, var in zip(groups, means, np.diag(cov_m), strict=False):
+    for g, m, var in zip(groups, means, np.diag(cov_m), strict=True):
         n = int(counts.get(g if len(g) > 1 else g[0], 0))
         mm.append(
             MarginalMean(
@@ -247,7 +335,7 @@ def tukey_kramer(result: Anova, factors: Sequence[str] | str, *, alpha: float = 
             float(d + h),
             float(min(max(p, 0.0), 1.0)),
         )
-        for (i, j), d, h, p in zip(pairs, diffs, half, pvals, strict=False)
+        for (i, j), d, h, p in zip(pairs, diffs, half, pvals, strict=True)
     )
     return Posthoc(
         response=result.response,
