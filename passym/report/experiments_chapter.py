@@ -22,8 +22,10 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from importlib.resources import files
 from pathlib import Path
+from typing import Any, cast
 
 import numpy as np
+from matplotlib.figure import Figure
 from scipy.special import ellipk
 
 from ..chains.coefficients import coefficients
@@ -32,7 +34,7 @@ from ..chains.io import load_chain
 from ..chains.torques import TorqueModel
 from ..core.files import write_atomic
 from ..experiments.analyse import analyse, trial_from_track
-from ..experiments.friction import same_bearing_runs
+from ..experiments.friction import FrictionFit, same_bearing_runs
 from ..experiments.render import RenderSettings, render_video
 from ..experiments.track import track_video, write_overlay
 from ..plots import experiments as figs
@@ -59,7 +61,8 @@ AGREE_DEG = 10.0
 MEASURED_HZ, MEASURED_SPREAD = 0.88, 0.04  # printed in the thesis (§3.1.3.2)
 SYNTHETIC = "SYNTHETIC (rendered by passym from the model, not a measurement)"
 
-EXAMPLES = files("passym") / "examples" / "chains"
+# the package is installed as files, so this Traversable is a pathlib.Path
+EXAMPLES = cast(Path, files("passym") / "examples" / "chains")
 Progress = Callable[[str], None]
 
 
@@ -88,7 +91,7 @@ class _Out:
         w.writerows([f"{v:.10g}" if isinstance(v, float) else v for v in r] for r in rows)
         return self.text(name, buf.getvalue())
 
-    def figure(self, name: str, fig, caption: str) -> Markup:
+    def figure(self, name: str, fig: Figure, caption: str) -> Markup:
         png = to_png(fig)
         rel = self.record(write_atomic(self.dir / name, png))
         return figure(png, f"{SYNTHETIC}. {caption} [{rel}]")
@@ -107,7 +110,22 @@ def _ok(flag: bool, yes: str = "yes", no: str = "no") -> Cell:
 
 
 def build(out_root: Path, progress: Progress | None = None) -> Chapter:
-    """Render, track, analyse and fit into ``out_root/experiments``; return the chapter."""
+    """Render, track, analyse and fit into ``out_root/experiments``; return the chapter.
+
+    Parameters
+    ----------
+    out_root : pathlib.Path
+        The report folder; the chapter's videos, CSV and PNG files go to
+        ``out_root/experiments``.
+    progress : callable, optional
+        ``progress(message)`` called at each stage.
+
+    Returns
+    -------
+    passym.report.html.Chapter
+        The chapter's section and its JSON-ready summary (tracking errors, release detection,
+        spectral peaks in Hz, the friction fit against the truth, the same-bearing runs).
+    """
     out = _Out(Path(out_root), progress or (lambda _msg: None))
     out.dir.mkdir(parents=True, exist_ok=True)
     chain = load_chain(EXAMPLES / "table3_2_system2.toml")
@@ -174,7 +192,7 @@ def build(out_root: Path, progress: Progress | None = None) -> Chapter:
     sec = Section("Tracking the links by colour", id="experiments-tracking")
     sec.add(units_line("angles in degrees, pivot positions in px (image y down)."))
     rows, track_summary = [], []
-    for k, (r, tr) in enumerate(zip(renders, tracks, strict=False)):
+    for k, (r, tr) in enumerate(zip(renders, tracks, strict=True)):
         err = tr.theta[:, 0] - r.theta[:, 0]
         rec = {
             "release": k + 1,
@@ -257,7 +275,7 @@ def build(out_root: Path, progress: Progress | None = None) -> Chapter:
             f"{(ta - r.release_time) * FPS:+.3f}",
         ]
         for k, (r, rel, ta) in enumerate(
-            zip(renders, an.releases, an.aligned.release_times, strict=False)
+            zip(renders, an.releases, an.aligned.release_times, strict=True)
         )
     ]
     sec.add(
@@ -359,7 +377,7 @@ def build(out_root: Path, progress: Progress | None = None) -> Chapter:
     chapter.subsections.append(sec)
 
     # 3. friction ------------------------------------------------------------------------------
-    ff = an.friction
+    ff = cast(FrictionFit, an.friction)  # analyse(..., fit=True) always fits the friction
     sec = Section("Fitted joint friction", id="experiments-friction")
     sec.add(
         units_line(
@@ -379,7 +397,8 @@ def build(out_root: Path, progress: Progress | None = None) -> Chapter:
         )
     )
     truth = {"viscous1": TRUE_VISCOUS, "coulomb1": TRUE_COULOMB}
-    rows, fit_summary = [], {}
+    rows = []
+    fit_summary: dict[str, dict[str, Any]] = {}
     for nm in ff.names:
         lo, hi = ff.interval(nm)
         v = ff.value(nm)
@@ -514,11 +533,11 @@ def build(out_root: Path, progress: Progress | None = None) -> Chapter:
         "size_px": list(SIZE),
         "tracking": track_summary,
         "release_error_frames": [
-            (rel.time - r.release_time) * FPS for r, rel in zip(renders, an.releases, strict=False)
+            (rel.time - r.release_time) * FPS for r, rel in zip(renders, an.releases, strict=True)
         ],
         "aligned_release_error_frames": [
             (ta - r.release_time) * FPS
-            for r, ta in zip(renders, an.aligned.release_times, strict=False)
+            for r, ta in zip(renders, an.aligned.release_times, strict=True)
         ],
         "peak": pk.as_dict(),
         "model_peak_hz": passive.peak,
