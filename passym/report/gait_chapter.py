@@ -394,7 +394,7 @@ def _section_outcomes(out: _Out, result: StudyResult) -> Section:
     return sec
 
 
-def _section_anova(result: StudyResult, study: SyntheticStudy) -> tuple[Section, dict]:
+def _section_anova(result: StudyResult, study: SyntheticStudy) -> tuple[Section, dict[str, Any]]:
     sec = Section("ANOVA and post-hoc comparisons (appendix C)", id="gait-anova")
     sec.add(
         units_line(
@@ -538,7 +538,26 @@ def _section_figures(out: _Out, study_dir: Path) -> Section:
 def truth_vs_recovered(
     result: StudyResult, study: SyntheticStudy, alpha: float = ALPHA
 ) -> list[dict[str, Any]]:
-    """One record per measure and factor: built in?, ANOVA F and p, found at ``alpha``?"""
+    """One record per measure and factor: built in?, ANOVA F and p, found at ``alpha``?
+
+    Parameters
+    ----------
+    result : passym.gait.study.StudyResult
+        The study's analysis (ANOVAs and post-hoc tests of each ``<measure>_asym``).
+    study : passym.gait.synthetic_study.SyntheticStudy
+        The synthetic study, which knows which effects were built in.
+    alpha : float, optional
+        Significance level at which an effect counts as found.
+
+    Returns
+    -------
+    list of dict of str to object
+        One record per measure and factor: ``measure``, ``factor``, ``true_levels`` (the
+        built-in asymmetry per level, %), ``built_in`` (bool), ANOVA ``F`` and ``p`` (None if the
+        factor was not tested), ``found`` (p < alpha), ``correct`` (found == built in) and
+        ``estimated_vs_none`` (each level's mean asymmetry minus that of ``"none"``, in
+        percentage points; None without post-hoc means).
+    """
     rows = []
     for m in MEASURE_NAMES:
         a = result.anovas.get(f"{m}_asym")
@@ -574,7 +593,7 @@ def truth_vs_recovered(
 
 def _section_truth(
     out: _Out, rows: list[dict[str, Any]], study: SyntheticStudy
-) -> tuple[Section, dict]:
+) -> tuple[Section, dict[str, Any]]:
     sec = Section("Truth vs recovered", id="gait-truth-vs-recovered")
     sec.add(
         units_line(
@@ -667,7 +686,7 @@ def _section_truth(
 
 def _section_accuracy(
     out: _Out, result: StudyResult, study: SyntheticStudy
-) -> tuple[Section, dict]:
+) -> tuple[Section, dict[str, Any]]:
     sec = Section("Trial analysis against the generated steps", id="gait-accuracy")
     sec.add(units_line("asymmetry in % (eq. 3.29)."))
     t = result.outcomes.reset_index(drop=True)
@@ -733,7 +752,7 @@ _REAL_PARAMS = (
 )
 
 
-def _section_real(out: _Out, path: Path) -> tuple[Section, dict]:
+def _section_real(out: _Out, path: Path) -> tuple[Section, dict[str, Any]]:
     sec = Section("A real treadmill trial", id="gait-real")
     if not path.is_file():
         sec.add(
@@ -900,6 +919,25 @@ def build(
     ``subjects`` and ``seed`` choose the synthetic study (the report uses 10 and 2024);
     ``real_trial`` is the public treadmill trial to analyse (skipped, with a note, when
     absent or ``None``).
+
+    Parameters
+    ----------
+    out_root : pathlib.Path
+        The report folder; the chapter's files go to ``out_root/gait``.
+    progress : callable, optional
+        ``progress(message)`` called at each stage.
+    subjects : int, optional
+        Number of synthetic subjects.
+    seed : int, optional
+        Seed of the synthetic study's random numbers.
+    real_trial : pathlib.Path or str or None, optional
+        C3D file of a real treadmill trial to analyse as well; None to skip it.
+
+    Returns
+    -------
+    passym.report.html.Chapter
+        The chapter's section and its JSON-ready summary (ANOVA results, truth against
+        recovered effects, timings in s, the real trial's analysis).
     """
     out = _Out(Path(out_root), progress or (lambda _msg: None))
     out.dir.mkdir(parents=True, exist_ok=True)
