@@ -37,9 +37,10 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from importlib.resources import files
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
+from matplotlib.figure import Figure
 
 from ..chains.model import PointMass
 from ..core.files import write_atomic
@@ -50,7 +51,8 @@ from .html import Cell, Chapter, Markup, Section, bullet_list, code, figure, par
 from .html import units as units_line
 
 Progress = Callable[[str], None]
-EXAMPLES = files("passym") / "examples" / "walkers"
+# the package is installed as files, so this Traversable is a pathlib.Path
+EXAMPLES = cast(Path, files("passym") / "examples" / "walkers")
 
 # -- settings -------------------------------------------------------------------------------
 #: Candidates of the report's search: about a minute on 2 cores with 2 Dask workers
@@ -97,7 +99,17 @@ def _plain(v: object) -> object:
 
 @dataclass
 class Out:
-    """Where the chapter writes (``root/search``) and what it wrote."""
+    """Where the chapter writes (``root/search``) and what it wrote.
+
+    Attributes
+    ----------
+    root : pathlib.Path
+        The report folder.
+    progress : callable
+        ``progress(message)`` called at each stage.
+    written : list of str
+        Files written so far, relative to ``root``.
+    """
 
     root: Path
     progress: Progress
@@ -105,14 +117,50 @@ class Out:
 
     @property
     def dir(self) -> Path:
+        """The chapter's folder, ``root/search``.
+
+        Returns
+        -------
+        pathlib.Path
+            The folder.
+        """
         return self.root / "search"
 
     def record(self, path: Path) -> str:
+        """Note a written file.
+
+        Parameters
+        ----------
+        path : pathlib.Path
+            A file under ``root``.
+
+        Returns
+        -------
+        str
+            Its path relative to ``root`` (POSIX), as appended to :attr:`written`.
+        """
         rel = Path(path).relative_to(self.root).as_posix()
         self.written.append(rel)
         return rel
 
     def csv(self, name: str, header: Sequence[object], rows: Sequence[Sequence[object]]) -> str:
+        """Write a CSV table into the chapter's folder.
+
+        Parameters
+        ----------
+        name : str
+            File name, relative to :attr:`dir`.
+        header : sequence of object
+            Column headings.
+        rows : sequence of sequence of object
+            The rows; cells and markup are written as plain text, booleans as yes/no,
+            floats with 12 significant figures (non-finite ones empty).
+
+        Returns
+        -------
+        str
+            The file's path relative to ``root``.
+        """
         buf = io.StringIO()
         w = csv.writer(buf, lineterminator="\n")
         w.writerow([_plain(h) for h in header])
@@ -128,18 +176,72 @@ class Out:
         caption: str,
         digits: int = 6,
     ) -> Markup:
+        """An HTML table, also written as CSV, with a note naming the file.
+
+        Parameters
+        ----------
+        name : str
+            CSV file name, relative to :attr:`dir`.
+        header : sequence of object
+            Column headings.
+        rows : sequence of sequence of object
+            The rows (see :func:`passym.report.html.table`).
+        caption : str
+            Table caption.
+        digits : int, optional
+            Significant figures of real numbers in the HTML table.
+
+        Returns
+        -------
+        Markup
+            The table and the data note.
+        """
         rel = self.csv(name, header, rows)
         return Markup(
             table(header, rows, caption=caption, digits=digits)
             + para(f"Data: {rel}", class_="note")
         )
 
-    def figure(self, name: str, fig: Any, caption: str, dpi: int = 100) -> Markup:
+    def figure(self, name: str, fig: Figure, caption: str, dpi: int = 100) -> Markup:
+        """Write ``fig`` as PNG into the chapter's folder and embed it.
+
+        Parameters
+        ----------
+        name : str
+            PNG file name, relative to :attr:`dir`.
+        fig : matplotlib.figure.Figure
+            The figure.
+        caption : str
+            Figure caption (the file's path is appended).
+        dpi : int, optional
+            Resolution (dots per inch).
+
+        Returns
+        -------
+        Markup
+            The embedded figure.
+        """
         png = to_png(fig, dpi=dpi)
         rel = self.record(write_atomic(self.dir / name, png))
         return figure(png, f"{caption} [{rel}]")
 
     def walker(self, w: Walker, name: str, comment: str) -> str:
+        """Save a walker file into the chapter's folder.
+
+        Parameters
+        ----------
+        w : passym.walkers.model.Walker
+            The walker.
+        name : str
+            TOML file name, relative to :attr:`dir`.
+        comment : str
+            Comment written at the top of the file.
+
+        Returns
+        -------
+        str
+            The file's path relative to ``root``.
+        """
         return self.record(save_walker(w, self.dir / name, comment=comment))
 
 
@@ -235,7 +337,7 @@ def _space_rows(space: Any) -> list[list[object]]:
     return rows
 
 
-def _ten_steps(base: Walker, cand: Walker, ref: Any) -> dict:
+def _ten_steps(base: Walker, cand: Walker, ref: Any) -> dict[str, Any]:
     from ..walkers import cycle as cyc
     from ..walkers.gait import RTOL, walk
 
@@ -249,7 +351,28 @@ def _ten_steps(base: Walker, cand: Walker, ref: Any) -> dict:
 
 def section_search(
     out: Out, base: Walker, exact: Walker, budget: int, workers: int
-) -> tuple[Section, dict]:
+) -> tuple[Section, dict[str, Any]]:
+    """Run the brute-force search and report it (thesis §3.2.2).
+
+    Parameters
+    ----------
+    out : Out
+        Where the section's files go.
+    base : passym.walkers.model.Walker
+        The symmetric base walker (``base.toml``).
+    exact : passym.walkers.model.Walker
+        An exact asymmetric match of ``base`` (``asymmetric.toml``), for comparison.
+    budget : int
+        Number of candidates searched.
+    workers : int
+        Dask worker processes (0: run in this process).
+
+    Returns
+    -------
+    tuple of (Section, dict of str to object)
+        The section and its JSON-ready summary (candidate counts, the chosen match and
+        its Table 3.5 asymmetries, timings in s).
+    """
     from ..plots.walker_maps import pareto_figure
     from ..plots.walkers import joint_angle_overlay
     from ..walkers import search as S
@@ -734,7 +857,20 @@ def section_search(
 
 # -- 2. the symmetry prescription -------------------------------------------------------------
 def prosthetic_walker(base: Walker, factor: float = PROSTHESIS_FACTOR) -> Walker:
-    """``base`` with every right-leg point mass scaled by ``factor`` (a lighter prosthesis)."""
+    """``base`` with every right-leg point mass scaled by ``factor`` (a lighter prosthesis).
+
+    Parameters
+    ----------
+    base : passym.walkers.model.Walker
+        The symmetric walker.
+    factor : float, optional
+        Scale of the right leg's point masses (dimensionless); their positions are kept.
+
+    Returns
+    -------
+    passym.walkers.model.Walker
+        The walker with the lighter right leg, renamed accordingly.
+    """
     r = base.right
     leg = Leg(r.length, tuple(PointMass(p.mass * factor, p.along, p.across) for p in r.masses))
     return replace(base, right=leg, name=f"prosthetic walker (right leg masses × {factor:g})")
@@ -749,7 +885,23 @@ def _walker_rows(w: Walker) -> list[list[object]]:
     return rows
 
 
-def section_symmetrize(out: Out, base: Walker) -> tuple[Section, dict]:
+def section_symmetrize(out: Out, base: Walker) -> tuple[Section, dict[str, Any]]:
+    """Prescribe added masses that make the prosthetic walker symmetric, and report them.
+
+    Parameters
+    ----------
+    out : Out
+        Where the section's files go.
+    base : passym.walkers.model.Walker
+        The symmetric walker whose right leg is made lighter (:func:`prosthetic_walker`).
+
+    Returns
+    -------
+    tuple of (Section, dict of str to object)
+        The section and its JSON-ready summary: the prosthetic walker's file and, for each
+        scenario of :data:`SYM_SCENARIOS`, the options (added masses in kg at m from the
+        hip, asymmetries before and after).
+    """
     from ..walkers.symmetrize import parse_add, symmetrize
 
     out.progress("search: symmetry prescription")
@@ -802,7 +954,7 @@ def section_symmetrize(out: Out, base: Walker) -> tuple[Section, dict]:
         res = symmetrize(pw, [parse_add(a) for a in adds])
         secs = time.perf_counter() - t0
         before = res.before
-        sc = {
+        sc: dict[str, Any] = {
             "label": label,
             "add": list(adds),
             "seconds": secs,
@@ -917,6 +1069,23 @@ def build(
     ``budget``: candidates of the search (default :data:`BUDGET`, about a minute on 2 cores);
     ``workers``: Dask worker processes of the local cluster (0 runs in this process, for
     tests).
+
+    Parameters
+    ----------
+    out_root : pathlib.Path
+        The report folder; the chapter's files go to ``out_root/search``.
+    progress : callable, optional
+        ``progress(message)`` called at each stage.
+    budget : int, optional
+        Number of candidates searched.
+    workers : int, optional
+        Dask worker processes of the local cluster; 0 runs the search in this process.
+
+    Returns
+    -------
+    passym.report.html.Chapter
+        The chapter's section and its JSON-ready summary (``search``, ``symmetrize``,
+        ``timings_s`` in s and ``files``).
     """
     out = Out(Path(out_root), progress or (lambda _msg: None))
     out.dir.mkdir(parents=True, exist_ok=True)
