@@ -6,8 +6,10 @@ the same role, tabulates the per-session outcomes, runs the N-way ANOVA of every
 outcome over leg length, weight, distraction device and subject (Type III, as thesis
 appendix C) with Tukey–Kramer post-hoc comparisons, and draws figures like Figs 4.5–4.8.
 
-Manifest columns
-----------------
+Notes
+-----
+**Manifest columns.**
+
 ``subject``
     Subject label (any text; the ANOVA treats subjects as a factor).
 ``session``
@@ -33,9 +35,7 @@ Other columns (e.g. ``combination`` from :func:`passym.gait.protocol.write_plan`
 a non-blank ``combination`` must agree with the settings of that Table 4.1 row. Rows are
 numbered from 1 after the header in error messages.
 
-Outcomes
---------
-For each measure — step length (m), step time (s), and the peak vertical, push-off
+**Outcomes.** For each measure — step length (m), step time (s), and the peak vertical, push-off
 (propulsive) and braking ground-reaction forces (N, magnitudes) — the table holds the
 non-dominant and dominant values, their difference ``_diff = non-dominant − dominant`` and
 the asymmetry by thesis eq. 3.29,
@@ -118,7 +118,20 @@ TrialReader = Callable[[Path, float, str], Mapping[str, Any]]
 
 
 def asymmetry(nondominant: float, dominant: float) -> float:
-    """Eq. 3.29 in percent: ``100 (L − R) / (0.5 (L + R))``; NaN when the mean is zero."""
+    """Eq. 3.29 in percent: ``100 (L − R) / (0.5 (L + R))``; NaN when the mean is zero.
+
+    Parameters
+    ----------
+    nondominant : float
+        Non-dominant side value L (any unit, the same for both).
+    dominant : float
+        Dominant side value R.
+
+    Returns
+    -------
+    float
+        Asymmetry (%); NaN when the mean is zero or not finite.
+    """
     mean = 0.5 * (nondominant + dominant)
     if not math.isfinite(mean) or mean == 0:
         return math.nan
@@ -131,6 +144,23 @@ def to_dominance(values: Mapping[str, Any], dominant_side: str) -> dict[str, Any
     For a right-dominant subject left is the non-dominant side; a left-dominant subject is
     mirrored (his left side is the dominant one), as §4.2 does with the one left-footed
     participant. Keys without a side suffix are kept.
+
+    Parameters
+    ----------
+    values : mapping of str to object
+        Per-side values keyed ``<name>_left`` / ``<name>_right`` (and any others).
+    dominant_side : str
+        ``"left"`` or ``"right"``.
+
+    Returns
+    -------
+    dict of str to object
+        The same values keyed ``<name>_nondominant`` / ``<name>_dominant``.
+
+    Raises
+    ------
+    ValueError
+        If ``dominant_side`` is neither ``"left"`` nor ``"right"``.
     """
     if dominant_side not in ("left", "right"):
         raise ValueError(f"dominant_side must be 'left' or 'right', got {dominant_side!r}")
@@ -150,9 +180,27 @@ def to_dominance(values: Mapping[str, Any], dominant_side: str) -> dict[str, Any
 
 
 def read_trial_summary(path: Path) -> dict[str, float]:
-    """A trial already reduced to per-side values: CSV with columns ``measure, left, right,
-    unit`` and one row per measure of :data:`MEASURES` (any unit of the right dimension,
-    e.g. ``cm`` or ``ms``; converted to m, s, N). Returns ``{"step_length_left": ..., ...}``.
+    """A trial already reduced to per-side values.
+
+    The CSV has columns ``measure, left, right, unit`` and one row per measure of
+    :data:`MEASURES` (any unit of the right dimension, e.g. ``cm`` or ``ms``; converted to
+    m, s, N).
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The trial summary CSV.
+
+    Returns
+    -------
+    dict of str to float
+        ``{"step_length_left": ..., "step_length_right": ..., ...}`` for every measure
+        (m, s, N; forces as magnitudes; NaN for a blank cell).
+
+    Raises
+    ------
+    InputError
+        If the file cannot be read, or a column, measure, number or unit is wrong.
     """
     try:
         table = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
@@ -202,7 +250,7 @@ def read_trial_summary(path: Path) -> dict[str, float]:
 
 def _trial_module() -> Any | None:
     try:
-        from . import trial  # type: ignore[attr-defined]
+        from . import trial
     except ImportError:
         return None
     return trial
@@ -215,14 +263,14 @@ def outcomes_from_trial(
 
     Parameters
     ----------
-    path
+    path : str or pathlib.Path
         A trial summary CSV (:func:`read_trial_summary`) or a C3D trial (analysed by
         :mod:`passym.gait.trial`).
-    body_mass
+    body_mass : float
         Subject body mass (kg), passed to the trial analysis.
-    dominant_side
+    dominant_side : str
         ``"left"`` or ``"right"``.
-    window
+    window : str or None, optional
         Part of a C3D trial to analyse (default the last 30 s, as §4.1.1 evaluates only the
         last thirty seconds of each session to avoid adaptation; a shorter file is used
         whole and flagged ``short_window``). Trial summaries are taken as they are.
@@ -310,7 +358,29 @@ def _stance_curves(series: Mapping[str, Any]) -> dict[str, np.ndarray]:
 
 @dataclass(frozen=True)
 class ManifestRow:
-    """One validated manifest row (SI values)."""
+    """One validated manifest row (SI values).
+
+    Attributes
+    ----------
+    row : int
+        Row number, from 1 after the header.
+    subject : str
+        Subject label.
+    session : int
+        Session number (≥ 1, unique per subject).
+    leg_length, weight : str
+        Level names, one of :data:`~passym.gait.protocol.LEVELS`.
+    distraction : str
+        ``"none"`` or ``"included"``.
+    file : pathlib.Path
+        The session's trial (resolved against the manifest's folder; exists).
+    dominant_side : str
+        ``"left"`` or ``"right"``.
+    body_mass : float
+        Body mass (kg).
+    extra : mapping of str to str
+        The row's other columns (e.g. ``combination``).
+    """
 
     row: int
     subject: str
@@ -363,6 +433,16 @@ def _level(
 
 def read_manifest(path: str | Path) -> list[ManifestRow]:
     """Read and check a manifest (see the module docstring for its columns).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The manifest CSV.
+
+    Returns
+    -------
+    list of ManifestRow
+        The rows in file order.
 
     Raises
     ------
@@ -494,6 +574,25 @@ class StudyResult:
     column (``step_length_asym``, ...); ``curves`` holds the mean vertical-force curves
     by position of the session in ``outcomes`` and side, when the trials provide them;
     ``files`` lists what was written.
+
+    Attributes
+    ----------
+    outcomes : pandas.DataFrame
+        One row per session: settings, per-side values (m, s, N), ``_diff`` and ``_asym``
+        (%) columns of every measure.
+    anovas : mapping of str to Anova
+        Outcome column -> its Type III ANOVA.
+    posthocs : mapping of str to tuple of Posthoc
+        Outcome column -> Tukey–Kramer comparisons, one per post-hoc factor used.
+    factors : tuple of str
+        The ANOVA factors used (single-level factors are left out).
+    files : tuple of pathlib.Path
+        Every file written.
+    notes : tuple of str
+        What was left out and why.
+    curves : mapping of int to mapping of str to numpy.ndarray
+        Session position -> side (``"nondominant"``/``"dominant"``) -> mean vertical force
+        over stance, shape ``(CURVE_POINTS,)`` (N).
     """
 
     outcomes: pd.DataFrame
@@ -505,6 +604,14 @@ class StudyResult:
     curves: Mapping[int, Mapping[str, np.ndarray]] = field(repr=False, default_factory=dict)
 
     def as_dict(self) -> dict[str, Any]:
+        """The result as a JSON-ready summary.
+
+        Returns
+        -------
+        dict of str to object
+            ``sessions`` and ``subjects`` counts, ``factors``, every ``anova`` and
+            ``posthoc`` table (as dicts and rows), ``files`` (str) and ``notes``.
+        """
         return {
             "sessions": int(len(self.outcomes)),
             "subjects": int(self.outcomes["subject"].nunique()),
@@ -519,7 +626,13 @@ class StudyResult:
 
 
 def outcome_columns() -> list[str]:
-    """The asymmetry outcomes analysed by ANOVA, in order."""
+    """The asymmetry outcomes analysed by ANOVA, in order.
+
+    Returns
+    -------
+    list of str
+        ``<measure>_asym`` for every measure of :data:`MEASURES`.
+    """
     return [f"{m}_asym" for m in MEASURES]
 
 
@@ -537,8 +650,32 @@ def tabulate(
     """Analyse every session's trial; the outcomes table and any force curves.
 
     A trial the analysis refuses is reported as an error of its manifest row.
+
+    Parameters
+    ----------
+    rows : sequence of ManifestRow
+        The sessions, from :func:`read_manifest`.
+    reader : callable
+        ``reader(path, body_mass, dominant_side) -> mapping``, as
+        :func:`outcomes_from_trial`.
+    source : str, optional
+        Names the manifest in error messages.
+
+    Returns
+    -------
+    table : pandas.DataFrame
+        The outcomes, one row per session (levels as ordered categoricals).
+    curves : dict of int to dict of str to numpy.ndarray
+        Row position -> side -> mean vertical-force curve over stance (N), where the
+        reader gives one.
+
+    Raises
+    ------
+    InputError
+        Naming the manifest row whose trial the analysis refused.
     """
-    records, curves = [], {}
+    records: list[dict[str, Any]] = []
+    curves: dict[int, dict[str, np.ndarray]] = {}
     for r in rows:
         try:
             values = dict(reader(r.file, r.body_mass, r.dominant_side))
@@ -594,6 +731,30 @@ def analyse(
 
     Factors with a single level in the data (e.g. one subject, no device sessions) are left
     out, with a note.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Outcomes table, from :func:`tabulate`.
+    factors : sequence of str, optional
+        ANOVA factors (columns of ``table``).
+    posthoc_factors : sequence of str, optional
+        Factors compared post hoc (those used in the ANOVA).
+    alpha : float, optional
+        Family-wise level of the post-hoc intervals.
+    source : str, optional
+        Names the data in error messages.
+
+    Returns
+    -------
+    anovas : dict of str to Anova
+        Outcome column -> ANOVA (outcomes with no value are skipped).
+    posthocs : dict of str to tuple of Posthoc
+        Outcome column -> Tukey–Kramer comparisons.
+    used : tuple of str
+        The factors used.
+    notes : list of str
+        What was left out and why.
     """
     notes: list[str] = []
     used = []
@@ -642,25 +803,35 @@ def run_study(
 
     Parameters
     ----------
-    manifest_csv
+    manifest_csv : str or pathlib.Path
         The manifest (columns in the module docstring).
-    out_dir
+    out_dir : str or pathlib.Path
         Folder for the outputs (created): ``outcomes.csv`` (one row per session),
         ``anova.txt`` (every table as in appendix C), ``anova_<outcome>.csv`` and
         ``posthoc_<outcome>.csv`` per asymmetry outcome, ``summary.json``, and with
         ``figures`` the PNGs ``combinations.png`` (Fig 4.5), ``distraction.png`` (4.6),
         ``leg_weight_3d.png`` (4.7) and ``force_curves.png`` (4.8, when the trials give
         force curves).
-    alpha
+    alpha : float, optional
         Family-wise level of the post-hoc intervals.
-    window
+    window : str or None, optional
         Part of each C3D trial analysed (default the last 30 s, §4.1.1); ``None`` or
         ``"all"`` for the whole file.
-    figures
+    figures : bool, optional
         Draw the figures.
-    reader
+    reader : callable or None, optional
         The trial analysis, ``reader(path, body_mass, dominant_side) -> dict``; default
         :func:`outcomes_from_trial`.
+
+    Returns
+    -------
+    StudyResult
+        The outcomes, ANOVAs, post-hoc tests, files written and notes.
+
+    Raises
+    ------
+    InputError
+        On a bad manifest row or a trial the analysis refuses.
     """
     rows = read_manifest(manifest_csv)
     table, curves = tabulate(
@@ -691,8 +862,8 @@ def run_study(
         written.append(write_atomic(out / "anova.txt", "\n\n".join(texts) + "\n"))
     if figures:
         written.extend(_figures(table, curves, out, notes))
-    result = StudyResult(table, anovas, posthocs, used, tuple(written), tuple(notes), curves)
-    summary = result.as_dict()
+    study = StudyResult(table, anovas, posthocs, used, tuple(written), tuple(notes), curves)
+    summary = study.as_dict()
     summary["files"].append(str(out / "summary.json"))
     written.append(
         write_atomic(out / "summary.json", json.dumps(summary, indent=2, default=float) + "\n")

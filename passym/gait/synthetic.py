@@ -38,10 +38,13 @@ from __future__ import annotations
 import itertools
 import os
 import tempfile
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 SIDES = ("left", "right")
 MARKERS = ("LHEE", "RHEE", "LTOE", "RTOE", "LASI", "RASI", "LPSI", "RPSI", "LKNE", "RKNE")
@@ -53,10 +56,59 @@ TOE_Z = 0.035  # m, toe marker height on the ground
 BELT_HALF_LENGTH = 0.85  # m (plate 1.7 m long)
 BELT_WIDTH = 0.50  # m
 
+#: One scheduled step: ``hs``/``to`` heel strike and toe-off (s), ``a`` landing point AP
+#: relative to the pelvis (m), ``P``/``B``/``Pp`` vertical, braking, propulsive peaks (N).
+_Step = dict[str, float]
+
 
 @dataclass(frozen=True)
 class TrialTruth:
-    """What a synthetic trial is made from; pairs are ``(left, right)``."""
+    """What a synthetic trial is made from; pairs are ``(left, right)``.
+
+    Attributes
+    ----------
+    step_length : tuple of float
+        Step lengths (m), AP heel-to-heel at each side's heel strike.
+    step_time : tuple of float
+        Step times (s), contralateral heel strike to this side's heel strike.
+    stance_fraction : tuple of float
+        Stance time as a fraction of the stride (each below 1).
+    peak_vertical, peak_braking, peak_propulsive : tuple of float
+        Force peaks on the subject (N).
+    vertical_valley : float
+        Mid-stance valley of the vertical force as a fraction of its peak, in [0, 1).
+    body_mass : float or None
+        Body mass (kg) written as ``PROCESSING:Bodymass``; None writes none.
+    belt_speed : float or None
+        Belt speed (m/s); None derives it from the step lengths and times.
+    duration : float
+        Recording length (s).
+    point_rate, analog_rate : float
+        Marker and analog rates (Hz); ``analog_rate`` an integer multiple of ``point_rate``.
+    first_frame : int
+        0-based first frame (the file clock starts at ``first_frame / point_rate``).
+    walking_direction : str
+        Direction the subject faces: ``"+X"``, ``"-X"``, ``"+Y"`` or ``"-Y"``.
+    step_width : float
+        Lateral distance between the heel markers (m).
+    marker_noise : float
+        SD of the white noise added to each marker coordinate (m).
+    force_noise : float
+        SD of the white noise added to each force channel (N); moments get 0.01 of it (N m).
+    step_variability : float
+        Relative SD of each step's time, landing point, stance and peaks (0 = regular).
+    plate_sides : tuple of str
+        Belt side of plates 1 and 2, ``("left", "right")`` or ``("right", "left")``.
+    dead_plate : str or None
+        Side whose plate reads zero throughout, or None.
+    markers, plates : bool
+        Write the markers; write the analog channels and force plates.
+    subject : str
+        ``SUBJECTS:NAMES`` entry.
+    first_heel_strike : float
+        Time of a left heel strike after the first frame (s); the schedule starts two
+        strides earlier so that the recording opens mid-gait.
+    """
 
     step_length: tuple[float, float] = (0.65, 0.65)
     step_time: tuple[float, float] = (0.55, 0.55)
@@ -84,14 +136,36 @@ class TrialTruth:
     first_heel_strike: float = 0.25
 
     def stride_time(self) -> float:
+        """Stride time (s).
+
+        Returns
+        -------
+        float
+            ``step_time[0] + step_time[1]`` (s).
+        """
         return self.step_time[0] + self.step_time[1]
 
     def speed(self) -> float:
-        """Belt speed (m/s): the given one, or ``(L_left + L_right) / stride``."""
+        """Belt speed (m/s): the given one, or ``(L_left + L_right) / stride``.
+
+        Returns
+        -------
+        float
+            Belt speed (m/s).
+        """
         v = (self.step_length[0] + self.step_length[1]) / self.stride_time()
         return v if self.belt_speed is None else self.belt_speed
 
     def validate(self) -> None:
+        """Check the truth describes a trial that can be written.
+
+        Raises
+        ------
+        ValueError
+            On a non-positive pair, a stance fraction ≥ 1, a belt speed off the step
+            lengths and times by more than 1 %, a non-integer rate ratio, or an unknown
+            direction, plate side, dead plate, valley, duration or first frame.
+        """
         for name in (
             "step_length",
             "step_time",
@@ -128,7 +202,29 @@ class TrialTruth:
 
 @dataclass
 class SyntheticTruth:
-    """The realised truth of one written trial (file clock, SI)."""
+    """The realised truth of one written trial (file clock, SI).
+
+    Attributes
+    ----------
+    spec : TrialTruth
+        The truth the trial was written from.
+    path : str
+        The C3D file written.
+    belt_speed : float
+        Belt speed (m/s).
+    t0 : float
+        Time of the first frame on the file clock (s).
+    duration : float
+        Recorded span (s).
+    heel_strikes, toe_offs : dict of str to numpy.ndarray
+        Side -> event times inside the recording (s, file clock), sorted.
+    steps : list of dict
+        One record per step whose heel strike is inside the recording (except the first):
+        ``side``, ``heel_strike``, ``toe_off`` (s), ``length`` (m), ``time``,
+        ``stride_time``, ``stance_time``, ``swing_time`` (s) and ``peak_vertical``,
+        ``peak_braking``, ``peak_propulsive`` (N); None where an event needed lies
+        outside the recording.
+    """
 
     spec: TrialTruth
     path: str
@@ -137,18 +233,53 @@ class SyntheticTruth:
     duration: float
     heel_strikes: dict[str, np.ndarray]
     toe_offs: dict[str, np.ndarray]
-    steps: list[dict] = field(default_factory=list)
+    steps: list[dict[str, Any]] = field(default_factory=list)
 
     def values(self, key: str, side: str) -> np.ndarray:
-        """Realised per-step values of ``key`` for one side (steps fully inside the file)."""
+        """Realised per-step values of ``key`` for one side (steps fully inside the file).
+
+        Parameters
+        ----------
+        key : str
+            Step-record key, e.g. ``"length"`` or ``"peak_vertical"``.
+        side : str
+            ``"left"`` or ``"right"``.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n_steps,)
+            The non-None values in step order (units of ``key``).
+        """
         return np.array(
             [s[key] for s in self.steps if s["side"] == side and s[key] is not None], float
         )
 
     def mean(self, key: str, side: str) -> float:
+        """Mean realised value of ``key`` for one side.
+
+        Parameters
+        ----------
+        key : str
+            Step-record key, e.g. ``"length"``.
+        side : str
+            ``"left"`` or ``"right"``.
+
+        Returns
+        -------
+        float
+            Mean of :meth:`values` (units of ``key``; NaN when there are none).
+        """
         return float(self.values(key, side).mean())
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
+        """The truth as a JSON-ready mapping.
+
+        Returns
+        -------
+        dict of str to object
+            ``spec`` (as a dict), ``path``, ``belt_speed``, ``t0``, ``duration``,
+            ``heel_strikes`` and ``toe_offs`` (lists) and ``steps``.
+        """
         return {
             "spec": asdict(self.spec),
             "path": self.path,
@@ -161,18 +292,18 @@ class SyntheticTruth:
         }
 
 
-def _minjerk(u: np.ndarray) -> np.ndarray:
-    u = np.clip(u, 0.0, 1.0)
-    return u**3 * (10 - 15 * u + 6 * u**2)
+def _minjerk(u: ArrayLike) -> NDArray[np.float64]:
+    uc: NDArray[np.float64] = np.clip(u, 0.0, 1.0)
+    return uc**3 * (10 - 15 * uc + 6 * uc**2)
 
 
 def _valley_b(valley: float) -> float:
     """``b`` in sin(pi u) + b sin(3 pi u) giving the requested valley / peak ratio."""
     u = np.linspace(0, 1, 4001)
 
-    def ratio(b):
+    def ratio(b: float) -> float:
         s = np.sin(np.pi * u) + b * np.sin(3 * np.pi * u)
-        return (1 - b) / s.max()
+        return float((1 - b) / s.max())
 
     lo, hi = 0.0, 1.0
     if valley >= ratio(0.0):
@@ -186,13 +317,15 @@ def _valley_b(valley: float) -> float:
     return 0.5 * (lo + hi)
 
 
-def _vertical_shape(b: float):
+def _vertical_shape(b: float) -> Callable[[NDArray[np.float64]], NDArray[np.float64]]:
     u = np.linspace(0, 1, 20001)
     norm = (np.sin(np.pi * u) + b * np.sin(3 * np.pi * u)).max()
     return lambda x: (np.sin(np.pi * x) + b * np.sin(3 * np.pi * x)) / norm
 
 
-def _schedule(tt: TrialTruth, rng: np.random.Generator, t0: float, t_end: float):
+def _schedule(
+    tt: TrialTruth, rng: np.random.Generator, t0: float, t_end: float
+) -> tuple[dict[str, list[_Step]], float]:
     """Per-side lists of steps (heel strike, toe-off, landing point, peaks) covering the file."""
     var = tt.step_variability
     v = tt.speed()
@@ -201,10 +334,10 @@ def _schedule(tt: TrialTruth, rng: np.random.Generator, t0: float, t_end: float)
     half_diff = 0.5 * (tt.step_length[0] - v * tt.step_time[0])
     land = {"left": c + half_diff, "right": c - half_diff}
 
-    def jitter(x):
+    def jitter(x: float) -> float:
         return x * (1.0 + var * rng.standard_normal()) if var > 0 else x
 
-    steps = {s: [] for s in SIDES}
+    steps: dict[str, list[_Step]] = {s: [] for s in SIDES}
     t = t0 + tt.first_heel_strike - 2 * stride
     side_idx = 0
     while t < t_end + 2 * stride:
@@ -236,7 +369,9 @@ def _schedule(tt: TrialTruth, rng: np.random.Generator, t0: float, t_end: float)
     return steps, v
 
 
-def _foot_ap(seq, t, v):
+def _foot_ap(
+    seq: Sequence[_Step], t: NDArray[np.float64], v: float
+) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
     """Heel AP (relative to the pelvis) and a stance mask at times ``t``."""
     ap = np.full(t.shape, np.nan)
     stance = np.zeros(t.shape, bool)
@@ -253,7 +388,9 @@ def _foot_ap(seq, t, v):
     return ap, stance
 
 
-def _foot_z(seq, t):
+def _foot_z(
+    seq: Sequence[_Step], t: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Heel and toe marker heights (m)."""
     hz = np.full(t.shape, HEEL_Z)
     tz = np.full(t.shape, TOE_Z)
@@ -278,7 +415,27 @@ def _foot_z(seq, t):
 def write_synthetic_trial(
     path: str | os.PathLike[str], truth: TrialTruth, rng: np.random.Generator
 ) -> SyntheticTruth:
-    """Write ``truth`` as a C3D file at ``path`` (atomically) and return the realised truth."""
+    """Write ``truth`` as a C3D file at ``path`` (atomically) and return the realised truth.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Destination C3D file (parent folders are created).
+    truth : TrialTruth
+        What to write (validated first).
+    rng : numpy.random.Generator
+        Source of the marker and force noise and the step variability.
+
+    Returns
+    -------
+    SyntheticTruth
+        Every event time and every step's values as generated.
+
+    Raises
+    ------
+    ValueError
+        If ``truth`` is invalid (see :meth:`TrialTruth.validate`) or leaves no swing.
+    """
     import ezc3d
 
     truth.validate()
@@ -297,7 +454,7 @@ def write_synthetic_trial(
     lat = {"left": 0.5 * truth.step_width, "right": -0.5 * truth.step_width}
 
     # ---- markers (m), lab frame
-    pos = {}
+    pos: dict[str, NDArray[np.float64]] = {}
     for side in SIDES:
         ap, _ = _foot_ap(sched[side], t_pts, v)
         hz, tz = _foot_z(sched[side], t_pts)
@@ -310,11 +467,11 @@ def write_synthetic_trial(
     sway = 0.015 * np.sin(2 * np.pi * (t_pts - t0) / stride)
     centre = sway[:, None] * left + bob[:, None] * up
     for side, sgn in (("left", 1), ("right", -1)):
-        s = side[0].upper()
-        pos[s + "ASI"] = centre + 0.10 * d + sgn * 0.12 * left + 0.02 * up
-        pos[s + "PSI"] = centre - 0.07 * d + sgn * 0.05 * left + 0.03 * up
-        heel = pos[s + "HEE"]
-        pos[s + "KNE"] = 0.5 * (heel + centre) + sgn * 0.09 * left - 0.02 * up + 0.03 * d
+        tag = side[0].upper()
+        pos[tag + "ASI"] = centre + 0.10 * d + sgn * 0.12 * left + 0.02 * up
+        pos[tag + "PSI"] = centre - 0.07 * d + sgn * 0.05 * left + 0.03 * up
+        heel = pos[tag + "HEE"]
+        pos[tag + "KNE"] = 0.5 * (heel + centre) + sgn * 0.09 * left - 0.02 * up + 0.03 * d
     pts = np.ones((4, len(MARKERS), n))
     for j, name in enumerate(MARKERS):
         xyz = pos[name] + (
@@ -328,8 +485,8 @@ def write_synthetic_trial(
     corners_all = np.zeros((3, 4, 2))
     b_shape = _vertical_shape(_valley_b(truth.vertical_valley))
     for j, side in enumerate(truth.plate_sides):
-        sgn = 1.0 if side == "left" else -1.0
-        lat_c = sgn * 0.5 * BELT_WIDTH
+        lat_sign = 1.0 if side == "left" else -1.0
+        lat_c = lat_sign * 0.5 * BELT_WIDTH
         ctr = lat_c * left
         hl, hw = BELT_HALF_LENGTH, 0.5 * BELT_WIDTH
         # lab-aligned rectangle; local x = +X, y = -Y, z = -Z (corner order per the C3D axes)
@@ -356,7 +513,7 @@ def write_synthetic_trial(
             fap = np.where(
                 u < 0.5, -s["B"] * np.sin(2 * np.pi * u), -s["Pp"] * np.sin(2 * np.pi * u)
             )
-            fml = -sgn * 0.04 * s["P"] * np.sin(np.pi * u)
+            fml = -lat_sign * 0.04 * s["P"] * np.sin(np.pi * u)
             force[m] = fap[:, None] * d + fml[:, None] * left + fz[:, None] * up
             heel_ap = s["a"] - v * (t_an[m] - s["hs"])
             along = heel_ap + 0.02 + (FOOT - 0.02) * u
@@ -379,9 +536,21 @@ def write_synthetic_trial(
     hs = {s: np.array([x["hs"] for x in sched[s] if t0 <= x["hs"] < t_end]) for s in SIDES}
     to = {s: np.array([x["to"] for x in sched[s] if t0 <= x["to"] < t_end]) for s in SIDES}
     all_hs = sorted((x["hs"], s, k) for s in SIDES for k, x in enumerate(sched[s]))
-    steps = []
+    steps: list[dict[str, Any]] = []
 
     def inside(u: float | None) -> bool:
+        """Whether a time lies inside the recording.
+
+        Parameters
+        ----------
+        u : float or None
+            Time on the file clock (s).
+
+        Returns
+        -------
+        bool
+            False for None, else ``t0 <= u < t_end``.
+        """
         return u is not None and t0 <= u < t_end
 
     for idx, (t, side, k) in enumerate(all_hs):
@@ -400,9 +569,13 @@ def write_synthetic_trial(
                 "toe_off": x["to"] if inside(x["to"]) else None,
                 "length": float(ap_s - ap_o[0]),
                 "time": float(t - prev_t) if inside(prev_t) else None,
-                "stride_time": float(nxt - t) if inside(nxt) else None,
+                "stride_time": float(nxt - t) if nxt is not None and inside(nxt) else None,
                 "stance_time": float(x["to"] - t) if inside(x["to"]) else None,
-                "swing_time": float(nxt - x["to"]) if inside(nxt) and inside(x["to"]) else None,
+                "swing_time": (
+                    float(nxt - x["to"])
+                    if nxt is not None and inside(nxt) and inside(x["to"])
+                    else None
+                ),
                 **{
                     k: (x[q] if inside(x["to"]) else None)
                     for k, q in (
@@ -465,7 +638,7 @@ def write_synthetic_trial(
     )
 
 
-def _add_int(c, group: str, name: str, values) -> None:
+def _add_int(c: Any, group: str, name: str, values: ArrayLike) -> None:
     """An INT parameter (ezc3d's ``add_parameter`` stores Python ints as floats)."""
     c.add_parameter(group, name, np.asarray(values, float))
     c["parameters"][group][name]["type"] = 2

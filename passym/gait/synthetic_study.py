@@ -43,7 +43,7 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -55,7 +55,7 @@ from ..core.errors import InputError
 from ..core.files import write_atomic
 from .protocol import DISTRACTION, LEVELS, plan_frame, session_plan
 from .study import MEASURES
-from .synthetic import TrialTruth, write_synthetic_trial
+from .synthetic import SyntheticTruth, TrialTruth, write_synthetic_trial
 
 G0 = 9.80665
 #: The part of each synthetic trial meant to be analysed (the trials last 10 s).
@@ -78,11 +78,14 @@ def _levels3(x: Any, name: str) -> tuple[float, float, float]:
     t = tuple(float(v) for v in x)
     if len(t) != 3 or not all(math.isfinite(v) for v in t):
         raise ValueError(f"{name} must be three finite numbers (none, small, large), got {x!r}")
-    return t  # type: ignore[return-value]
+    return t
 
 
 def _fill(
-    given: Mapping[str, Any] | None, default: Mapping[str, Any], name: str, conv
+    given: Mapping[str, Any] | None,
+    default: Mapping[str, Any],
+    name: str,
+    conv: Callable[[Any, str], Any],
 ) -> dict[str, Any]:
     given = dict(given or {})
     unknown = set(given) - set(MEASURE_NAMES)
@@ -149,6 +152,22 @@ class Effects:
     ``subject_sd[m]`` and ``session_sd[m]`` are the SDs of the per-subject offset and the
     per-session noise. Measures left out of a mapping keep the defaults (invented for
     demonstration, loosely shaped on thesis §4.3); :meth:`null` has no effects at all.
+
+    Attributes
+    ----------
+    leg_length, weight : mapping of str to tuple of float
+        Measure -> asymmetry (%) added at the levels (none, small, large).
+    distraction : mapping of str to float
+        Measure -> asymmetry (%) added when the device is included.
+    subject_sd : mapping of str to float
+        Measure -> SD of the per-subject offset (%).
+    session_sd : mapping of str to float
+        Measure -> SD of the per-session noise (%).
+
+    Raises
+    ------
+    ValueError
+        On an unknown measure, a non-finite value or a negative SD.
     """
 
     leg_length: Mapping[str, tuple[float, float, float]] = field(default_factory=dict)
@@ -172,7 +191,20 @@ class Effects:
 
     @classmethod
     def null(cls, subject_sd: float = 1.0, session_sd: float = 1.0) -> Effects:
-        """No factor effects at all: only subject offsets and session noise."""
+        """No factor effects at all: only subject offsets and session noise.
+
+        Parameters
+        ----------
+        subject_sd : float, optional
+            SD of the per-subject offset of every measure (%).
+        session_sd : float, optional
+            SD of the per-session noise of every measure (%).
+
+        Returns
+        -------
+        Effects
+            Zero leg-length, weight and device effects for every measure.
+        """
         z3, z = (0.0, 0.0, 0.0), 0.0
         return cls(
             leg_length={m: z3 for m in MEASURE_NAMES},
@@ -183,7 +215,22 @@ class Effects:
         )
 
     def effect(self, measure: str, leg_length: str, weight: str, distraction: str) -> float:
-        """The asymmetry (%) the factors add in one session."""
+        """The asymmetry (%) the factors add in one session.
+
+        Parameters
+        ----------
+        measure : str
+            A measure of :data:`passym.gait.study.MEASURES`.
+        leg_length, weight : str
+            Levels, one of :data:`~passym.gait.protocol.LEVELS`.
+        distraction : str
+            ``"none"`` or ``"included"``.
+
+        Returns
+        -------
+        float
+            Sum of the leg-length, weight and device effects (%).
+        """
         return (
             self.leg_length[measure][LEVELS.index(leg_length)]
             + self.weight[measure][LEVELS.index(weight)]
@@ -191,7 +238,26 @@ class Effects:
         )
 
     def levels(self, measure: str, factor: str) -> tuple[float, ...]:
-        """The built-in asymmetry (%) at each level of ``factor`` (subject: ``(sd,)``)."""
+        """The built-in asymmetry (%) at each level of ``factor`` (subject: ``(sd,)``).
+
+        Parameters
+        ----------
+        measure : str
+            A measure of :data:`passym.gait.study.MEASURES`.
+        factor : str
+            One of :data:`FACTORS`.
+
+        Returns
+        -------
+        tuple of float
+            Three values for leg length and weight, ``(0, device effect)`` for
+            distraction, ``(subject_sd,)`` for subject (%).
+
+        Raises
+        ------
+        KeyError
+            If ``factor`` is unknown.
+        """
         if factor == "leg_length":
             return tuple(self.leg_length[measure])
         if factor == "weight":
@@ -203,13 +269,33 @@ class Effects:
         raise KeyError(f"unknown factor {factor!r} (known: {', '.join(FACTORS)})")
 
     def built_in(self, measure: str, factor: str) -> bool:
-        """Whether ``factor`` changes ``measure`` at all (levels differ, or subject SD > 0)."""
+        """Whether ``factor`` changes ``measure`` at all (levels differ, or subject SD > 0).
+
+        Parameters
+        ----------
+        measure : str
+            A measure of :data:`passym.gait.study.MEASURES`.
+        factor : str
+            One of :data:`FACTORS`.
+
+        Returns
+        -------
+        bool
+            True when an effect is built in.
+        """
         lv = self.levels(measure, factor)
         if factor == "subject":
             return lv[0] > 0
         return max(lv) - min(lv) > 0
 
     def as_dict(self) -> dict[str, Any]:
+        """The effects as a JSON-ready mapping.
+
+        Returns
+        -------
+        dict of str to dict
+            Field name -> measure -> value (level triples as lists, %).
+        """
         return {
             k: {m: (list(v) if isinstance(v, tuple) else v) for m, v in d.items()}
             for k, d in asdict(self).items()
@@ -225,6 +311,25 @@ class Population:
     braking forces as body-weight multiples. One subject in every ``left_dominant_every``
     (the thesis had one left-footed subject in ten) is left-dominant: subjects ``s`` with
     ``(s + k) % left_dominant_every == 0``, ``k`` drawn from the seed; 0 = all right-dominant.
+
+    Attributes
+    ----------
+    body_mass : tuple of float
+        Mean and SD of the body mass (kg).
+    step_length : tuple of float
+        Mean and SD of the baseline step length (m).
+    step_time : tuple of float
+        Mean and SD of the baseline step time (s).
+    vertical_bw, push_off_bw, braking_bw : tuple of float
+        Mean and SD of the peak vertical, push-off and braking forces (body weights).
+    left_dominant_every : int
+        One subject in this many is left-dominant (0: none).
+
+    Raises
+    ------
+    ValueError
+        If a mean is not positive, an SD not in ``[0, mean / 3)``, or
+        ``left_dominant_every`` is negative.
     """
 
     body_mass: tuple[float, float] = (82.8, 9.0)
@@ -255,7 +360,25 @@ class Population:
 
 @dataclass(frozen=True)
 class SubjectTruth:
-    """One synthetic subject (SI; ``offset`` in % asymmetry per measure)."""
+    """One synthetic subject (SI; ``offset`` in % asymmetry per measure).
+
+    Attributes
+    ----------
+    subject : int
+        Subject number (from 1).
+    body_mass : float
+        Body mass (kg).
+    dominant_side : str
+        ``"left"`` or ``"right"``.
+    step_length : float
+        Baseline step length, mean of both sides (m).
+    step_time : float
+        Baseline step time (s).
+    vertical, push_off, braking : float
+        Baseline peak vertical, push-off and braking forces (N).
+    offset : mapping of str to float
+        Measure -> the subject's own asymmetry offset (%).
+    """
 
     subject: int
     body_mass: float
@@ -268,9 +391,28 @@ class SubjectTruth:
     offset: Mapping[str, float]
 
     def baseline(self, measure: str) -> float:
+        """The subject's baseline value of one measure.
+
+        Parameters
+        ----------
+        measure : str
+            A measure of :data:`passym.gait.study.MEASURES`.
+
+        Returns
+        -------
+        float
+            The mean of both sides (m, s or N).
+        """
         return float(getattr(self, measure))
 
     def as_dict(self) -> dict[str, Any]:
+        """The subject as a JSON-ready mapping.
+
+        Returns
+        -------
+        dict of str to object
+            Every field, ``offset`` as a plain dict.
+        """
         d = asdict(self)
         d["offset"] = dict(self.offset)
         return d
@@ -284,6 +426,31 @@ class SyntheticStudy:
     ``body_mass``, ``file`` and per measure ``{m}_true_asym`` (the intended asymmetry,
     before per-step variability) and ``{m}_realised_asym`` (from the steps the trial
     actually holds in :attr:`window`, as generated).
+
+    Attributes
+    ----------
+    out_dir : pathlib.Path
+        The folder written.
+    manifest : pathlib.Path
+        ``manifest.csv`` for :func:`passym.gait.study.run_study`.
+    truth_file : pathlib.Path
+        ``truth.json``: effects, population and subjects.
+    seed : int
+        The seed everything follows from.
+    window : str
+        The part of each trial meant for analysis, e.g. ``"last 6 s"``.
+    duration : float
+        Length of each trial (s).
+    effects : Effects
+        The effects built in.
+    population : Population
+        How the subjects were drawn.
+    subjects : tuple of SubjectTruth
+        Each subject's make-up.
+    sessions : pandas.DataFrame
+        One row per session (see above).
+    files : tuple of pathlib.Path
+        Every file written.
     """
 
     out_dir: Path
@@ -299,10 +466,31 @@ class SyntheticStudy:
     files: tuple[Path, ...] = field(repr=False, default=())
 
     def expected(self, measure: str, factor: str) -> bool:
-        """Whether the ANOVA *should* find ``factor`` for ``measure`` (an effect built in)."""
+        """Whether the ANOVA *should* find ``factor`` for ``measure`` (an effect built in).
+
+        Parameters
+        ----------
+        measure : str
+            A measure of :data:`passym.gait.study.MEASURES`.
+        factor : str
+            One of :data:`FACTORS`.
+
+        Returns
+        -------
+        bool
+            :meth:`Effects.built_in` of the study's effects.
+        """
         return self.effects.built_in(measure, factor)
 
     def as_dict(self) -> dict[str, Any]:
+        """The truth as a JSON-ready mapping (what ``truth.json`` holds).
+
+        Returns
+        -------
+        dict of str to object
+            Seed, counts, window, duration (s), file names, effects, population, every
+            subject's truth and a note that the effects are invented.
+        """
         return {
             "synthetic": True,
             "seed": self.seed,
@@ -338,7 +526,26 @@ def _sides(pair: tuple[float, float], dominant_side: str) -> tuple[float, float]
 def make_subject(
     seed: int, subject: int, population: Population, effects: Effects, left_shift: int
 ) -> SubjectTruth:
-    """Subject ``subject``'s make-up, from ``default_rng([seed, subject, 0])``."""
+    """Subject ``subject``'s make-up, from ``default_rng([seed, subject, 0])``.
+
+    Parameters
+    ----------
+    seed : int
+        Study seed (≥ 0).
+    subject : int
+        Subject number (from 1).
+    population : Population
+        How subjects are drawn.
+    effects : Effects
+        Gives the SD of the subject's asymmetry offsets.
+    left_shift : int
+        ``k`` in the left-dominance rule of :class:`Population`.
+
+    Returns
+    -------
+    SubjectTruth
+        Body mass (kg), dominance, baseline measures (m, s, N) and offsets (%).
+    """
     rng = np.random.default_rng([seed, subject, 0])
     mass = _draw(rng, population.body_mass)
     weight_n = mass * G0
@@ -355,7 +562,7 @@ def make_subject(
     return SubjectTruth(subject, mass, side, offset=offset, **values)
 
 
-def _realised(truth, w0: float, w1: float) -> dict[str, float]:
+def _realised(truth: SyntheticTruth, w0: float, w1: float) -> dict[str, float]:
     """Per-side means of the generated steps whose heel strike lies in the window."""
     lo, hi = truth.t0 + w0 - 1e-9, truth.t0 + w1 + 1e-9
     out: dict[str, float] = {}
@@ -391,23 +598,37 @@ def write_synthetic_study(
 
     Parameters
     ----------
-    out_dir
+    out_dir : str or pathlib.Path
         Folder (created): ``trials/sNN_sessionMM.c3d``, ``manifest.csv`` (for
         :func:`passym.gait.study.run_study`), ``truth.json`` (effects, subjects) and
         ``truth_sessions.csv`` (intended and realised asymmetry of every session).
-    subjects, seed
+    subjects, seed : int
         Number of subjects (numbered 1..N) and the seed (integer >= 0) of the session
         orders and of every random draw.
-    effects, population
-        The built-in effects and how subjects are drawn (defaults: invented, see
-        :class:`Effects` and :class:`Population`).
-    duration, window
-        Length of each trial (s) and the part meant for analysis (``run_study``'s
-        ``window``); the window must fit in the trial.
-    point_rate, analog_rate
+    effects : Effects or None, optional
+        The built-in effects (default: invented, see :class:`Effects`).
+    population : Population or None, optional
+        How subjects are drawn (default: see :class:`Population`).
+    duration : float, optional
+        Length of each trial (s), at least 3 s.
+    window : str, optional
+        The part meant for analysis (``run_study``'s ``window``, e.g. ``"last 6 s"``); it
+        must fit in the trial.
+    point_rate, analog_rate : float, optional
         Marker and force-plate sample rates (Hz).
-    step_variability
-        Relative SD of each step's time, landing point, stance and force peaks.
+    step_variability : float, optional
+        Relative SD of each step's time, landing point, stance and force peaks, in
+        ``[0, 0.1]``.
+
+    Returns
+    -------
+    SyntheticStudy
+        The files written and the truth behind them.
+
+    Raises
+    ------
+    InputError
+        On a bad number of subjects, seed, duration, step variability or window.
     """
     from .trial import parse_window
 
@@ -548,7 +769,21 @@ def write_synthetic_study(
 
 
 def effect_rows(effects: Effects, measures: Sequence[str] = MEASURE_NAMES) -> list[dict[str, Any]]:
-    """The built-in effects as records (measure, factor, levels, built in) for tables."""
+    """The built-in effects as records (measure, factor, levels, built in) for tables.
+
+    Parameters
+    ----------
+    effects : Effects
+        The effects.
+    measures : sequence of str, optional
+        Measures to list, in order.
+
+    Returns
+    -------
+    list of dict
+        One record per measure and factor of :data:`FACTORS`: ``measure``, ``factor``,
+        ``levels`` (:meth:`Effects.levels`, %) and ``built_in`` (bool).
+    """
     rows = []
     for m in measures:
         for f in FACTORS:
