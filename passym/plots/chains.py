@@ -216,7 +216,7 @@ def _link_points(
 
 def chain_sketch(
     chain: Chain,
-    theta: Sequence[float] | None = None,
+    theta: Sequence[float] | npt.NDArray[np.float64] | None = None,
     *,
     ax: Axes | None = None,
     title: str | None = None,
@@ -232,7 +232,7 @@ def chain_sketch(
     ----------
     chain : passym.chains.model.Chain
         The chain to draw (lengths and mass positions in m, masses in kg).
-    theta : sequence of float, optional
+    theta : sequence of float or numpy.ndarray, shape (n,), optional
         Absolute link angles (rad) from the downward vertical, one per link (length
         ``chain.n``); default all zero.
     ax : matplotlib.axes.Axes, optional

@@ -21,9 +21,11 @@ from dataclasses import dataclass, field, replace
 from importlib.resources import files
 from itertools import combinations
 from pathlib import Path
+from typing import Any, cast
 
 import numpy as np
 import sympy as sp
+from matplotlib.figure import Figure
 from scipy.optimize import least_squares
 from scipy.special import ellipk
 
@@ -57,7 +59,8 @@ MEASURED_HZ, MEASURED_SPREAD, MODEL_BELOW = 0.88, 0.04, 0.06  # printed in the t
 TABLE_3_1 = {1: 2, 2: 5, 3: 9}  # printed; n = 4 follows the printed recursion
 
 G_CM2, G_CM = 1e7, 1e5  # kg·m² -> g·cm², kg·m -> g·cm
-EXAMPLES = files("passym") / "examples" / "chains"
+# the package is installed as files, so this Traversable is a pathlib.Path
+EXAMPLES = cast(Path, files("passym") / "examples" / "chains")
 
 Progress = Callable[[str], None]
 
@@ -73,7 +76,21 @@ def _thesis(name: str, si: float) -> float:
 # -- inputs ---------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class PrintedTable:
-    """One thesis table: its systems (as printed) and its printed KMC values (SI)."""
+    """One thesis table: its systems (as printed) and its printed KMC values (SI).
+
+    Attributes
+    ----------
+    key : str
+        Short name, e.g. ``"table3_2"`` (also the stem of the chapter's file names).
+    title : str
+        The table's title, e.g. ``"Table 3.2: ..."``.
+    files : tuple of str
+        The system files (in ``passym/examples/chains``), one per system.
+    systems : tuple of passym.chains.model.Chain
+        The systems, with their parameters as printed.
+    kmc : dict of str to float
+        The printed KMC values in SI units (``M…`` kg·m², ``G…`` kg·m).
+    """
 
     key: str
     title: str
@@ -83,6 +100,13 @@ class PrintedTable:
 
     @property
     def label(self) -> str:
+        """The table's name, e.g. "Table 3.2".
+
+        Returns
+        -------
+        str
+            The title up to its first colon.
+        """
         return self.title.split(":")[0]
 
 
@@ -92,7 +116,13 @@ def _printed_si(name: str, text: str) -> float:
 
 
 def load_printed() -> list[PrintedTable]:
-    """Tables 3.2 and 3.3 from the bundled examples."""
+    """Tables 3.2 and 3.3 from the bundled examples.
+
+    Returns
+    -------
+    list of PrintedTable
+        The tables of ``printed_tables.toml``, in file order, with their systems loaded.
+    """
     data = read_toml(EXAMPLES / "printed_tables.toml")
     out = []
     for key, spec in data.items():
@@ -105,7 +135,17 @@ def load_printed() -> list[PrintedTable]:
 # -- output helpers -------------------------------------------------------------------------
 @dataclass
 class Out:
-    """Where the chapter writes its files (``root/chains``) and which files it wrote."""
+    """Where the chapter writes its files (``root/chains``) and which files it wrote.
+
+    Attributes
+    ----------
+    root : pathlib.Path
+        The report folder.
+    progress : callable
+        ``progress(message)`` called at each stage.
+    written : list of str
+        Files written so far, relative to ``root``.
+    """
 
     root: Path
     progress: Progress
@@ -113,6 +153,13 @@ class Out:
 
     @property
     def dir(self) -> Path:
+        """The chapter's folder, ``root/chains``.
+
+        Returns
+        -------
+        pathlib.Path
+            The folder.
+        """
         return self.root / "chains"
 
     def _record(self, path: Path) -> str:
@@ -121,21 +168,81 @@ class Out:
         return rel
 
     def csv(self, name: str, header: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
+        """Write a CSV table into the chapter's folder.
+
+        Parameters
+        ----------
+        name : str
+            File name, relative to :attr:`dir`.
+        header : sequence of str
+            Column headings (with their units).
+        rows : sequence of sequence of object
+            The rows; floats are written with 12 significant figures.
+
+        Returns
+        -------
+        str
+            The file's path relative to ``root``.
+        """
         buf = io.StringIO()
         w = csv.writer(buf, lineterminator="\n")
         w.writerow(header)
         w.writerows([_csv_value(v) for v in row] for row in rows)
         return self._record(write_atomic(self.dir / name, buf.getvalue()))
 
-    def figure(self, name: str, fig, caption: str) -> Markup:
+    def figure(self, name: str, fig: Figure, caption: str) -> Markup:
+        """Write ``fig`` as PNG into the chapter's folder and embed it.
+
+        Parameters
+        ----------
+        name : str
+            PNG file name, relative to :attr:`dir`.
+        fig : matplotlib.figure.Figure
+            The figure.
+        caption : str
+            Figure caption (the file's path is appended).
+
+        Returns
+        -------
+        Markup
+            The embedded figure.
+        """
         png = plots.to_png(fig)
         rel = self._record(write_atomic(self.dir / name, png))
         return figure(png, f"{caption} [{rel}]")
 
     def chain(self, chain: Chain, name: str, comment: str) -> str:
+        """Save a system file into the chapter's folder.
+
+        Parameters
+        ----------
+        chain : passym.chains.model.Chain
+            The system.
+        name : str
+            TOML file name, relative to :attr:`dir`.
+        comment : str
+            Comment written at the top of the file.
+
+        Returns
+        -------
+        str
+            The file's path relative to ``root``.
+        """
         return self._record(save_chain(chain, self.dir / name, comment=comment))
 
     def csv_note(self, *names: str) -> Markup:
+        """A note naming the data files behind a section.
+
+        Parameters
+        ----------
+        *names : str
+            File names, relative to :attr:`dir`.
+
+        Returns
+        -------
+        Markup
+            A "Data: chains/…" paragraph.
+        """
         return para(f"Data: {', '.join('chains/' + n for n in names)}", class_="note")
 
 
@@ -174,7 +281,18 @@ def _expr_html(expr: sp.Expr) -> Markup:
 # -- physical parameters (for the typo diagnosis) -------------------------------------------
 @dataclass(frozen=True)
 class Param:
-    """A printed parameter: mass ``m`` / position ``l`` of mass p on link i, or length ``L``."""
+    """A printed parameter: mass ``m`` / position ``l`` of mass p on link i, or length ``L``.
+
+    Attributes
+    ----------
+    kind : str
+        ``"m"`` (a point mass), ``"l"`` (its distance from the link's pivot) or ``"L"``
+        (a link's length).
+    link : int
+        Link index i (0-based).
+    index : int
+        Index p of the point mass on its link (0-based); unused for ``"L"``.
+    """
 
     kind: str
     link: int
@@ -182,18 +300,44 @@ class Param:
 
     @property
     def label(self) -> str:
-        """Thesis notation: m11, l12, l1."""
+        """Thesis notation: m11, l12, l1.
+
+        Returns
+        -------
+        str
+            The parameter's name with 1-based link (and mass) numbers.
+        """
         if self.kind == "L":
             return f"l{self.link + 1}"
         return f"{self.kind}{self.link + 1}{self.index + 1}"
 
     @property
     def unit(self) -> tuple[float, str]:
+        """The thesis's unit of the parameter.
+
+        Returns
+        -------
+        tuple of (float, str)
+            Factor from SI and the unit's name: ``(1e3, "g")`` for masses, ``(1e2, "cm")``
+            for positions and lengths.
+        """
         return (1e3, "g") if self.kind == "m" else (1e2, "cm")
 
 
 def physical_parameters(chain: Chain) -> list[Param]:
-    """Every mass, mass position and link length of ``chain`` (the last link's length excluded)."""
+    """Every mass, mass position and link length of ``chain`` (the last link's length excluded).
+
+    Parameters
+    ----------
+    chain : passym.chains.model.Chain
+        The system.
+
+    Returns
+    -------
+    list of Param
+        Per link, each point mass and its position, then the lengths of all links but the
+        last.
+    """
     out = []
     for i, link in enumerate(chain.links):
         for p in range(len(link.masses)):
@@ -203,15 +347,47 @@ def physical_parameters(chain: Chain) -> list[Param]:
 
 
 def get_param(chain: Chain, prm: Param) -> float:
+    """The value of one physical parameter of ``chain``.
+
+    Parameters
+    ----------
+    chain : passym.chains.model.Chain
+        The system.
+    prm : Param
+        The parameter.
+
+    Returns
+    -------
+    float
+        Its value in SI units (kg for a mass, m for a position or a length).
+    """
     link = chain.links[prm.link]
     if prm.kind == "L":
-        return float(link.length)
+        # "L" parameters exist only for the links that have a length (all but the last)
+        return float(cast(float, link.length))
     q = link.masses[prm.index]
     return q.mass if prm.kind == "m" else q.along
 
 
 def set_param(chain: Chain, prm: Param, value: float, name: str | None = None) -> Chain:
-    """A copy of ``chain`` with one parameter changed."""
+    """A copy of ``chain`` with one parameter changed.
+
+    Parameters
+    ----------
+    chain : passym.chains.model.Chain
+        The system.
+    prm : Param
+        The parameter to change.
+    value : float
+        Its new value in SI units (kg or m).
+    name : str, optional
+        Name of the copy; default ``chain.name``.
+
+    Returns
+    -------
+    passym.chains.model.Chain
+        The changed copy (``chain`` is not modified).
+    """
     links = list(chain.links)
     link = links[prm.link]
     if prm.kind == "L":
@@ -225,7 +401,20 @@ def set_param(chain: Chain, prm: Param, value: float, name: str | None = None) -
 
 
 def kmc_rel_diff(chain: Chain, printed: dict[str, float]) -> dict[str, float]:
-    """Signed relative difference (computed − printed) / |printed| of every printed KMC."""
+    """Signed relative difference (computed − printed) / |printed| of every printed KMC.
+
+    Parameters
+    ----------
+    chain : passym.chains.model.Chain
+        The system whose KMCs are computed.
+    printed : dict of str to float
+        Printed KMC values in SI units (``M…`` kg·m², ``G…`` kg·m).
+
+    Returns
+    -------
+    dict of str to float
+        The relative difference (dimensionless) of each KMC of ``printed``.
+    """
     kmc = coefficients(chain).kmc()
     return {k: (kmc[k] - v) / abs(v) for k, v in printed.items()}
 
@@ -245,11 +434,38 @@ def best_single_change(chain: Chain, prm: Param, printed: dict[str, float]) -> t
 
     1-D bounded least squares on the relative residuals of every printed KMC; KMCs are
     quadratic in a parameter, so several starts guard against a local minimum.
+
+    Parameters
+    ----------
+    chain : passym.chains.model.Chain
+        The system as printed.
+    prm : Param
+        The parameter that is varied.
+    printed : dict of str to float
+        Printed KMC values in SI units (``M…`` kg·m², ``G…`` kg·m).
+
+    Returns
+    -------
+    tuple of (float, float)
+        The best value of ``prm`` (SI: kg or m) and the largest |relative residual| of the
+        KMCs with it (dimensionless); the printed value if no start improves on it.
     """
     v0 = get_param(chain, prm)
     lo, hi = _bounds(chain, prm, v0)
 
     def res(x: np.ndarray) -> np.ndarray:
+        """Relative KMC residuals with ``prm`` set to ``x[0]``.
+
+        Parameters
+        ----------
+        x : numpy.ndarray, shape (1,)
+            The parameter's value (SI: kg or m).
+
+        Returns
+        -------
+        numpy.ndarray
+            (computed − printed) / |printed| of every printed KMC (dimensionless).
+        """
         return np.array(list(kmc_rel_diff(set_param(chain, prm, float(x[0])), printed).values()))
 
     best = (v0, float(np.max(np.abs(res(np.array([v0]))))))
@@ -263,13 +479,32 @@ def best_single_change(chain: Chain, prm: Param, printed: dict[str, float]) -> t
     return best
 
 
-def typo_diagnosis(chain: Chain, printed: dict[str, float], tol: float = TYPO_TOL) -> dict:
+def typo_diagnosis(
+    chain: Chain, printed: dict[str, float], tol: float = TYPO_TOL
+) -> dict[str, Any]:
     """For each single physical parameter, the value that best reproduces the printed KMCs.
 
     Returns ``{"candidates": [...], "fixes": [...]}``; a fix brings every KMC within ``tol``.
     Values are in the thesis's units (g, cm).
+
+    Parameters
+    ----------
+    chain : passym.chains.model.Chain
+        The system as printed.
+    printed : dict of str to float
+        Printed KMC values in SI units (``M…`` kg·m², ``G…`` kg·m).
+    tol : float, optional
+        Largest |relative residual| (dimensionless) a fix may leave on any KMC.
+
+    Returns
+    -------
+    dict of str to object
+        ``tolerance`` (``tol``); ``candidates``, one record per parameter sorted by
+        ``max_rel_residual`` (``parameter``, ``kind``, 1-based ``link`` and ``index``,
+        ``unit``, ``printed`` and best ``value`` in g or cm, ``max_rel_residual``,
+        ``fixes``); and ``fixes``, the candidates within ``tol``.
     """
-    cands = []
+    cands: list[dict[str, Any]] = []
     for prm in physical_parameters(chain):
         value, worst = best_single_change(chain, prm, printed)
         f, unit = prm.unit
@@ -297,7 +532,29 @@ def run(
     name: str | None = None,
     torque: TorqueModel = PASSIVE,
 ) -> Trajectory:
-    """Release ``chain`` from rest at ``theta0_deg`` (deg); :data:`DURATION` s at :data:`RATE` Hz."""
+    """Release ``chain`` from rest at ``theta0_deg`` (deg); :data:`DURATION` s at :data:`RATE` Hz.
+
+    Parameters
+    ----------
+    chain : passym.chains.model.Chain
+        The system.
+    theta0_deg : sequence of float
+        Absolute release angle of each link (deg, from the downward vertical).
+    name : str, optional
+        Name of the run; default ``chain.name``.
+    torque : passym.chains.torques.TorqueModel, optional
+        Joint torques (default none: a passive run).
+
+    Returns
+    -------
+    passym.chains.simulate.Trajectory
+        The run, sampled at :data:`RATE` Hz.
+
+    Raises
+    ------
+    RuntimeError
+        If the integration fails.
+    """
     tr = simulate(
         chain,
         np.radians(theta0_deg),
@@ -312,7 +569,22 @@ def run(
 
 
 def first_exceed(tr: Trajectory, ref: Trajectory, level: float = DIVERGED) -> float:
-    """First time (s) any |Δθ| exceeds ``level`` rad; NaN when it never does."""
+    """First time (s) any |Δθ| exceeds ``level`` rad; NaN when it never does.
+
+    Parameters
+    ----------
+    tr : passym.chains.simulate.Trajectory
+        The run.
+    ref : passym.chains.simulate.Trajectory
+        The reference run, sampled at the same times.
+    level : float, optional
+        Threshold on the largest |Δθ| over the links (rad).
+
+    Returns
+    -------
+    float
+        The first sample time (s) beyond ``level``, or NaN.
+    """
     d = np.max(np.abs(tr.theta - ref.theta), axis=1)
     idx = np.flatnonzero(d > level)
     return float(tr.t[idx[0]]) if idx.size else float("nan")
@@ -359,7 +631,24 @@ PARAM_HEADER = [
 
 
 # -- (a) the printed tables -----------------------------------------------------------------
-def section_table(out: Out, tab: PrintedTable, title: str) -> tuple[Section, dict]:
+def section_table(out: Out, tab: PrintedTable, title: str) -> tuple[Section, dict[str, Any]]:
+    """The KMCs of one printed table's systems, computed beside the printed values.
+
+    Parameters
+    ----------
+    out : Out
+        Where the section's files go.
+    tab : PrintedTable
+        The printed table.
+    title : str
+        The section's title.
+
+    Returns
+    -------
+    tuple of (Section, dict of str to object)
+        The section and its summary: ``title``, the ``printed`` KMCs and each system's
+        computed ``kmc`` (g·cm² / g·cm), and whether the symbolic expressions match.
+    """
     out.progress(f"chains: KMCs of {tab.label}")
     sec = Section(title, id=tab.key)
     sec.add(
@@ -375,7 +664,7 @@ def section_table(out: Out, tab: PrintedTable, title: str) -> tuple[Section, dic
     for c in tab.systems:
         header += [Cell(f"{c.name}: computed", "computed"), "rel. diff."]
     rows, csv_rows = [], []
-    summary: dict = {
+    summary: dict[str, Any] = {
         "title": tab.title,
         "printed": {k: _thesis(k, v) for k, v in tab.kmc.items()},
         "systems": {},
@@ -383,14 +672,14 @@ def section_table(out: Out, tab: PrintedTable, title: str) -> tuple[Section, dic
     for k in names:
         _, unit = _thesis_unit(k)
         row = [k, unit, _printed(_thesis(k, tab.kmc[k]))]
-        for c, kmc in zip(tab.systems, kmcs, strict=False):
+        for c, kmc in zip(tab.systems, kmcs, strict=True):
             d = (kmc[k] - tab.kmc[k]) / abs(tab.kmc[k])
             row += [_computed(_thesis(k, kmc[k])), _pct(d)]
             csv_rows.append(
                 [tab.label, c.name, k, unit, _thesis(k, tab.kmc[k]), _thesis(k, kmc[k]), d]
             )
         rows.append(row)
-    for c, kmc in zip(tab.systems, kmcs, strict=False):
+    for c, kmc in zip(tab.systems, kmcs, strict=True):
         summary["systems"][c.name] = {"kmc": {k: _thesis(k, kmc[k]) for k in names}}
     f = out.csv(
         f"{tab.key}_kmc.csv",
@@ -414,7 +703,7 @@ def section_table(out: Out, tab: PrintedTable, title: str) -> tuple[Section, dic
     )
     sec.add(_symbolic_table(out, tab, summary))
     fig = plots.kmc_bar_figure(
-        {c.name: k for c, k in zip(tab.systems, kmcs, strict=False)},
+        {c.name: k for c, k in zip(tab.systems, kmcs, strict=True)},
         title=f"{tab.label}: computed KMCs and printed values",
         reference=tab.kmc,
     )
@@ -429,13 +718,13 @@ def section_table(out: Out, tab: PrintedTable, title: str) -> tuple[Section, dic
     return sec, summary
 
 
-def _symbolic_table(out: Out, tab: PrintedTable, summary: dict) -> Markup:
+def _symbolic_table(out: Out, tab: PrintedTable, summary: dict[str, Any]) -> Markup:
     header = ["KMC"] + [f"{c.name}" for c in tab.systems]
     exprs = [symbolic_kmc(c) for c in tab.systems]
     rows, csv_rows, agree = [], [], True
     for k in tab.kmc:
         rows.append([k] + [_expr_html(e[k]) for e in exprs])
-        for c, e in zip(tab.systems, exprs, strict=False):
+        for c, e in zip(tab.systems, exprs, strict=True):
             val = float(e[k].subs(substitutions(c)))
             ref = coefficients(c).kmc()[k]
             agree &= abs(val - ref) <= 1e-12 * abs(ref)
@@ -454,11 +743,28 @@ def _symbolic_table(out: Out, tab: PrintedTable, summary: dict) -> Markup:
 
 
 # -- (b) check against the tables and the typo diagnosis --------------------------------------
-def section_check(out: Out, tables: list[PrintedTable]) -> tuple[Section, dict]:
+def section_check(out: Out, tables: list[PrintedTable]) -> tuple[Section, dict[str, Any]]:
+    """Check each printed system against its table's printed KMCs and diagnose typos.
+
+    Parameters
+    ----------
+    out : Out
+        Where the section's files go.
+    tables : list of PrintedTable
+        The printed tables.
+
+    Returns
+    -------
+    tuple of (Section, dict of str to object)
+        The section and its summary: ``checks`` (per system: relative differences, the
+        worst KMC, within 1 %?) and ``typo_diagnosis`` (per failing system, see
+        :func:`typo_diagnosis`).
+    """
     out.progress("chains: checking printed systems against their tables")
     sec = Section("Printed systems against their tables", id="chains-check")
     sec.add(units_line("relative differences (computed − printed) / printed, in %; tolerance 1 %."))
-    rows, checks = [], {}
+    rows = []
+    checks: dict[str, dict[str, Any]] = {}
     for tab in tables:
         for c in tab.systems:
             d = kmc_rel_diff(c, tab.kmc)
@@ -491,7 +797,9 @@ def section_check(out: Out, tables: list[PrintedTable]) -> tuple[Section, dict]:
     return sec, {"checks": checks, "typo_diagnosis": diag}
 
 
-def _typo_section(out: Out, failing: list[tuple[PrintedTable, Chain]]) -> tuple[Section, dict]:
+def _typo_section(
+    out: Out, failing: list[tuple[PrintedTable, Chain]]
+) -> tuple[Section, dict[str, Any]]:
     out.progress("chains: typo diagnosis")
     sec = Section("Typo diagnosis", id="chains-typo")
     sec.add(
@@ -581,8 +889,22 @@ def _typo_section(out: Out, failing: list[tuple[PrintedTable, Chain]]) -> tuple[
     return sec, diag
 
 
-def corrected_system(chain: Chain, diag: dict) -> Chain | None:
-    """``chain`` with its diagnosed typo fixed (value rounded to the printed 0.1 g / 0.1 cm)."""
+def corrected_system(chain: Chain, diag: dict[str, Any]) -> Chain | None:
+    """``chain`` with its diagnosed typo fixed (value rounded to the printed 0.1 g / 0.1 cm).
+
+    Parameters
+    ----------
+    chain : passym.chains.model.Chain
+        The system as printed.
+    diag : dict of str to object
+        Its :func:`typo_diagnosis`.
+
+    Returns
+    -------
+    passym.chains.model.Chain or None
+        The system with the first fix applied, named after the fix; None if no single
+        change fixes it.
+    """
     if not diag.get("fixes"):
         return None
     fx = diag["fixes"][0]
@@ -595,7 +917,25 @@ def corrected_system(chain: Chain, diag: dict) -> Chain | None:
 
 
 # -- (c) pairwise comparison ----------------------------------------------------------------
-def section_pairwise(out: Out, groups: list[tuple[str, list[Chain]]]) -> tuple[Section, list]:
+def section_pairwise(
+    out: Out, groups: list[tuple[str, list[Chain]]]
+) -> tuple[Section, list[dict[str, Any]]]:
+    """Compare every pair of systems within each group (passym.chains.compare.compare_chains).
+
+    Parameters
+    ----------
+    out : Out
+        Where the section's files go.
+    groups : list of tuple of (str, list of passym.chains.model.Chain)
+        Label and systems of each group (a table's systems).
+
+    Returns
+    -------
+    tuple of (Section, list of dict of str to object)
+        The section and one record per pair: ``table``, ``a``, ``b``, ``matched``, the
+        common ``scale`` applied to B, ``max_rel_diff`` and ``strict_max_rel_diff``
+        (scale 1), dimensionless, and the ``worst`` KMC.
+    """
     out.progress("chains: pairwise comparison")
     sec = Section("Pairwise comparison", id="chains-compare")
     sec.add(
@@ -668,7 +1008,21 @@ def _table_3_1(n: int) -> int:
     return TABLE_3_1[n] if n in TABLE_3_1 else _table_3_1(n - 1) + (n + 1)
 
 
-def section_independence(out: Out) -> tuple[Section, list]:
+def section_independence(out: Out) -> tuple[Section, list[dict[str, Any]]]:
+    """Table 3.1's counts of distinct KMCs against the independent quantities.
+
+    Parameters
+    ----------
+    out : Out
+        Where the section's files go.
+
+    Returns
+    -------
+    tuple of (Section, list of dict of str to object)
+        The section and one record per chain size n = 1-4, with masses on and off the link
+        axes: the printed count, the computed counts, the numerical ranks and the
+        relations between dependent KMCs.
+    """
     out.progress("chains: independence of the KMCs")
     sec = Section("Independence of the KMCs (Table 3.1)", id="chains-independence")
     sec.add(units_line("counts (dimensionless)."))
@@ -786,24 +1140,66 @@ def section_independence(out: Out) -> tuple[Section, list]:
 # -- (e) designed alternatives ----------------------------------------------------------------
 @dataclass
 class DesignSet:
+    """Systems designed with the KMCs of one printed system, and their files.
+
+    Attributes
+    ----------
+    table : PrintedTable
+        The printed table of the target.
+    target : passym.chains.model.Chain
+        The system matched.
+    target_file : str
+        Its system file.
+    chains : list of passym.chains.model.Chain
+        The designs.
+    rounded : list of passym.chains.model.Chain
+        The designs rounded to 0.1 g / 0.1 cm, one per design.
+    records : list of dict of str to object
+        One record per design: names, files and max relative KMC residuals (unrounded and
+        rounded, dimensionless).
+    family_dimension : int
+        Dimension of the family of matching designs.
+    message : str
+        The designer's one-line summary.
+    """
+
     table: PrintedTable
     target: Chain
     target_file: str
     chains: list[Chain]
     rounded: list[Chain]
-    records: list[dict]
+    records: list[dict[str, Any]]
     family_dimension: int
     message: str
 
 
 def design_set(out: Out, tab: PrintedTable, target_index: int) -> DesignSet:
+    """Design systems matched to one printed system and save them as system files.
+
+    Parameters
+    ----------
+    out : Out
+        Where the design files go (``designs/``).
+    tab : PrintedTable
+        The printed table.
+    target_index : int
+        Index (0-based) of the target system in ``tab.systems``.
+
+    Returns
+    -------
+    DesignSet
+        The designs, rounded and unrounded, with their records.
+    """
     target = tab.systems[target_index]
     res = design_matched(target, DESIGN_K, count=DESIGN_COUNT, seed=DESIGN_SEED, round_to=ROUND_TO)
-    chains, rounded, records = [], [], []
+    chains: list[Chain] = []
+    rounded: list[Chain] = []
+    records: list[dict[str, Any]] = []
     for j, d in enumerate(res.designs, start=1):
         name = f"{tab.label} design {j}"
         ch = replace(d.chain, name=name)
-        rc = replace(d.rounded, name=f"{name} (rounded)")
+        # round_to is given, so every design has its rounded version
+        rc = replace(cast(Chain, d.rounded), name=f"{name} (rounded)")
         comment = (
             f"Designed by `passym reproduce` to match {target.name} "
             f"(K = {DESIGN_K} masses per link, seed {DESIGN_SEED}, design {j}).\n"
@@ -845,7 +1241,21 @@ def design_set(out: Out, tab: PrintedTable, target_index: int) -> DesignSet:
     )
 
 
-def section_designs(out: Out, sets: list[DesignSet]) -> tuple[Section, list]:
+def section_designs(out: Out, sets: list[DesignSet]) -> tuple[Section, list[dict[str, Any]]]:
+    """The designed alternatives: their parameters, residuals, files and sketches.
+
+    Parameters
+    ----------
+    out : Out
+        Where the section's files go.
+    sets : list of DesignSet
+        The designs of each target.
+
+    Returns
+    -------
+    tuple of (Section, list of dict of str to object)
+        The section and the designs' records (see :class:`DesignSet`).
+    """
     out.progress("chains: designed alternatives")
     sec = Section("Designed alternatives", id="chains-designs")
     sec.add(
@@ -864,7 +1274,7 @@ def section_designs(out: Out, sets: list[DesignSet]) -> tuple[Section, list]:
     )
     rows, csv_rows, summary = [], [], []
     for ds in sets:
-        for ch, rc, rec in zip(ds.chains, ds.rounded, ds.records, strict=False):
+        for ch, rc, rec in zip(ds.chains, ds.rounded, ds.records, strict=True):
             params = "; ".join(f"{r[2]} = {r[3]:.4g} g at {r[5]:.4g} cm" for r in _params_rows(ch))
             params_r = "; ".join(
                 f"{r[2]} = {r[3]:.1f} g at {r[5]:.1f} cm" for r in _params_rows(rc)
@@ -954,7 +1364,7 @@ def _gallery(out: Out, sets: list[DesignSet]) -> Markup:
         fig = plots.new_figure(2.2 * len(systems), 3.4)
         axes = fig.subplots(1, len(systems))
         theta = np.radians([20.0] * ds.target.n) if ds.target.n == 1 else np.radians([20, 45])
-        for ax, c in zip(axes, systems, strict=False):
+        for ax, c in zip(axes, systems, strict=True):
             plots.chain_sketch(c, theta, ax=ax)
         parts.append(
             out.figure(
@@ -974,7 +1384,28 @@ def section_motion(
     single: tuple[list[Trajectory], Trajectory],
     double: dict[str, Trajectory],
     design_double: list[Trajectory],
-) -> tuple[Section, dict]:
+) -> tuple[Section, dict[str, Any]]:
+    """Figures of the simulated motion (Figs 3.4 and 3.6) and how far the runs drift apart.
+
+    Parameters
+    ----------
+    out : Out
+        Where the section's files go.
+    single : tuple of (list of Trajectory, Trajectory)
+        The single-pendulum runs (Table 3.2 systems and designs) and their reference
+        (system 2), released from 90°.
+    double : dict of str to Trajectory
+        Double-pendulum runs released from (90°, 0°): ``printed1``, ``printed2`` and,
+        when a typo was fixed, ``corrected1``.
+    design_double : list of Trajectory
+        Runs of the designs matched to Table 3.3 system 2.
+
+    Returns
+    -------
+    tuple of (Section, dict of str to object)
+        The section and, for ``table3_2`` and ``table3_3``, per run: the reference, the
+        max |Δθ| (rad), the first time |Δθ| > 1° (s) and the energy drift (J).
+    """
     out.progress("chains: figures of the simulated motion")
     sec = Section("Simulated motion (Figs 3.4 and 3.6)", id="chains-motion")
     sec.add(
@@ -991,7 +1422,7 @@ def section_motion(
             "ones visible."
         )
     )
-    summary: dict = {}
+    summary: dict[str, Any] = {}
     runs32, ref32 = single
     sec.add(
         out.figure(
@@ -1104,12 +1535,12 @@ def section_motion(
     return sec, summary
 
 
-def _worst(diffs: dict, contains: str) -> float:
+def _worst(diffs: dict[str, Any], contains: str) -> float:
     vals = [v["max_abs_diff_rad"] for k, v in diffs.items() if contains in k]
     return max(vals) if vals else float("nan")
 
 
-def _diff_summary(trajs: list[Trajectory]) -> dict:
+def _diff_summary(trajs: list[Trajectory]) -> dict[str, Any]:
     ref = trajs[0]
     return {
         t.name: {
@@ -1123,7 +1554,25 @@ def _diff_summary(trajs: list[Trajectory]) -> dict:
 
 
 # -- (g) frequencies --------------------------------------------------------------------------
-def section_frequencies(out: Out, runs: list[tuple[Chain, Trajectory]]) -> tuple[Section, dict]:
+def section_frequencies(
+    out: Out, runs: list[tuple[Chain, Trajectory]]
+) -> tuple[Section, dict[str, Any]]:
+    """Small-angle, spectral and exact frequencies of the runs, against the thesis.
+
+    Parameters
+    ----------
+    out : Out
+        Where the section's files go.
+    runs : list of tuple of (passym.chains.model.Chain, Trajectory)
+        Each system and its run.
+
+    Returns
+    -------
+    tuple of (Section, dict of str to object)
+        The section and its summary (Hz): per system the small-angle normal modes, the
+        dominant spectral peak of each link and the exact large-amplitude frequency (single
+        pendulums); the mean single-pendulum peak and the thesis's values.
+    """
     out.progress("chains: frequencies")
     sec = Section("Frequencies", id="chains-frequencies")
     sec.add(
@@ -1133,7 +1582,8 @@ def section_frequencies(out: Out, runs: list[tuple[Chain, Trajectory]]) -> tuple
             f"bin is {1 / DURATION:.3f} Hz (peak refined by parabolic interpolation)."
         )
     )
-    rows, csv_rows, summary = [], [], {"systems": []}
+    rows, csv_rows = [], []
+    summary: dict[str, Any] = {"systems": []}
     for chain, tr in runs:
         fa = small_angle_frequencies(coefficients(chain))
         dom = [dominant_frequency(tr.theta[:, i], RATE) for i in range(chain.n)]
@@ -1240,7 +1690,23 @@ def _amplitude(tr: Trajectory, window: float = 1.5) -> float:
     return float(np.degrees(np.max(np.abs(tr.theta[tr.t >= tr.t[-1] - window, 0]))))
 
 
-def section_friction(out: Out, tab: PrintedTable) -> tuple[Section, list]:
+def section_friction(out: Out, tab: PrintedTable) -> tuple[Section, list[dict[str, Any]]]:
+    """Runs with joint friction: matched kinematics need matched torques.
+
+    Parameters
+    ----------
+    out : Out
+        Where the section's files go.
+    tab : PrintedTable
+        Table 3.2 (its three single pendulums).
+
+    Returns
+    -------
+    tuple of (Section, list of dict of str to object)
+        The section and one record per run: its friction, total mass (g), KMC scale
+        against system 2, end amplitude (deg) and max |Δθ| (rad) against system 2 with
+        viscous friction.
+    """
     out.progress("chains: friction runs")
     sec = Section("Friction: matched kinematics need matched torques", id="chains-friction")
     sec.add(
@@ -1311,11 +1777,8 @@ def section_friction(out: Out, tab: PrintedTable) -> tuple[Section, list]:
     rows, summary = [], []
     for tr, model, chain in (
         [(passive, "none", s2)]
-        + [
-            (t, "viscous", c)
-            for t, c in zip(viscous_runs, (s2, s1, s3, heavy, heavy), strict=False)
-        ]
-        + [(t, "bearing", c) for t, c in zip(bearing_runs, (s2, s1, s3), strict=False)]
+        + [(t, "viscous", c) for t, c in zip(viscous_runs, (s2, s1, s3, heavy, heavy), strict=True)]
+        + [(t, "bearing", c) for t, c in zip(bearing_runs, (s2, s1, s3), strict=True)]
     ):
         cmp = compare_chains(s2, chain, passive=True)
         rec = {
@@ -1377,12 +1840,26 @@ def _overview() -> Markup:
 
 
 def build(out_root: Path, progress: Progress | None = None) -> Chapter:
-    """Compute the chains chapter into ``out_root/chains`` and return it."""
+    """Compute the chains chapter into ``out_root/chains`` and return it.
+
+    Parameters
+    ----------
+    out_root : pathlib.Path
+        The report folder; the chapter's files go to ``out_root/chains``.
+    progress : callable, optional
+        ``progress(message)`` called at each stage.
+
+    Returns
+    -------
+    passym.report.html.Chapter
+        The chapter's section and its JSON-ready summary (tables, checks, typo diagnosis,
+        pairwise comparison, independence, designs, simulations, frequencies, friction).
+    """
     out = Out(Path(out_root), progress or (lambda _msg: None))
     tables = load_printed()
     t32, t33 = (next(t for t in tables if t.key == k) for k in ("table3_2", "table3_3"))
     chapter = Section("Rotating chains (thesis §3.1)", [_overview()], id="chains")
-    summary: dict = {"tables": {}}
+    summary: dict[str, Any] = {"tables": {}}
     for tab in (t32, t33):
         sec, s = section_table(out, tab, tab.title)
         chapter.subsections.append(sec)
@@ -1397,7 +1874,7 @@ def build(out_root: Path, progress: Progress | None = None) -> Chapter:
         if fixed is not None:
             corrected[name] = fixed
             slugname = next(
-                f for t in tables for f, c in zip(t.files, t.systems, strict=False) if c is chain
+                f for t in tables for f, c in zip(t.files, t.systems, strict=True) if c is chain
             )
             out.chain(
                 fixed,
@@ -1430,10 +1907,10 @@ def build(out_root: Path, progress: Progress | None = None) -> Chapter:
     sec, summary["simulations"] = section_motion(out, (runs32, ref32), double, design_double)
     chapter.subsections.append(sec)
     freq_runs = (
-        [(c, t) for c, t in zip(list(t32.systems) + sets[0].chains, runs32, strict=False)]
+        [(c, t) for c, t in zip(list(t32.systems) + sets[0].chains, runs32, strict=True)]
         + [(t33.systems[0], double["printed1"]), (t33.systems[1], double["printed2"])]
         + ([(s33_1, double["corrected1"])] if s33_1 is not None else [])
-        + list(zip(sets[1].chains, design_double, strict=False))
+        + list(zip(sets[1].chains, design_double, strict=True))
     )
     sec, summary["frequencies"] = section_frequencies(out, freq_runs)
     chapter.subsections.append(sec)
