@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 from ..chains.compare import _best_scale, rel_diff
 from .kmc import has_off_axis, independent_names, kmc_values, relation_residuals
@@ -24,6 +25,20 @@ from .model import Walker
 
 @dataclass(frozen=True)
 class WalkerKmcDiff:
+    """One coefficient of a :class:`WalkerComparison`.
+
+    Attributes
+    ----------
+    name : str
+        Coefficient name, e.g. ``"L.M1,1"`` (see :func:`passym.walkers.kmc.coefficient_names`).
+    a, b : float
+        Its values for walkers A and B (kg·m² for M, kg·m for G; B unscaled, G without g).
+    rel_diff : float
+        Relative difference after gravity folding and B's common scale (dimensionless).
+    independent : bool
+        Whether the coefficient belongs to :func:`passym.walkers.kmc.independent_names`.
+    """
+
     name: str
     a: float
     b: float
@@ -33,7 +48,29 @@ class WalkerKmcDiff:
 
 @dataclass(frozen=True)
 class WalkerComparison:
-    """Outcome of :func:`compare_walkers`; ``b`` values are reported before scaling."""
+    """Outcome of :func:`compare_walkers`; ``b`` values are reported before scaling.
+
+    Attributes
+    ----------
+    matched : bool
+        Whether every relative difference, the slope's included, is within ``tol``.
+    scale : float
+        Common factor applied to B's coefficients (1 when not ``passive``).
+    max_rel_diff : float
+        Largest relative difference (coefficients and slope; dimensionless).
+    tol : float
+        Tolerance on the relative differences.
+    passive : bool
+        Whether a common scale was allowed (passive walkers).
+    slope_a, slope_b : float
+        The walkers' slopes (rad).
+    slope_rel_diff : float
+        Relative difference of the slopes.
+    rows : tuple of WalkerKmcDiff
+        One row per coefficient, in :func:`passym.walkers.kmc.coefficient_names` order.
+    notes : tuple of str
+        Remarks: gravity folding, scaling, differing slopes, violated relations.
+    """
 
     matched: bool
     scale: float
@@ -48,11 +85,26 @@ class WalkerComparison:
 
     @property
     def worst(self) -> str:
-        """Name of the coefficient (or ``slope``) with the largest relative difference."""
+        """Name of the coefficient (or ``slope``) with the largest relative difference.
+
+        Returns
+        -------
+        str
+            A coefficient name, or ``"slope"``.
+        """
         cands = [(r.rel_diff, r.name) for r in self.rows] + [(self.slope_rel_diff, "slope")]
         return max(cands, key=lambda c: c[0])[1]
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready form, with the units of the M and G coefficients.
+
+        Returns
+        -------
+        dict of str to Any
+            The fields, ``worst``, ``slope`` (``a``, ``b`` in rad and ``rel_diff``),
+            ``units`` and ``kmc`` (per coefficient ``a``, ``b``, ``rel_diff``,
+            ``independent``).
+        """
         return {
             "matched": self.matched,
             "scale": self.scale,
@@ -85,12 +137,32 @@ def compare_walkers(
     """Compare every coefficient of walkers ``a`` and ``b`` and their slopes.
 
     ``passive=False`` fixes the common scale to 1 (e.g. walkers driven by equal torques).
+
+    Parameters
+    ----------
+    a, b : Walker
+        The walkers; A is the reference (B's G's are scaled to A's gravity).
+    tol : float
+        Largest relative difference of a match (dimensionless, non-negative).
+    passive : bool
+        Allow one common factor ``s`` on B's coefficients: the one minimising
+        ``Σ (1 − s·b/a)²`` over the coefficients non-zero in both walkers.
+
+    Returns
+    -------
+    WalkerComparison
+        Per-coefficient differences, the slope difference and the verdict.
+
+    Raises
+    ------
+    ValueError
+        If ``tol`` is negative or not finite.
     """
     if not (tol >= 0 and math.isfinite(tol)):
         raise ValueError(f"tol must be a non-negative number, got {tol}")
     off = has_off_axis(a) or has_off_axis(b)
     ka, kb = kmc_values(a, off), kmc_values(b, off)
-    notes = []
+    notes: list[str] = []
     kb_eff = dict(kb)
     if a.gravity != b.gravity:
         for k in kb_eff:

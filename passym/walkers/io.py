@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Any
 
 import tomli_w
 from pydantic import Field
@@ -32,20 +33,63 @@ from .model import LEFT, RIGHT, Leg, Walker
 
 
 class HipSpec(_Strict):
+    """The ``[hip]`` table of a walker file.
+
+    Attributes
+    ----------
+    mass : str
+        Hip point mass with units, e.g. ``"10 kg"``; may be zero.
+    """
+
     mass: QuantityStr
 
 
 class LegSpec(_Strict):
+    """One ``[legs.left]`` / ``[legs.right]`` table of a walker file.
+
+    Attributes
+    ----------
+    length : str
+        Leg length from the hip to the foot with units, e.g. ``"1 m"``.
+    masses : list of passym.chains.io.MassSpec
+        Point masses: ``mass`` with units and ``at``, the distance from the hip down the
+        leg, or ``[along, across]`` (across: to the counter-clockwise side of hip→foot).
+    """
+
     length: QuantityStr
     masses: list[MassSpec] = []
 
 
 class LegsSpec(_Strict):
+    """The ``[legs]`` table of a walker file.
+
+    Attributes
+    ----------
+    left, right : LegSpec
+        The two legs.
+    """
+
     left: LegSpec
     right: LegSpec
 
 
 class WalkerSpec(_Strict):
+    """A whole walker file (see the module docstring for the schema).
+
+    Attributes
+    ----------
+    name : str
+        Free-text name of the walker.
+    slope : str
+        Slope angle with units, e.g. ``"3 deg"``.
+    gravity : str or None
+        Gravitational acceleration with units; standard gravity when absent.
+    hip : HipSpec
+        The hip mass.
+    legs : LegsSpec
+        The two legs.
+    """
+
     name: str = ""
     slope: QuantityStr
     gravity: QuantityStr | None = None
@@ -75,8 +119,28 @@ def _leg(spec: LegSpec, side: str, source: str) -> Leg:
     return Leg(length, tuple(masses))
 
 
-def walker_from_dict(data: dict, source: str = "<input>") -> Walker:
-    """Build a validated :class:`Walker` from parsed TOML ``data``; errors name ``source``."""
+def walker_from_dict(data: dict[str, Any], source: str = "<input>") -> Walker:
+    """Build a validated :class:`Walker` from parsed TOML ``data``; errors name ``source``.
+
+    Parameters
+    ----------
+    data : dict of str to Any
+        Parsed walker file (see the module docstring); quantities are strings with units.
+    source : str
+        Where ``data`` came from (a file name), for error messages.
+
+    Returns
+    -------
+    Walker
+        The walker in SI units (rad, kg, m, m/s²).
+
+    Raises
+    ------
+    passym.core.errors.InputError
+        On an unknown key, a missing or malformed quantity, a wrong unit, a non-positive
+        length or mass, a mass beyond the ends of its leg, or a walker :class:`Walker`
+        refuses.
+    """
     spec: WalkerSpec = validate(WalkerSpec, data, source)
     slope = to_si(spec.slope, "angle", source=source, field="slope")
     hip = to_si(spec.hip.mass, "mass", source=source, field="hip.mass")
@@ -94,7 +158,23 @@ def walker_from_dict(data: dict, source: str = "<input>") -> Walker:
 
 
 def load_walker(path: str | os.PathLike[str]) -> Walker:
-    """Load a walker file (see the module docstring for the schema)."""
+    """Load a walker file (see the module docstring for the schema).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML walker file.
+
+    Returns
+    -------
+    Walker
+        The walker in SI units.
+
+    Raises
+    ------
+    passym.core.errors.InputError
+        If the file is missing, is not valid TOML or not a valid walker file.
+    """
     return walker_from_dict(read_toml(path), source=str(path))
 
 
@@ -102,10 +182,23 @@ def _q(v: float, kind: str, unit: str) -> str:
     return f"{to_unit(v, kind, unit):.12g} {unit}"
 
 
-def walker_to_dict(w: Walker) -> dict:
-    """TOML-ready dict of ``w`` (kg, m, deg; 12 significant digits)."""
+def walker_to_dict(w: Walker) -> dict[str, Any]:
+    """TOML-ready dict of ``w`` (kg, m, deg; 12 significant digits).
 
-    def leg(lg: Leg) -> dict:
+    Parameters
+    ----------
+    w : Walker
+        The walker.
+
+    Returns
+    -------
+    dict of str to Any
+        The walker-file tables (see the module docstring), quantities as strings with
+        units; ``name`` only when set, ``gravity`` only when not standard gravity.
+    """
+
+    def _leg_table(lg: Leg) -> dict[str, Any]:
+        """The ``[legs.*]`` table of leg ``lg``."""
         return {
             "length": _q(lg.length, "length", "m"),
             "masses": [
@@ -119,16 +212,31 @@ def walker_to_dict(w: Walker) -> dict:
             ],
         }
 
-    out: dict = {"name": w.name} if w.name else {}
+    out: dict[str, Any] = {"name": w.name} if w.name else {}
     out["slope"] = _q(w.slope, "angle", "deg")
     if w.gravity != STANDARD_GRAVITY:
         out["gravity"] = f"{w.gravity:.12g} m/s^2"
     out["hip"] = {"mass": _q(w.hip_mass, "mass", "kg")}
-    out["legs"] = {"left": leg(w.left), "right": leg(w.right)}
+    out["legs"] = {"left": _leg_table(w.left), "right": _leg_table(w.right)}
     return out
 
 
 def save_walker(w: Walker, path: str | os.PathLike[str], comment: str = "") -> Path:
-    """Write ``w`` as a walker file (atomically)."""
+    """Write ``w`` as a walker file (atomically).
+
+    Parameters
+    ----------
+    w : Walker
+        The walker.
+    path : str or os.PathLike
+        Destination file; replaced atomically if it exists.
+    comment : str
+        Text written as ``#`` comment lines at the top of the file (one per line).
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+    """
     head = "".join(f"# {line}\n" for line in comment.splitlines())
     return write_atomic(path, head + tomli_w.dumps(walker_to_dict(w)))
