@@ -29,11 +29,14 @@ from Python. Parallel over starts (``prange``); ``numba.set_num_threads`` contro
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
+import numba
 import numpy as np
 from numba import njit, prange, types
 
 from ..chains.simulate import chain_rhs
+from ..chains.two_link import two_link_rhs
 from ..numerics import GUARD_TYPE, RHS_TYPE
 from .contact import foot_ahead, guard_heelstrike, guard_midstance, impact
 from .gait import RTOL, Phase, phase
@@ -275,6 +278,13 @@ class Packed:
     legs: np.ndarray
     phases: tuple[dict[str, Phase], ...]
 
+    @cached_property
+    def lane_table(self) -> np.ndarray:
+        """(W, 2, 8) coefficients for the lanes kernel (:func:`passym.walkers.lanes.lane_table`)."""
+        from .lanes import lane_table
+
+        return lane_table(self.P)
+
 
 def pack_walkers(walkers) -> Packed:
     """Pack a walker or a sequence of walkers (see the module docstring for the layout)."""
@@ -369,12 +379,20 @@ def run_batch(
     targets=None,
     target_tol: float = 0.0,
     parallel: bool | None = None,
+    kernel: str = "auto",
+    lanes: int | None = None,
 ) -> BatchResult:
     """Walk starts ``y0`` (N, 4) of ``walkers`` (a walker, a list, or a :class:`Packed`).
 
     ``stance``: one side for all starts or one per start (``"left"``/``"right"`` or 0/1);
     ``walker_index`` (N,) picks each start's walker (default 0); ``targets`` (W, T, 5) rows
     ``(stance 0/1, θ1, θ2, θ̇1, θ̇2)`` for the early stop (see the module docstring).
+
+    ``kernel``: ``"scalar"`` (:func:`batch_walk`, one walker per thread at a time),
+    ``"lanes"`` (:func:`passym.walkers.lanes.lanes_walk`, ``lanes`` walkers side by side,
+    default :data:`~passym.walkers.lanes.DEFAULT_LANES`) or ``"auto"`` (lanes for four or
+    more starts of passive two-link walkers, else scalar). Both give the same walks to
+    rounding. ``parallel`` (default: 16 or more starts) uses every numba thread.
     """
     pk = walkers if isinstance(walkers, Packed) else pack_walkers(walkers)
     y0 = np.ascontiguousarray(np.atleast_2d(np.asarray(y0, dtype=np.float64)))
@@ -392,15 +410,49 @@ def run_batch(
     )
     if st.shape != (N,) or wi.shape != (N,):
         raise ValueError("stance and walker_index need one entry per start")
+    from .lanes import DEFAULT_LANES, lanes_supported, lanes_walk
+
     W = pk.P.shape[0]
     if N and (wi.min() < 0 or wi.max() >= W):
         raise ValueError("walker_index out of range")
     tg = np.zeros((W, 0, 5)) if targets is None else np.ascontiguousarray(targets, dtype=np.float64)
     if tg.ndim != 3 or tg.shape[0] != W or tg.shape[2] != 5:
         raise ValueError("targets must have shape (W, T, 5)")
-    kernel = batch_walk if (parallel if parallel is not None else N >= 16) else batch_walk_serial
-    code, time, length, y_next, n_done = kernel(
-        chain_rhs,
+    if kernel not in ("auto", "scalar", "lanes"):
+        raise ValueError(f"kernel must be 'auto', 'scalar' or 'lanes', got {kernel!r}")
+    passive2 = lanes_supported(pk.P)
+    if kernel == "lanes" and not passive2:
+        raise ValueError("the lanes kernel needs passive two-link walkers")
+    par = parallel if parallel is not None else N >= 16
+    rhs = two_link_rhs if passive2 else chain_rhs
+    if kernel == "lanes" or (kernel == "auto" and passive2 and N >= 4):
+        n_lanes = DEFAULT_LANES if lanes is None else int(lanes)
+        if n_lanes < 1:
+            raise ValueError("lanes must be at least 1")
+        code, time, length, y_next, n_done = lanes_walk(
+            rhs,
+            guard_midstance,
+            guard_heelstrike,
+            guard_emerge,
+            pk.P,
+            pk.lane_table,
+            pk.parts,
+            pk.legs,
+            wi,
+            st,
+            y0,
+            int(steps),
+            float(t_max),
+            float(rtol),
+            tg,
+            float(target_tol),
+            n_lanes,
+            numba.get_num_threads() if par else 1,
+        )
+        return _result(code, time, length, y_next, n_done, st, t_max)
+    kern = batch_walk if par else batch_walk_serial
+    code, time, length, y_next, n_done = kern(
+        rhs,
         guard_midstance,
         guard_heelstrike,
         guard_emerge,
@@ -416,6 +468,10 @@ def run_batch(
         tg,
         float(target_tol),
     )
+    return _result(code, time, length, y_next, n_done, st, t_max)
+
+
+def _result(code, time, length, y_next, n_done, st, t_max) -> BatchResult:
     k = np.arange(code.shape[1])
     stance_arr = np.where(code == NOT_RUN, -1, (st[:, None] + k[None, :]) % 2)
     stance_arr = np.where(code == REACHED, -1, stance_arr)

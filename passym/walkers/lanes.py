@@ -1,0 +1,667 @@
+"""Walkers side by side in SIMD lanes: the batch kernel's vectorised variant.
+
+One walker's step is a chain of dependent evaluations (12 stages per Runge–Kutta step, each
+needing the previous), so a scalar kernel is bound by the latency of that chain. Here ``W``
+walkers (lanes) advance together: every Runge–Kutta stage, the right-hand side
+(:func:`passym.chains.two_link.two_link_rhs_lanes`, branch-free ``sin``/``cos`` from
+:mod:`passym.numerics.vecmath`) and the error norm run as loops over lanes that the compiler
+vectorises, while each lane keeps its *own* time, step size, accept/reject decision, event
+scan and heel-strike rule. A lane whose walk ends takes the next start from the queue, so
+the lanes stay full until the queue runs dry.
+
+Same physics and same numerics as :mod:`passym.walkers.batch` (tested to 1e-9, measured to
+~1e-13): scipy's DOP853 controller with ``atol = rtol·1e-2`` as in
+:mod:`passym.numerics.dop853` step for step, the same event scan and Brent location on the
+7th-order interpolant, the same step rule as :func:`passym.walkers.stepper.step_to_heelstrike`
+(re-expressed as a per-lane state machine, because a lane cannot block in a loop), the same
+impact (:func:`passym.walkers.contact.impact`). Only passive two-link walkers (every walker
+passym builds) qualify; :func:`lanes_supported` says whether a pack does.
+
+Layout and outputs as :func:`passym.walkers.batch.batch_walk`; use
+:func:`passym.walkers.batch.run_batch` (``lanes=``) from Python.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+from numba import njit, prange, types
+
+from ..chains.two_link import (
+    is_passive_two_link,
+    lane_coefficients,
+    two_link_rhs_lanes,
+)
+from ..numerics import GUARD_TYPE, RHS_TYPE
+from ..numerics.dop853 import (
+    _A,
+    _B,
+    _E3,
+    _E5,
+    _ERROR_EXPONENT,
+    _MAX_FACTOR,
+    _MIN_FACTOR,
+    _N_DENSE,
+    _N_PROBE,
+    _N_STAGES,
+    _N_STAGES_EXTENDED,
+    _SAFETY,
+    _all_finite,
+    _brent_on_interp,
+    _dense_coefficients,
+    _dense_eval,
+    _select_initial_step,
+    _sign,
+)
+from .batch import REACHED, _near_target
+from .contact import (
+    foot_ahead,
+    foot_height,
+    guard_heelstrike,
+    guard_midstance,
+    hip_height,
+    impact,
+    midstance_margin,
+)
+from .stepper import (
+    FAILED,
+    HIP_HEELSTRIKE,
+    HIP_MIDSTANCE,
+    MAX_STEPS,
+    NO_HEELSTRIKE,
+    NO_MIDSTANCE,
+    OK,
+    T_TOL,
+    foot_height_rate,
+    guard_emerge,
+)
+
+__all__ = ["DEFAULT_LANES", "lanes_supported", "lanes_walk"]
+
+#: lanes per thread: enough independent work to hide the latency of the vectorised RHS
+#: (measured on the classic compass gait: 8 lanes 51 k, 16 lanes 85 k, 32 lanes 85 k steps/s)
+DEFAULT_LANES = 16
+
+# integration phases of the step rule (which guard a lane is integrating to)
+_MID, _EMERGE, _HEEL = 0, 1, 2
+# what a lane must do before it can take part in the next vector step
+_NONE = 0  # integrating
+_LOAD = 1  # take the next start from the queue
+_BEGIN = 2  # begin a step (target check)
+_TOP = 3  # top of the step rule: mid-stance reached yet?
+_AFTER_MID = 4  # scuffing (foot below the slope) or straight to the heel-strike phase
+_START = 5  # start integrating phase ``phase[l]``
+_EVENT = 6  # the phase's guard crossed zero at (t, y)
+_ENDED = 7  # the phase ended without an event (status in ``status[l]``)
+_OUTCOME = 8  # the step ended with code ``outcome[l]``
+
+
+def lanes_supported(P: npt.NDArray[np.float64]) -> bool:
+    """Whether every packed chain of a walker pack is a passive two-link chain.
+
+    Parameters
+    ----------
+    P : numpy.ndarray, shape (W, 2, n_p)
+        Packed stance-chain parameters (:attr:`passym.walkers.batch.Packed.P`).
+
+    Returns
+    -------
+    bool
+        True when :func:`lanes_walk` can walk these walkers.
+    """
+    return all(is_passive_two_link(P[w, s]) for w in range(P.shape[0]) for s in range(2))
+
+
+def lane_table(P: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """Per-lane coefficients of every packed chain.
+
+    Parameters
+    ----------
+    P : numpy.ndarray, shape (W, 2, n_p)
+        Packed stance-chain parameters.
+
+    Returns
+    -------
+    numpy.ndarray, shape (W, 2, 8)
+        :func:`passym.chains.two_link.lane_coefficients` of each (walker, stance).
+    """
+    out = np.empty((P.shape[0], 2, 8))
+    for w in range(P.shape[0]):
+        for s in range(2):
+            out[w, s] = lane_coefficients(P[w, s])
+    return out
+
+
+@njit(cache=True)
+def _guard(ph: int, t: float, y: npt.NDArray[np.float64], p: npt.NDArray[np.float64]) -> float:
+    if ph == _MID:
+        return guard_midstance(t, y, p)
+    if ph == _EMERGE:
+        return guard_emerge(t, y, p)
+    return guard_heelstrike(t, y, p)
+
+
+@njit(cache=True)
+def _guard_interp(ph, t, F, y_old, t_old, h, p, y_buf):
+    _dense_eval(F, y_old, t_old, h, t, y_buf)
+    return _guard(ph, t, y_buf, p)
+
+
+@njit(cache=True)
+def _brent(g_mid, g_heel, g_emerge, ph, ta, ga, tb, gb, F, y_old, t_old, h, p, y_buf):
+    """The event time on the interpolant, for the guard of phase ``ph``."""
+    guard = g_mid if ph == _MID else (g_emerge if ph == _EMERGE else g_heel)
+    return _brent_on_interp(guard, ta, ga, tb, gb, T_TOL, F, y_old, t_old, h, p, y_buf)
+
+
+@njit(cache=True, error_model="numpy")
+def _rk_step_lanes(Y, HS, CL, KS, YS, YN, ACC, ERR, rtol, atol):
+    """One DOP853 step of size ``HS[l]`` for every lane; ``KS[0]`` holds f(t, y) on entry.
+
+    Arithmetic in the order of :func:`passym.numerics.dop853._rk_step` and
+    ``_error_norm``; loops over lanes innermost so that they vectorise.
+    """
+    W = Y.shape[1]
+    for s in range(1, _N_STAGES):
+        for i in range(4):
+            for lane in range(W):
+                ACC[lane] = 0.0
+            for j in range(s):
+                a = _A[s, j]
+                for lane in range(W):
+                    ACC[lane] += KS[j, i, lane] * a
+            for lane in range(W):
+                YS[i, lane] = Y[i, lane] + ACC[lane] * HS[lane]
+        two_link_rhs_lanes(YS, CL, KS[s])
+    for i in range(4):
+        for lane in range(W):
+            ACC[lane] = 0.0
+        for j in range(_N_STAGES):
+            b = _B[j]
+            for lane in range(W):
+                ACC[lane] += KS[j, i, lane] * b
+        for lane in range(W):
+            YN[i, lane] = Y[i, lane] + HS[lane] * ACC[lane]
+    two_link_rhs_lanes(YN, CL, KS[_N_STAGES])
+    # error norm (scipy's DOP853): ERR doubles as the e5² accumulator, ACC as e3²
+    E5SQ = ERR
+    E3SQ = YS[0]  # scratch (the stages are no longer needed)
+    for lane in range(W):
+        E5SQ[lane] = 0.0
+        E3SQ[lane] = 0.0
+    for i in range(4):
+        for lane in range(W):
+            e5 = 0.0
+            e3 = 0.0
+            for j in range(_N_STAGES + 1):
+                e5 += KS[j, i, lane] * _E5[j]
+                e3 += KS[j, i, lane] * _E3[j]
+            scale = atol + max(abs(Y[i, lane]), abs(YN[i, lane])) * rtol
+            e5 /= scale
+            e3 /= scale
+            E5SQ[lane] += e5 * e5
+            E3SQ[lane] += e3 * e3
+    for lane in range(W):
+        e5s, e3s = E5SQ[lane], E3SQ[lane]
+        if e5s == 0.0 and e3s == 0.0:
+            ERR[lane] = 0.0
+        else:
+            ERR[lane] = abs(HS[lane]) * e5s / np.sqrt((e5s + 0.01 * e3s) * 4)
+
+
+@njit(cache=True)
+def _lanes_chunk(
+    rhs,
+    g_mid,
+    g_heel,
+    g_emerge,
+    P,
+    CT,
+    parts,
+    legs,
+    walker,
+    stance,
+    y0,
+    first,
+    last,
+    n_steps,
+    t_max,
+    rtol,
+    targets,
+    target_tol,
+    code,
+    time,
+    length,
+    y_next,
+    n_done,
+    W,
+):
+    """Walk starts ``first .. last-1`` on ``W`` lanes, writing their rows of the outputs."""
+    atol = rtol * 1e-2
+    # vector state (structure of arrays: lanes last)
+    Y = np.zeros((4, W))
+    YN = np.zeros((4, W))
+    YS = np.zeros((4, W))
+    KS = np.zeros((_N_STAGES + 1, 4, W))
+    CL = np.zeros((8, W))
+    CL[0, :] = 1.0  # harmless coefficients for idle lanes (M = identity)
+    CL[3, :] = 1.0
+    HS = np.zeros(W)
+    ACC = np.zeros(W)
+    ERR = np.zeros(W)
+    # per-lane scalar state
+    T = np.zeros(W)
+    T0 = np.zeros(W)  # start of the current phase
+    TN = np.zeros(W)
+    H = np.zeros(W)  # proposed |h|
+    GP = np.zeros(W)  # guard at the last accepted point
+    SIDE = np.zeros(W, dtype=np.int64)  # last non-zero guard sign
+    NST = np.zeros(W, dtype=np.int64)  # accepted steps in this phase
+    REJ = np.zeros(W, dtype=np.bool_)
+    ACT = np.zeros(W, dtype=np.bool_)
+    PH = np.zeros(W, dtype=np.int64)
+    JOB = np.zeros(W, dtype=np.int64)
+    KSTEP = np.zeros(W, dtype=np.int64)
+    LSIDE = np.zeros(W, dtype=np.int64)
+    LW = np.zeros(W, dtype=np.int64)
+    STATUS = np.zeros(W, dtype=np.int64)
+    OUTC = np.zeros(W, dtype=np.int64)
+    ENTRY = np.full(W, _LOAD, dtype=np.int64)
+    # scalar scratch for one lane at a time
+    yl = np.empty(4)
+    ynl = np.empty(4)
+    yb = np.empty(4)
+    ys = np.empty(4)
+    f1 = np.empty(4)
+    Kl = np.empty((_N_STAGES_EXTENDED, 4))
+    Fl = np.empty((_N_DENSE, 4))
+    nxt_job = first
+
+    while True:
+        # ---- scalar section: settle every lane that is not mid-integration --------------
+        n_active = 0
+        for lane in range(W):
+            e = ENTRY[lane]
+            while e != _NONE:
+                if e == _LOAD:
+                    if nxt_job >= last:
+                        ACT[lane] = False
+                        HS[lane] = 0.0
+                        e = _NONE
+                        continue
+                    i = nxt_job
+                    nxt_job += 1
+                    JOB[lane], LW[lane], LSIDE[lane], KSTEP[lane] = i, walker[i], stance[i], 0
+                    for c in range(4):
+                        Y[c, lane] = y0[i, c]
+                    e = _BEGIN
+                elif e == _BEGIN:
+                    i, w, side, k = JOB[lane], LW[lane], LSIDE[lane], KSTEP[lane]
+                    for c in range(4):
+                        yl[c] = Y[c, lane]
+                    if (
+                        target_tol > 0.0
+                        and k > 0
+                        and _near_target(targets[w], side, yl, target_tol)
+                    ):
+                        code[i, k] = REACHED
+                        e = _LOAD
+                        continue
+                    for c in range(8):
+                        CL[c, lane] = CT[w, side, c]
+                    T[lane] = 0.0
+                    e = _TOP
+                elif e == _TOP:
+                    p = P[LW[lane], LSIDE[lane]]
+                    for c in range(4):
+                        yl[c] = Y[c, lane]
+                    if foot_ahead(yl, p) < midstance_margin(p):
+                        PH[lane] = _MID
+                        e = _START
+                    else:
+                        e = _AFTER_MID
+                elif e == _AFTER_MID:
+                    p = P[LW[lane], LSIDE[lane]]
+                    for c in range(4):
+                        yl[c] = Y[c, lane]
+                    hgt = foot_height(T[lane], yl, p)
+                    if hgt < 0.0 or (hgt == 0.0 and foot_height_rate(yl, p) <= 0.0):
+                        PH[lane] = _EMERGE
+                    else:
+                        PH[lane] = _HEEL
+                    e = _START
+                elif e == _START:  # integrate_to_event's set-up
+                    p = P[LW[lane], LSIDE[lane]]
+                    t = T[lane]
+                    if t >= t_max:
+                        STATUS[lane] = 0
+                        e = _ENDED
+                        continue
+                    for c in range(4):
+                        yl[c] = Y[c, lane]
+                    rhs(t, yl, p, Kl[0])
+                    if not _all_finite(Kl[0]):
+                        OUTC[lane] = FAILED
+                        e = _OUTCOME
+                        continue
+                    for c in range(4):
+                        KS[0, c, lane] = Kl[0, c]
+                    H[lane] = _select_initial_step(
+                        rhs, t, yl, Kl[0], p, t_max, 1.0, rtol, atol, ys, f1
+                    )
+                    g = _guard(PH[lane], t, yl, p)
+                    GP[lane] = g
+                    SIDE[lane] = _sign(g)
+                    T0[lane] = t
+                    NST[lane] = 0
+                    REJ[lane] = False
+                    ACT[lane] = True
+                    e = _NONE
+                elif e == _EVENT:
+                    p = P[LW[lane], LSIDE[lane]]
+                    for c in range(4):
+                        yl[c] = Y[c, lane]
+                    ph = PH[lane]
+                    if hip_height(yl, p) <= 1e-9:
+                        OUTC[lane] = HIP_MIDSTANCE if ph == _MID else HIP_HEELSTRIKE
+                        e = _OUTCOME
+                    elif ph == _MID:
+                        e = _AFTER_MID
+                    elif ph == _EMERGE:
+                        PH[lane] = _HEEL
+                        e = _START
+                    elif foot_ahead(yl, p) >= midstance_margin(p):
+                        OUTC[lane] = OK
+                        e = _OUTCOME
+                    else:
+                        e = _TOP
+                elif e == _ENDED:
+                    if STATUS[lane] == 0:
+                        OUTC[lane] = NO_MIDSTANCE if PH[lane] == _MID else NO_HEELSTRIKE
+                    else:
+                        OUTC[lane] = FAILED
+                    e = _OUTCOME
+                else:  # _OUTCOME
+                    i, w, side, k = JOB[lane], LW[lane], LSIDE[lane], KSTEP[lane]
+                    cde = OUTC[lane]
+                    code[i, k] = cde
+                    time[i, k] = T[lane]
+                    if cde != OK:
+                        e = _LOAD
+                        continue
+                    p = P[w, side]
+                    for c in range(4):
+                        yl[c] = Y[c, lane]
+                    length[i, k] = foot_ahead(yl, p)
+                    nxt = 1 - side
+                    yn = impact(yl, parts[w, side], parts[w, nxt], legs[w, side], legs[w, nxt])
+                    for c in range(4):
+                        y_next[i, k, c] = yn[c]
+                        Y[c, lane] = yn[c]
+                    n_done[i] = k + 1
+                    LSIDE[lane] = nxt
+                    KSTEP[lane] = k + 1
+                    e = _LOAD if k + 1 >= n_steps else _BEGIN
+            ENTRY[lane] = _NONE
+            if ACT[lane]:
+                n_active += 1
+        if n_active == 0:
+            return
+
+        # ---- step sizes (scipy's _adaptive_step, one attempt per lane) ------------------
+        for lane in range(W):
+            if not ACT[lane]:
+                HS[lane] = 0.0
+                continue
+            t = T[lane]
+            min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
+            h_abs = H[lane]
+            if not REJ[lane] and h_abs < min_step:
+                h_abs = min_step
+            if h_abs < min_step:  # step-size underflow
+                STATUS[lane] = -2
+                ACT[lane] = False
+                ENTRY[lane] = _ENDED
+                HS[lane] = 0.0
+                continue
+            t_new = t + h_abs
+            if t_new > t_max:
+                t_new = t_max
+            TN[lane] = t_new
+            HS[lane] = t_new - t
+            H[lane] = abs(t_new - t)
+
+        # ---- vector section: one Runge-Kutta attempt on every lane ----------------------
+        _rk_step_lanes(Y, HS, CL, KS, YS, YN, ACC, ERR, rtol, atol)
+
+        # ---- scalar section: accept or reject, scan for the phase's event ----------------
+        for lane in range(W):
+            if not ACT[lane]:
+                continue
+            err = ERR[lane]
+            finite = np.isfinite(err)
+            for c in range(4):
+                finite = finite and np.isfinite(YN[c, lane]) and np.isfinite(KS[_N_STAGES, c, lane])
+            if not (finite and err < 1.0):
+                if finite:
+                    H[lane] *= max(_MIN_FACTOR, _SAFETY * err**_ERROR_EXPONENT)
+                else:
+                    H[lane] *= _MIN_FACTOR
+                REJ[lane] = True
+                continue
+            factor = _MAX_FACTOR if err == 0.0 else min(_MAX_FACTOR, _SAFETY * err**_ERROR_EXPONENT)
+            if REJ[lane]:
+                factor = min(1.0, factor)
+            REJ[lane] = False
+            H[lane] *= factor
+            NST[lane] += 1
+            t, t_new = T[lane], TN[lane]
+            h = t_new - t
+            p = P[LW[lane], LSIDE[lane]]
+            ph = PH[lane]
+            for c in range(4):
+                yl[c] = Y[c, lane]
+                ynl[c] = YN[c, lane]
+            probe = NST[lane] == 1 or GP[lane] == 0.0
+            dense_ready = False
+            if probe:
+                for s in range(_N_STAGES + 1):
+                    for c in range(4):
+                        Kl[s, c] = KS[s, c, lane]
+                _dense_coefficients(rhs, t, h, yl, ynl, p, Kl, Fl, ys)
+                dense_ready = True
+            t_a = t
+            g_a = GP[lane]
+            side = SIDE[lane]
+            n_samples = _N_PROBE + 1 if probe else 1
+            found = False
+            t_ev = 0.0
+            for si in range(1, n_samples + 1):
+                if si == n_samples:
+                    t_c = t_new
+                    g_c = _guard(ph, t_new, ynl, p)
+                else:
+                    t_c = t + h * (si / n_samples)
+                    g_c = _guard_interp(ph, t_c, Fl, yl, t, h, p, yb)
+                s_c = _sign(g_c)
+                if side != 0 and s_c != side and side > 0:  # a falling crossing (direction -1)
+                    if s_c == 0:
+                        t_ev = t_c
+                    else:
+                        if not dense_ready:
+                            for s in range(_N_STAGES + 1):
+                                for c in range(4):
+                                    Kl[s, c] = KS[s, c, lane]
+                            _dense_coefficients(rhs, t, h, yl, ynl, p, Kl, Fl, ys)
+                            dense_ready = True
+                        t_ev = _brent(
+                            g_mid, g_heel, g_emerge, ph, t_a, g_a, t_c, g_c, Fl, yl, t, h, p, yb
+                        )
+                    if t_ev - T0[lane] > T_TOL:
+                        found = True
+                        break
+                if s_c != 0:
+                    side = s_c
+                t_a = t_c
+                g_a = g_c
+            if found:
+                if t_ev == t_new:
+                    for c in range(4):
+                        Y[c, lane] = ynl[c]
+                else:
+                    _dense_eval(Fl, yl, t, h, t_ev, yb)
+                    for c in range(4):
+                        Y[c, lane] = yb[c]
+                T[lane] = t_ev
+                ACT[lane] = False
+                ENTRY[lane] = _EVENT
+                continue
+            SIDE[lane] = side
+            GP[lane] = g_a
+            T[lane] = t_new
+            for c in range(4):
+                Y[c, lane] = ynl[c]
+                KS[0, c, lane] = KS[_N_STAGES, c, lane]
+            if t_new == t_max:
+                STATUS[lane] = 0
+                ACT[lane] = False
+                ENTRY[lane] = _ENDED
+            elif NST[lane] >= MAX_STEPS:
+                STATUS[lane] = -1
+                ACT[lane] = False
+                ENTRY[lane] = _ENDED
+
+
+_F8 = types.float64
+_I8 = types.int64
+_A1 = types.float64[::1]
+_A2 = types.float64[:, ::1]
+_A3 = types.float64[:, :, ::1]
+_A4 = types.float64[:, :, :, ::1]
+_I1 = types.int64[::1]
+_I2 = types.int64[:, ::1]
+
+#: (two_link_rhs, mid-stance, heel-strike and emerge guards, P, lane table, parts, legs, walker, stance, y0, n_steps, t_max, rtol, targets,
+#:  target_tol, lanes, chunks) -> (code, time, length, y_next, n_done)
+_LANES_SIG = types.Tuple((_I2, _A2, _A2, _A3, _I1))(
+    RHS_TYPE,
+    GUARD_TYPE,
+    GUARD_TYPE,
+    GUARD_TYPE,
+    _A3,
+    _A3,
+    _A4,
+    _A2,
+    _I1,
+    _I1,
+    _A2,
+    _I8,
+    _F8,
+    _F8,
+    _A3,
+    _F8,
+    _I8,
+    _I8,
+)
+
+
+@njit(_LANES_SIG, cache=True, parallel=True)
+def lanes_walk(
+    rhs,
+    g_mid,
+    g_heel,
+    g_emerge,
+    P,
+    CT,
+    parts,
+    legs,
+    walker,
+    stance,
+    y0,
+    n_steps,
+    t_max,
+    rtol,
+    targets,
+    target_tol,
+    lanes,
+    chunks,
+):
+    """Walk every start for up to ``n_steps`` steps on ``lanes`` lanes per chunk.
+
+    Parameters
+    ----------
+    rhs : RHS_TYPE
+        :func:`passym.chains.two_link.two_link_rhs` (scalar work: phase starts, dense output).
+    g_mid, g_heel, g_emerge : GUARD_TYPE
+        ``guard_midstance``, ``guard_heelstrike`` (:mod:`passym.walkers.contact`) and
+        :func:`passym.walkers.stepper.guard_emerge`, passed as first-class functions so that
+        the kernel is cached (see :mod:`passym.numerics.dop853`).
+    P : numpy.ndarray, shape (W, 2, n_p)
+        Packed stance-chain parameters (see :mod:`passym.walkers.batch`).
+    CT : numpy.ndarray, shape (W, 2, 8)
+        :func:`lane_table` of ``P``.
+    parts : numpy.ndarray, shape (W, 2, n_parts, 4)
+        Swing-chain particles of each (walker, stance), as packed.
+    legs : numpy.ndarray, shape (W, 2)
+        Leg lengths (m), left and right.
+    walker, stance : numpy.ndarray of int64, shape (N,)
+        Each start's walker and first stance (0 left, 1 right).
+    y0 : numpy.ndarray, shape (N, 4)
+        Post-impact chain states (rad, rad/s).
+    n_steps : int
+        Steps per walk at most.
+    t_max : float
+        Longest step (s).
+    rtol : float
+        Relative tolerance (``atol = rtol·1e-2``).
+    targets : numpy.ndarray, shape (W, T, 5)
+        Early-stop targets (see :mod:`passym.walkers.batch`).
+    target_tol : float
+        Target tolerance (0: none).
+    lanes : int
+        Walkers advanced together per chunk.
+    chunks : int
+        Contiguous blocks of starts, walked in parallel (one per thread is best).
+
+    Returns
+    -------
+    tuple
+        ``(code, time, length, y_next, n_done)`` as :func:`passym.walkers.batch.batch_walk`.
+    """
+    N = y0.shape[0]
+    code = np.full((N, n_steps), -1, dtype=np.int64)
+    time = np.full((N, n_steps), np.nan)
+    length = np.full((N, n_steps), np.nan)
+    y_next = np.full((N, n_steps, 4), np.nan)
+    n_done = np.zeros(N, dtype=np.int64)
+    n_chunks = max(1, min(chunks, N))
+    for c in prange(n_chunks):
+        first = c * N // n_chunks
+        last = (c + 1) * N // n_chunks
+        _lanes_chunk(
+            rhs,
+            g_mid,
+            g_heel,
+            g_emerge,
+            P,
+            CT,
+            parts,
+            legs,
+            walker,
+            stance,
+            y0,
+            first,
+            last,
+            n_steps,
+            t_max,
+            rtol,
+            targets,
+            target_tol,
+            code,
+            time,
+            length,
+            y_next,
+            n_done,
+            lanes,
+        )
+    return code, time, length, y_next, n_done

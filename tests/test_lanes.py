@@ -1,0 +1,164 @@
+"""The vector-lanes walker kernel and its parts, each against an independent route.
+
+* :func:`passym.numerics.vecmath.sincos` against the C library's ``sin``/``cos`` (numpy);
+* :func:`passym.chains.two_link.two_link_rhs` and its lanes variant against the general
+  chain kernel and the readable dynamics (:func:`passym.chains.dynamics.accelerations`);
+* the lanes kernel against the scalar batch kernel and the reference ``gait.walk`` on random
+  walkers, falls included, whatever the number of lanes and threads.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from test_walker_batch import _random_starts, _random_walkers
+
+from passym.chains.coefficients import coefficients
+from passym.chains.dynamics import accelerations
+from passym.chains.model import Chain, Link, PointMass
+from passym.chains.simulate import pack, rhs_value
+from passym.chains.torques import TorqueModel
+from passym.chains.two_link import (
+    is_passive_two_link,
+    lane_coefficients,
+    two_link_rhs,
+    two_link_rhs_lanes,
+)
+from passym.numerics.vecmath import sincos
+from passym.walkers import batch, gait
+from passym.walkers.lanes import lanes_supported
+
+finite = dict(allow_nan=False, allow_infinity=False)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.floats(-1e5, 1e5, **finite))
+def test_sincos_is_within_two_ulp_of_the_c_library(x: float) -> None:
+    s, c = sincos(x)
+    for got, ref in ((s, math.sin(x)), (c, math.cos(x))):
+        assert abs(got - ref) <= _tol(x, ref), (x, got, ref)
+
+
+def _tol(x: float, ref: float) -> float:
+    """2 ulp of the result, plus the three-part reduction's 1e-30 per radian of argument."""
+    return float(2 * np.spacing(abs(ref)) + 1e-30 * max(1.0, abs(x)))
+
+
+def test_sincos_on_quadrant_boundaries() -> None:
+    """Multiples of π/4 and their neighbours: the reduction and quadrant choice."""
+    k = np.arange(-400, 401)
+    x = np.concatenate([k * math.pi / 4, np.nextafter(k * math.pi / 4, np.inf)])
+    for xi in x:
+        s, c = sincos(float(xi))
+        assert abs(s - math.sin(xi)) <= _tol(xi, math.sin(xi))
+        assert abs(c - math.cos(xi)) <= _tol(xi, math.cos(xi))
+
+
+def _two_link(data) -> Chain:
+    links = []
+    for i in range(2):
+        ms = tuple(
+            PointMass(
+                data.draw(st.floats(1e-3, 5.0)),
+                data.draw(st.floats(0.01, 1.0)) * data.draw(st.sampled_from([1, -1])),
+                data.draw(st.floats(-0.1, 0.1)),
+            )
+            for _ in range(data.draw(st.integers(1, 3)))
+        )
+        links.append(Link(ms, data.draw(st.floats(0.1, 1.0)) if i == 0 else None))
+    return Chain(tuple(links))
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.data())
+def test_two_link_rhs_equals_the_general_chain_kernel(data) -> None:
+    c = coefficients(_two_link(data))
+    y = np.array(data.draw(st.lists(st.floats(-6, 6, **finite), min_size=4, max_size=4)))
+    p = pack(c)
+    assert is_passive_two_link(p)
+    got = np.empty(4)
+    two_link_rhs(0.0, y, p, got)
+    general = rhs_value(c, y)
+    readable = accelerations(c.Mc, c.Ms, c.Gs, c.Gc, c.gravity, y[:2], y[2:], np.zeros(2))
+    scale = np.max(np.abs(general)) + 1.0
+    np.testing.assert_allclose(got, general, rtol=0, atol=1e-12 * scale)
+    np.testing.assert_allclose(got[2:], readable, rtol=0, atol=1e-12 * scale)
+    # the lanes variant: three copies of the chain side by side, each state different
+    Y = np.stack([y, y + 0.3, -y], axis=1)
+    C = np.repeat(lane_coefficients(p)[:, None], 3, axis=1)
+    out = np.empty((4, 3))
+    two_link_rhs_lanes(np.ascontiguousarray(Y), np.ascontiguousarray(C), out)
+    for lane in range(3):
+        ref = rhs_value(c, Y[:, lane])
+        np.testing.assert_allclose(out[:, lane], ref, rtol=0, atol=1e-12 * (np.abs(ref).max() + 1))
+
+
+def test_two_link_kernel_refuses_torques_and_other_chains() -> None:
+    ch = Chain((Link((PointMass(1.0, 0.5),), 1.0), Link((PointMass(1.0, 0.5),), None)))
+    c = coefficients(ch)
+    assert is_passive_two_link(pack(c))
+    assert not is_passive_two_link(pack(c, TorqueModel(viscous=(0.1,))))
+    three = Chain((*ch.links[:1], Link((PointMass(1.0, 0.5),), 1.0), ch.links[1]))
+    assert not is_passive_two_link(pack(coefficients(three)))
+    with pytest.raises(ValueError):
+        lane_coefficients(pack(c, TorqueModel(constant=(0.2,))))
+
+
+@pytest.mark.parametrize("lanes", [1, 3, 16])
+def test_lanes_kernel_equals_the_scalar_kernel_on_random_walkers(lanes: int) -> None:
+    """Same codes, times, lengths and post-impact states (1e-9) for any lane count, falls
+    included; a lane that finishes takes the next start (more starts than lanes)."""
+    rng = np.random.default_rng(99)
+    walkers = _random_walkers(rng, 5)
+    y0, wi, st_ = _random_starts(rng, walkers, 7)
+    pk = batch.pack_walkers(walkers)
+    assert lanes_supported(pk.P)
+    kw = dict(stance=st_, walker_index=wi, steps=8, parallel=False)
+    ref = batch.run_batch(pk, y0, kernel="scalar", **kw)
+    got = batch.run_batch(pk, y0, kernel="lanes", lanes=lanes, **kw)
+    np.testing.assert_array_equal(got.code, ref.code)
+    np.testing.assert_array_equal(got.n_done, ref.n_done)
+    assert got.fell.sum() >= 3 and (~got.fell).sum() >= 2  # both outcomes exercised
+    for name in ("time", "length", "y_next"):
+        a, b = getattr(got, name), getattr(ref, name)
+        np.testing.assert_array_equal(np.isnan(a), np.isnan(b))
+        assert np.nanmax(np.abs(a - b)) <= 1e-9, name
+
+
+def test_lanes_kernel_on_two_threads_and_with_targets_equals_gait_walk() -> None:
+    """Chunks walked in parallel write the same rows; a target stop as in the scalar kernel."""
+    rng = np.random.default_rng(5)
+    walkers = _random_walkers(rng, 3)
+    y0, wi, st_ = _random_starts(rng, walkers, 6)
+    one = batch.run_batch(walkers, y0, stance=st_, walker_index=wi, steps=5, parallel=False)
+    two = batch.run_batch(walkers, y0, stance=st_, walker_index=wi, steps=5, parallel=True)
+    np.testing.assert_array_equal(one.code, two.code)
+    np.testing.assert_array_equal(one.y_next, two.y_next)
+    for i in (0, 7, 17):
+        ref = gait.walk(walkers[wi[i]], y0[i], stance=st_[i], steps=5)
+        for k, s in enumerate(ref.steps):
+            assert abs(one.time[i, k] - s.time) <= 1e-9
+    # targets: the first walker's own second post-impact state stops its walk there
+    i = int(np.argmax((one.n_done >= 3) & (wi == 0)))
+    side_next = int(one.stance[i, 2])
+    tg = np.zeros((3, 1, 5))
+    tg[:, 0, 0] = -1  # no target for the other walkers
+    tg[0, 0] = [side_next, *one.y_next[i, 1]]
+    kw = dict(stance=st_, walker_index=wi, steps=5, targets=tg, target_tol=1e-9)
+    a = batch.run_batch(walkers, y0, kernel="lanes", **kw)
+    b = batch.run_batch(walkers, y0, kernel="scalar", **kw)
+    np.testing.assert_array_equal(a.code, b.code)
+    assert a.reached[i] and a.n_done[i] == 2
+
+
+def test_kernel_choice_is_validated() -> None:
+    w = _random_walkers(np.random.default_rng(1), 1)[0]
+    y = gait.start_state(w, "left", 0.27, -1.09, -0.38)[None]
+    with pytest.raises(ValueError, match="kernel"):
+        batch.run_batch(w, y, kernel="gpu")
+    with pytest.raises(ValueError, match="lanes"):
+        batch.run_batch(w, y, kernel="lanes", lanes=0)
