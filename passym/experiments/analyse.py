@@ -11,8 +11,10 @@ frequencies in Hz. A trial is what :mod:`passym.experiments.track` writes (``t``
 ``theta1``…, ``lost1``…); lost samples are NaN and stay NaN through every step but the
 filter, which bridges them by linear interpolation and puts the NaN back afterwards.
 
-Choices worth knowing
----------------------
+Notes
+-----
+**Choices worth knowing.**
+
 * **Release.** The hold value is the median of the still frames among the first ``window``
   s; the departure ``D(t) = |θ(t) − θ_hold|`` (all links) must exceed ``max(k·σ, floor)`` for
   three frames in a row (σ: the noise, from the robust spread of the second differences in
@@ -35,10 +37,14 @@ Choices worth knowing
 from __future__ import annotations
 
 import math
+import os
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import make_interp_spline
 from scipy.optimize import least_squares
 from scipy.signal import butter, find_peaks, periodogram, sosfiltfilt
@@ -52,11 +58,26 @@ from ..core.errors import InputError
 from ..numerics import solve_dense
 from .track import TrackResult, read_csv
 
+if TYPE_CHECKING:
+    from .friction import FrictionFit
+
 
 # -- trials ----------------------------------------------------------------------------------
 @dataclass(frozen=True, eq=False)
 class Trial:
-    """One recorded release: ``theta`` (frames, n) rad, NaN where ``lost``."""
+    """One recorded release: ``theta`` (frames, n) rad, NaN where ``lost``.
+
+    Attributes
+    ----------
+    source : str
+        Where the trial came from (a CSV path or the video).
+    t : numpy.ndarray, shape (frames,)
+        Frame times (s), evenly spaced.
+    theta : numpy.ndarray, shape (frames, n)
+        Absolute link angles (rad), NaN where lost.
+    lost : numpy.ndarray of bool, shape (frames, n)
+        Whether each link was lost in each frame.
+    """
 
     source: str
     t: np.ndarray
@@ -65,16 +86,46 @@ class Trial:
 
     @property
     def n(self) -> int:
+        """Number of links.
+
+        Returns
+        -------
+        int
+            ``theta.shape[1]``.
+        """
         return int(self.theta.shape[1])
 
     @property
     def rate(self) -> float:
-        """Frame rate (Hz) from the median time step."""
+        """Frame rate (Hz) from the median time step.
+
+        Returns
+        -------
+        float
+            ``1 / median(diff(t))`` (Hz).
+        """
         return float(1.0 / np.median(np.diff(self.t)))
 
 
-def load_trial(path) -> Trial:
-    """Read a tracker CSV (``t,theta1..,lost1..``, s and rad) as a :class:`Trial`."""
+def load_trial(path: str | os.PathLike[str]) -> Trial:
+    """Read a tracker CSV (``t,theta1..,lost1..``, s and rad) as a :class:`Trial`.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV written by :mod:`passym.experiments.track`.
+
+    Returns
+    -------
+    Trial
+        The checked trial.
+
+    Raises
+    ------
+    InputError
+        If the file cannot be read, is malformed, has fewer than 16 samples or uneven
+        spacing, or loses link 1 in every frame.
+    """
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
@@ -87,6 +138,23 @@ def load_trial(path) -> Trial:
 
 
 def trial_from_track(res: TrackResult) -> Trial:
+    """A :class:`Trial` from a tracking result in memory (arrays copied).
+
+    Parameters
+    ----------
+    res : TrackResult
+        Output of :func:`passym.experiments.track.track_video`.
+
+    Returns
+    -------
+    Trial
+        The checked trial, ``source`` the video path.
+
+    Raises
+    ------
+    InputError
+        If it has fewer than 16 samples or uneven spacing, or loses link 1 in every frame.
+    """
     return _checked(Trial(str(res.video), res.t.copy(), res.theta.copy(), res.lost.copy()))
 
 
@@ -104,7 +172,25 @@ def _checked(tr: Trial) -> Trial:
 # -- release ---------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Release:
-    """Where a trial's release was found (see the module docstring)."""
+    """Where a trial's release was found (see the module docstring).
+
+    Attributes
+    ----------
+    frame : int
+        First frame that left the hold value.
+    time : float
+        Refined release instant (s, the trial's clock).
+    hold : numpy.ndarray, shape (n,)
+        The held angles (rad).
+    threshold : float
+        Departure threshold used (rad).
+    noise : float
+        Robust σ of the angles in the hold window (rad).
+    found : bool
+        Whether a hold period was seen before the motion.
+    method : str
+        How ``time`` was found.
+    """
 
     frame: int  # first frame that left the hold value
     time: float  # s, refined release instant
@@ -114,7 +200,15 @@ class Release:
     found: bool  # a hold period was seen before the motion
     method: str
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
+        """The release as a JSON-ready mapping.
+
+        Returns
+        -------
+        dict of str to object
+            ``frame``, ``time_s``, ``hold_rad``, ``threshold_rad``, ``noise_rad``,
+            ``hold_found`` and ``method``.
+        """
         return {
             "frame": self.frame,
             "time_s": self.time,
@@ -140,8 +234,32 @@ def _fill(x: np.ndarray) -> np.ndarray:
 def detect_release(
     trial: Trial, *, window: float = 0.2, k: float = 6.0, floor: float = math.radians(0.3)
 ) -> Release:
-    """Find the release of ``trial`` (see the module docstring); never raises on a trial
-    without a hold period — it reports ``found=False`` and the first frame instead."""
+    """Find the release of ``trial`` (see the module docstring).
+
+    Never raises on a trial without a hold period — it reports ``found=False`` and the
+    first frame instead.
+
+    Parameters
+    ----------
+    trial : Trial
+        The recorded release.
+    window : float, optional
+        Length of the start of the trial searched for the hold (s).
+    k : float, optional
+        Threshold as a multiple of the noise σ.
+    floor : float, optional
+        Smallest threshold (rad).
+
+    Returns
+    -------
+    Release
+        Release frame, refined instant (s), held angles (rad) and how they were found.
+
+    Raises
+    ------
+    InputError
+        If the pendulum never leaves its starting angle by more than the threshold.
+    """
     t, th = trial.t, trial.theta
     first = max(5, int(round(window * trial.rate)))
     head = _fill(th[:first])
@@ -152,13 +270,13 @@ def detect_release(
     noise = float(1.4826 * np.median(np.abs(d2 - np.median(d2))) / math.sqrt(6)) if d2.size else 0.0
     thr = max(k * noise, floor)
 
-    def departure(ref: np.ndarray) -> np.ndarray:
-        dv = np.sqrt(np.nansum((th - ref) ** 2, axis=1))
+    def _departure(ref: np.ndarray) -> np.ndarray:
+        dv: np.ndarray = np.sqrt(np.nansum((th - ref) ** 2, axis=1))
         dv[~np.isfinite(th).any(axis=1)] = np.nan
         return dv
 
     start = np.nanmedian(head[:3], axis=0)
-    early = np.flatnonzero(np.nan_to_num(departure(start)[:first], nan=0.0) > thr)
+    early = np.flatnonzero(np.nan_to_num(_departure(start)[:first], nan=0.0) > thr)
     still = int(early[0]) if early.size else first  # frames held still at the start
     if still < 3:
         return Release(
@@ -172,7 +290,7 @@ def detect_release(
         )
     hold = np.nanmedian(th[:still], axis=0)
     hold = np.where(np.isfinite(hold), hold, start)
-    dev = departure(hold)
+    dev = _departure(hold)
     above = np.nan_to_num(dev, nan=0.0) > thr
     run3 = above[:-2] & above[1:-1] & above[2:]
     starts = np.flatnonzero(run3)
@@ -195,8 +313,9 @@ def detect_release(
     if sel.size >= 4 and hi > kr:
         a_guess = max(dev[hi], thr) / max((t[hi] - t_guess) ** 2, dt * dt)
 
-        def resid(p):
-            return p[0] * np.maximum(t[sel] - p[1], 0.0) ** 2 - dev[sel]
+        def resid(p: NDArray[np.float64]) -> NDArray[np.float64]:
+            res: NDArray[np.float64] = p[0] * np.maximum(t[sel] - p[1], 0.0) ** 2 - dev[sel]
+            return res
 
         fit = least_squares(
             resid,
@@ -228,7 +347,19 @@ def detect_release(
 # -- alignment and averaging -----------------------------------------------------------------
 @dataclass(frozen=True, eq=False)
 class Aligned:
-    """Trials on a common time base, ``t = 0`` at each release: ``trials`` (k, m, n) rad."""
+    """Trials on a common time base, ``t = 0`` at each release: ``trials`` (k, m, n) rad.
+
+    Attributes
+    ----------
+    t : numpy.ndarray, shape (m,)
+        Time from the release (s).
+    trials : numpy.ndarray, shape (k, m, n)
+        Resampled angles of each trial (rad), NaN where not seen.
+    rate : float
+        Sample rate (Hz).
+    release_times : numpy.ndarray, shape (k,)
+        Release instants used, on each trial's own clock (s).
+    """
 
     t: np.ndarray
     trials: np.ndarray
@@ -237,27 +368,47 @@ class Aligned:
 
     @property
     def count(self) -> np.ndarray:
-        return np.sum(np.isfinite(self.trials), axis=0)
+        """Number of trials that see each sample.
+
+        Returns
+        -------
+        numpy.ndarray of int, shape (m, n)
+            Finite samples over the trials.
+        """
+        count: np.ndarray = np.sum(np.isfinite(self.trials), axis=0)
+        return count
 
     @property
     def mean(self) -> np.ndarray:
-        """Mean over the trials that see each sample (NaN where none does)."""
+        """Mean over the trials that see each sample (NaN where none does).
+
+        Returns
+        -------
+        numpy.ndarray, shape (m, n)
+            Mean angles (rad).
+        """
         c = self.count
         total = np.nansum(self.trials, axis=0)
         return np.where(c > 0, total / np.maximum(c, 1), np.nan)
 
     @property
     def sd(self) -> np.ndarray:
-        """Sample standard deviation over trials (NaN with fewer than two)."""
+        """Sample standard deviation over trials (NaN with fewer than two).
+
+        Returns
+        -------
+        numpy.ndarray, shape (m, n)
+            Standard deviation of the angles (rad).
+        """
         c = self.count
         ss = np.nansum((self.trials - self.mean) ** 2, axis=0)
         return np.where(c >= 2, np.sqrt(ss / np.maximum(c - 1, 1)), np.nan)
 
 
-def _sampler(tr: Trial):
+def _sampler(tr: Trial) -> Callable[[np.ndarray], np.ndarray]:
     """``f(times) -> (len, n)`` angles of ``tr`` by cubic splines through its valid samples;
     NaN where the frames either side of a time are lost (or outside the record)."""
-    splines = []
+    splines: list[tuple[np.ndarray, Any]] = []
     for i in range(tr.n):
         ok = np.isfinite(tr.theta[:, i])
         splines.append(
@@ -297,6 +448,31 @@ def align(
     trials most alike, and the shifts are re-centred so that their mean is zero (the common
     zero stays the mean detected release). A release found from its first few frames is good
     to ~0.1 frame; this brings the trials together to a few hundredths of a frame.
+
+    Parameters
+    ----------
+    trials : list of Trial
+        The trials, all with the same number of links.
+    releases : list of Release
+        One per trial, from :func:`detect_release`.
+    rate : float or None, optional
+        Output rate (Hz); default the first trial's frame rate.
+    duration : float or None, optional
+        Longest span kept after the release (s).
+    refine : float or None, optional
+        Length of the start of the record matched between trials (s); None or 0 skips
+        the refinement.
+
+    Returns
+    -------
+    Aligned
+        The resampled trials and the release instants used.
+
+    Raises
+    ------
+    InputError
+        If there are no trials, their link counts differ, or they share fewer than 16
+        samples after the release.
     """
     if not trials:
         raise InputError("trials", "", "give at least one trial")
@@ -305,7 +481,7 @@ def align(
         if tr.n != n:
             raise InputError(tr.source, "header", f"has {tr.n} links, {trials[0].source} {n}")
     rate = rate or trials[0].rate
-    span = min(tr.t[-1] - r.time for tr, r in zip(trials, releases, strict=False)) - 1.0 / rate
+    span = min(tr.t[-1] - r.time for tr, r in zip(trials, releases, strict=True)) - 1.0 / rate
     if duration is not None:
         span = min(span, duration)
     if span * rate < 16:
@@ -314,7 +490,7 @@ def align(
     t = np.arange(m) / rate
     samplers = [_sampler(tr) for tr in trials]
     starts = np.array([r.time for r in releases], float)
-    out = np.stack([f(t + s0) for f, s0 in zip(samplers, starts, strict=False)])
+    out = np.stack([f(t + s0) for f, s0 in zip(samplers, starts, strict=True)])
     k = len(trials)
     if refine and k >= 2:
         from scipy.optimize import minimize_scalar
@@ -326,7 +502,9 @@ def align(
             for j in range(k):
                 others = np.nanmean(np.delete(out[:, w], j, axis=0), axis=0)
 
-                def cost(d: float, j: int = j, others=others, s0: float = starts[j]) -> float:
+                def cost(
+                    d: float, j: int = j, others: np.ndarray = others, s0: float = starts[j]
+                ) -> float:
                     diff = samplers[j](t[w] + s0 + d) - others
                     return float(np.nanmean(diff**2)) if np.isfinite(diff).any() else 0.0
 
@@ -334,13 +512,35 @@ def align(
                     cost, bounds=(-dt, dt), method="bounded", options={"xatol": 1e-6 * dt}
                 ).x
             starts += shifts - shifts.mean()
-            out = np.stack([f(t + s0) for f, s0 in zip(samplers, starts, strict=False)])
+            out = np.stack([f(t + s0) for f, s0 in zip(samplers, starts, strict=True)])
     return Aligned(t, out, float(rate), starts)
 
 
 # -- filter and spectrum ---------------------------------------------------------------------
 def lowpass(x: np.ndarray, rate: float, cutoff: float = 6.0, order: int = 2) -> np.ndarray:
-    """Zero-lag Butterworth low-pass along axis 0 (``sosfiltfilt``); NaN bridged and restored."""
+    """Zero-lag Butterworth low-pass along axis 0 (``sosfiltfilt``); NaN bridged and restored.
+
+    Parameters
+    ----------
+    x : numpy.ndarray, shape (m,) or (m, n)
+        Samples (e.g. angles in rad), time on axis 0.
+    rate : float
+        Sample rate (Hz).
+    cutoff : float, optional
+        Cutoff of the single-pass filter (Hz), below the Nyquist frequency.
+    order : int, optional
+        Order of the single-pass filter, 1–10.
+
+    Returns
+    -------
+    numpy.ndarray, shape like ``x``
+        Filtered samples, NaN where ``x`` is (all NaN when a column has no finite value).
+
+    Raises
+    ------
+    InputError
+        If ``cutoff`` or ``order`` is out of range.
+    """
     if not 0 < cutoff < rate / 2:
         raise InputError(
             "--cutoff",
@@ -356,14 +556,26 @@ def lowpass(x: np.ndarray, rate: float, cutoff: float = 6.0, order: int = 2) -> 
     if not np.isfinite(filled).all():
         return np.full_like(x, np.nan)
     pad = min(3 * (2 * len(sos) + 1), x.shape[0] - 1)
-    y = sosfiltfilt(sos, filled, axis=0, padlen=pad)
+    y: np.ndarray = sosfiltfilt(sos, filled, axis=0, padlen=pad)
     y[nan] = np.nan
     return y
 
 
 @dataclass(frozen=True, eq=False)
 class Spectrum:
-    """Periodogram of one angle record: ``f`` (Hz), ``power`` (rad²/Hz), ``peak`` (Hz)."""
+    """Periodogram of one angle record: ``f`` (Hz), ``power`` (rad²/Hz), ``peak`` (Hz).
+
+    Attributes
+    ----------
+    f : numpy.ndarray, shape (nf,)
+        Frequencies (Hz).
+    power : numpy.ndarray, shape (nf,)
+        Power spectral density (rad²/Hz).
+    peak : float
+        Refined frequency of the largest peak above DC (Hz; NaN for too short a record).
+    bin_width : float
+        1/T of the unpadded record (Hz).
+    """
 
     f: np.ndarray
     power: np.ndarray
@@ -372,8 +584,25 @@ class Spectrum:
 
 
 def spectrum(x: np.ndarray, rate: float, pad: int = 8) -> Spectrum:
-    """Hann-windowed, mean-removed periodogram, zero-padded ×``pad``; the peak (above DC) is
-    refined by a parabola through the log power of the three bins around it."""
+    """Hann-windowed, mean-removed periodogram, zero-padded ×``pad``.
+
+    The peak (above DC) is refined by a parabola through the log power of the three bins
+    around it.
+
+    Parameters
+    ----------
+    x : numpy.ndarray, shape (m,)
+        One angle record (rad); NaN bridged by linear interpolation.
+    rate : float
+        Sample rate (Hz).
+    pad : int, optional
+        Zero-padding factor (the FFT length is the next power of two).
+
+    Returns
+    -------
+    Spectrum
+        The periodogram and its peak; empty with a NaN peak for fewer than 8 samples.
+    """
     x = np.asarray(x, float)
     x = _fill(x) if np.isfinite(x).any() else x
     x = x[np.isfinite(x)]
@@ -393,7 +622,23 @@ def spectrum(x: np.ndarray, rate: float, pad: int = 8) -> Spectrum:
 
 @dataclass(frozen=True)
 class PeakEstimate:
-    """A spectral peak with its uncertainty and how that was obtained."""
+    """A spectral peak with its uncertainty and how that was obtained.
+
+    Attributes
+    ----------
+    frequency : float
+        Peak of the averaged, filtered record (Hz).
+    uncertainty : float
+        Its uncertainty (Hz): the spread over trials, else half a bin.
+    method : str
+        Which of the two ``uncertainty`` is.
+    per_trial : tuple of float
+        Peak of each trial (Hz).
+    spread_over_trials : float
+        Sample SD of the per-trial peaks (Hz; NaN with one trial).
+    half_bin : float
+        Half the bin width, 1/(2T) (Hz).
+    """
 
     frequency: float  # Hz, of the averaged, filtered record
     uncertainty: float  # Hz
@@ -402,7 +647,15 @@ class PeakEstimate:
     spread_over_trials: float  # Hz, sample SD of the per-trial peaks (NaN with one trial)
     half_bin: float  # Hz, 1/(2T)
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
+        """The estimate as a JSON-ready mapping.
+
+        Returns
+        -------
+        dict of str to object
+            ``frequency_hz``, ``uncertainty_hz``, ``method``, ``per_trial_hz``,
+            ``spread_over_trials_hz`` and ``half_bin_hz``.
+        """
         return {
             "frequency_hz": self.frequency,
             "uncertainty_hz": self.uncertainty,
@@ -414,7 +667,22 @@ class PeakEstimate:
 
 
 def peak_estimate(mean: np.ndarray, trials: np.ndarray, rate: float) -> PeakEstimate:
-    """Peak of ``mean`` (m,) with the spread of the peaks of ``trials`` (k, m)."""
+    """Peak of ``mean`` (m,) with the spread of the peaks of ``trials`` (k, m).
+
+    Parameters
+    ----------
+    mean : numpy.ndarray, shape (m,)
+        Averaged (filtered) angle record of one link (rad).
+    trials : numpy.ndarray, shape (k, m)
+        The trials' records of that link (rad).
+    rate : float
+        Sample rate (Hz).
+
+    Returns
+    -------
+    PeakEstimate
+        The peak of ``mean`` (Hz) and its uncertainty.
+    """
     sp = spectrum(mean, rate)
     per = tuple(spectrum(tr, rate).peak for tr in trials)
     finite = [v for v in per if math.isfinite(v)]
@@ -430,7 +698,24 @@ def peak_estimate(mean: np.ndarray, trials: np.ndarray, rate: float) -> PeakEsti
 
 
 def envelope(t: np.ndarray, x: np.ndarray, rest: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-    """Decay envelope: times (s) and sizes |x − rest| (rad) of the successive swing extremes."""
+    """Decay envelope: times (s) and sizes |x − rest| (rad) of the successive swing extremes.
+
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (m,)
+        Sample times (s).
+    x : numpy.ndarray, shape (m,)
+        Angle record (rad); NaN bridged.
+    rest : float, optional
+        Rest angle (rad).
+
+    Returns
+    -------
+    times : numpy.ndarray, shape (j,)
+        Times of the swing extremes (s).
+    sizes : numpy.ndarray, shape (j,)
+        ``|x - rest|`` at them (rad); both empty when ``x`` has no finite value.
+    """
     y = _fill(np.asarray(x, float)) - rest
     if not np.isfinite(y).all():
         return np.zeros(0), np.zeros(0)
@@ -444,17 +729,41 @@ def envelope(t: np.ndarray, x: np.ndarray, rest: float = 0.0) -> tuple[np.ndarra
 # -- the model -------------------------------------------------------------------------------
 def model_angles(
     chain: Chain | ChainCoefficients,
-    theta0,
-    t,
+    theta0: ArrayLike,
+    t: ArrayLike,
     *,
-    omega0=None,
+    omega0: ArrayLike | None = None,
     torque: TorqueModel = PASSIVE,
     shift: float = 0.0,
     rtol: float = 1e-10,
 ) -> np.ndarray:
-    """The model's angles (len(t), n) rad at times ``t`` (s, ascending, from release),
-    released at ``shift`` s from (θ0, ω0); before the release it holds θ0. Samples past a
-    failed integration are NaN."""
+    """The model's angles (len(t), n) rad at times ``t`` (s, ascending, from release).
+
+    The model is released at ``shift`` s from (θ0, ω0); before the release it holds θ0.
+    Samples past a failed integration are NaN.
+
+    Parameters
+    ----------
+    chain : Chain or ChainCoefficients
+        The pendulum chain, ``n`` links (or its coefficients).
+    theta0 : array_like, shape (n,)
+        Release angles (rad).
+    t : array_like, shape (m,)
+        Sample times (s), ascending.
+    omega0 : array_like, shape (n,), optional
+        Release angular rates (rad/s); default zero.
+    torque : TorqueModel, optional
+        Joint torques; default passive (none).
+    shift : float, optional
+        Release time (s).
+    rtol : float, optional
+        Relative tolerance of the integrator.
+
+    Returns
+    -------
+    numpy.ndarray, shape (m, n)
+        Absolute link angles (rad).
+    """
     c = chain if isinstance(chain, ChainCoefficients) else coefficients(chain)
     n = c.n
     th0 = np.broadcast_to(np.asarray(theta0, float), (n,))
@@ -482,7 +791,21 @@ def model_angles(
 
 @dataclass(frozen=True, eq=False)
 class ModelComparison:
-    """One model run against the (filtered, averaged) measurement."""
+    """One model run against the (filtered, averaged) measurement.
+
+    Attributes
+    ----------
+    name : str
+        Label of the model.
+    theta : numpy.ndarray, shape (m, n)
+        Model angles (rad).
+    error : numpy.ndarray, shape (m, n)
+        Measurement − model (rad).
+    peaks : tuple of float
+        Spectral peak of each link of the model (Hz).
+    agree_tol : float
+        Largest |error| counted as agreement (rad).
+    """
 
     name: str
     theta: np.ndarray  # (m, n) rad
@@ -491,24 +814,68 @@ class ModelComparison:
 
     @property
     def peak(self) -> float:
-        """Spectral peak of link 1 (Hz)."""
+        """Spectral peak of link 1 (Hz).
+
+        Returns
+        -------
+        float
+            ``peaks[0]`` (Hz).
+        """
         return self.peaks[0]
 
     agree_tol: float  # rad
 
     def rms(self, until: float | None = None, t: np.ndarray | None = None) -> list[float]:
+        """RMS error of each link, over the whole record or up to ``until``.
+
+        Parameters
+        ----------
+        until : float or None, optional
+            Last time included (s); with ``t``.
+        t : numpy.ndarray, shape (m,), optional
+            Sample times (s); both ``until`` and ``t`` are needed to cut the record.
+
+        Returns
+        -------
+        list of float
+            RMS of the finite errors per link (rad).
+        """
         e = self.error if until is None or t is None else self.error[t <= until]
         return [float(np.sqrt(np.nanmean(col**2))) for col in e.T]
 
     def agree_until(self, t: np.ndarray) -> list[float]:
-        """First time (s) |error| exceeds ``agree_tol``, per link (the record's end if never)."""
+        """First time (s) |error| exceeds ``agree_tol``, per link (the record's end if never).
+
+        Parameters
+        ----------
+        t : numpy.ndarray, shape (m,)
+            Sample times (s).
+
+        Returns
+        -------
+        list of float
+            One time per link (s).
+        """
         out = []
         for col in self.error.T:
             idx = np.flatnonzero(np.abs(np.nan_to_num(col)) > self.agree_tol)
             out.append(float(t[idx[0]]) if idx.size else float(t[-1]))
         return out
 
-    def as_dict(self, t: np.ndarray) -> dict:
+    def as_dict(self, t: np.ndarray) -> dict[str, Any]:
+        """The comparison as a JSON-ready mapping.
+
+        Parameters
+        ----------
+        t : numpy.ndarray, shape (m,)
+            Sample times (s).
+
+        Returns
+        -------
+        dict of str to object
+            ``name``, per-link ``rms_error_rad``, ``max_abs_error_rad``, ``agree_until_s``,
+            ``agrees_throughout`` and ``peak_hz``, and ``agree_tol_rad``.
+        """
         until = self.agree_until(t)
         return {
             "name": self.name,
@@ -526,6 +893,28 @@ class ModelComparison:
 def compare_model(
     name: str, t: np.ndarray, measured: np.ndarray, model: np.ndarray, rate: float, agree_tol: float
 ) -> ModelComparison:
+    """Compare a model run with the measurement.
+
+    Parameters
+    ----------
+    name : str
+        Label of the model.
+    t : numpy.ndarray, shape (m,)
+        Sample times (s); not used by the comparison itself.
+    measured : numpy.ndarray, shape (m, n)
+        Measured (filtered, averaged) angles (rad).
+    model : numpy.ndarray, shape (m, n)
+        Model angles at the same times (rad).
+    rate : float
+        Sample rate (Hz), for the model's spectral peaks.
+    agree_tol : float
+        Largest |error| counted as agreement (rad).
+
+    Returns
+    -------
+    ModelComparison
+        The model, its error and its spectral peaks.
+    """
     return ModelComparison(
         name, model, measured - model, tuple(spectrum(col, rate).peak for col in model.T), agree_tol
     )
@@ -534,7 +923,41 @@ def compare_model(
 # -- the whole analysis ----------------------------------------------------------------------
 @dataclass(eq=False)
 class Analysis:
-    """Everything :func:`analyse` found; ``as_dict`` is JSON-ready, ``to_csv`` the series."""
+    """Everything :func:`analyse` found; ``as_dict`` is JSON-ready, ``to_csv`` the series.
+
+    Attributes
+    ----------
+    chain : Chain
+        The system modelled (``n`` links).
+    trials : list of Trial
+        The recorded releases (``k``).
+    releases : list of Release
+        Release of each trial.
+    aligned : Aligned
+        The trials on the common time base.
+    filtered : numpy.ndarray, shape (m, n)
+        Filtered mean angles (rad).
+    trials_filtered : numpy.ndarray, shape (k, m, n)
+        Filtered angles of each trial (rad).
+    cutoff : float
+        Filter cutoff (Hz).
+    order : int
+        Filter order.
+    theta0 : numpy.ndarray, shape (n,)
+        Release angles the model starts from (rad).
+    omega0 : numpy.ndarray, shape (n,)
+        Release rates the model starts from (rad/s).
+    peaks : list of PeakEstimate
+        Spectral peak of each link.
+    spectra : list of Spectrum
+        Periodogram of each link's filtered mean.
+    models : dict of str to ModelComparison
+        ``"passive"`` and, with a friction fit, ``"damped"``.
+    friction : FrictionFit or None
+        The joint-friction fit, when asked for.
+    rest : numpy.ndarray, shape (n,)
+        Equilibrium angles of the chain (rad).
+    """
 
     chain: Chain
     trials: list[Trial]
@@ -549,19 +972,45 @@ class Analysis:
     peaks: list[PeakEstimate]
     spectra: list[Spectrum]
     models: dict[str, ModelComparison] = field(default_factory=dict)
-    friction: object | None = None  # passym.experiments.friction.FrictionFit
+    friction: FrictionFit | None = None
     rest: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     @property
     def t(self) -> np.ndarray:
+        """Aligned time base.
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,)
+            Time from the release (s).
+        """
         return self.aligned.t
 
     @property
     def rate(self) -> float:
+        """Sample rate of the aligned record.
+
+        Returns
+        -------
+        float
+            Rate (Hz).
+        """
         return self.aligned.rate
 
     def envelopes(self, link: int = 0) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-        """Decay envelopes of link ``link`` (0-based): measured and each model."""
+        """Decay envelopes of link ``link`` (0-based): measured and each model.
+
+        Parameters
+        ----------
+        link : int, optional
+            0-based link index.
+
+        Returns
+        -------
+        dict of str to tuple of numpy.ndarray
+            ``"measured"`` and each model name -> (times (s), sizes (rad)) of
+            :func:`envelope`, about the rest angle.
+        """
         rest = float(self.rest[link]) if self.rest.size else 0.0
         out = {"measured": envelope(self.t, self.filtered[:, link], rest)}
         for k, m in self.models.items():
@@ -569,11 +1018,30 @@ class Analysis:
         return out
 
     def model_spectra(self, link: int = 0) -> dict[str, Spectrum]:
-        """Periodograms of each model's link ``link`` (0-based) over the aligned record."""
+        """Periodograms of each model's link ``link`` (0-based) over the aligned record.
+
+        Parameters
+        ----------
+        link : int, optional
+            0-based link index.
+
+        Returns
+        -------
+        dict of str to Spectrum
+            Model name -> periodogram.
+        """
         return {k: spectrum(m.theta[:, link], self.rate) for k, m in self.models.items()}
 
-    def as_dict(self) -> dict:
-        d = {
+    def as_dict(self) -> dict[str, Any]:
+        """The analysis as a JSON-ready mapping.
+
+        Returns
+        -------
+        dict of str to object
+            System, trials (with releases), alignment, filter, release state, peaks,
+            models, units and, when fitted, the friction fit.
+        """
+        d: dict[str, Any] = {
             "system": self.chain.name,
             "links": self.chain.n,
             "trials": [
@@ -586,7 +1054,7 @@ class Analysis:
                     "aligned_release_time_s": float(ta),
                 }
                 for tr, r, ta in zip(
-                    self.trials, self.releases, self.aligned.release_times, strict=False
+                    self.trials, self.releases, self.aligned.release_times, strict=True
                 )
             ],
             "aligned": {
@@ -616,6 +1084,14 @@ class Analysis:
         return d
 
     def to_csv(self) -> str:
+        """The series as CSV text.
+
+        Returns
+        -------
+        str
+            Columns ``t`` (s), and per link ``mean``, ``sd``, ``count``, ``filtered`` and
+            each model's angles and ``error_`` (rad), ``nan`` for missing values.
+        """
         n = self.chain.n
         cols = {"t": self.t}
         mean, sd = self.aligned.mean, self.aligned.sd
@@ -638,8 +1114,26 @@ class Analysis:
 def release_state(
     releases: list[Release], aligned: Aligned, filtered: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(θ0, ω0): the mean held angles, at rest, when every trial had a hold period; else the
-    filtered mean and its slope at the first aligned sample."""
+    """(θ0, ω0): the mean held angles, at rest, when every trial had a hold period.
+
+    Otherwise the filtered mean and its slope at the first aligned sample.
+
+    Parameters
+    ----------
+    releases : list of Release
+        Release of each trial.
+    aligned : Aligned
+        The aligned trials (for the rate).
+    filtered : numpy.ndarray, shape (m, n)
+        Filtered mean angles (rad).
+
+    Returns
+    -------
+    theta0 : numpy.ndarray, shape (n,)
+        Release angles (rad).
+    omega0 : numpy.ndarray, shape (n,)
+        Release rates (rad/s).
+    """
     if all(r.found for r in releases):
         return np.mean([r.hold for r in releases], axis=0), np.zeros(filtered.shape[1])
     th0 = _fill(filtered)[0]
@@ -650,10 +1144,29 @@ def release_state(
 def trial_states(
     releases: list[Release], aligned: Aligned, filtered_trials: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(θ0, ω0) of each trial (k, n): its held angles at rest, or, without a hold period, its
-    filtered angles and their slope at the first aligned sample."""
+    """(θ0, ω0) of each trial (k, n): its held angles at rest.
+
+    Without a hold period, a trial's filtered angles and their slope at the first aligned
+    sample are used instead.
+
+    Parameters
+    ----------
+    releases : list of Release
+        Release of each trial.
+    aligned : Aligned
+        The aligned trials (for the rate).
+    filtered_trials : numpy.ndarray, shape (k, m, n)
+        Filtered angles of each trial (rad).
+
+    Returns
+    -------
+    theta0 : numpy.ndarray, shape (k, n)
+        Release angles (rad).
+    omega0 : numpy.ndarray, shape (k, n)
+        Release rates (rad/s).
+    """
     th, om = [], []
-    for r, ft in zip(releases, filtered_trials, strict=False):
+    for r, ft in zip(releases, filtered_trials, strict=True):
         if r.found:
             th.append(r.hold)
             om.append(np.zeros(ft.shape[1]))
@@ -674,13 +1187,47 @@ def analyse(
     duration: float | None = None,
     refine: float | None = 1.0,
     fit: bool = False,
-    fit_options: dict | None = None,
+    fit_options: dict[str, Any] | None = None,
 ) -> Analysis:
-    """Align, average, filter and take the spectrum of ``trials``; compare with ``chain``'s
-    model released from the measured state; with ``fit``, fit joint friction to the trials
-    jointly (:func:`passym.experiments.friction.fit_friction`) and compare the damped model
-    too — the mean of its runs from each trial's fitted release angles, so that it is averaged
-    the way the measurement is."""
+    """Align, average, filter and take the spectrum of ``trials``; compare with the model.
+
+    ``chain``'s model is released from the measured state; with ``fit``, joint friction is
+    fitted to the trials jointly (:func:`passym.experiments.friction.fit_friction`) and the
+    damped model is compared too — the mean of its runs from each trial's fitted release
+    angles, so that it is averaged the way the measurement is.
+
+    Parameters
+    ----------
+    trials : list of Trial
+        Recorded releases of one system.
+    chain : Chain
+        The system's model (as many links as the trials).
+    cutoff : float, optional
+        Filter cutoff (Hz).
+    order : int, optional
+        Filter order.
+    agree_tol : float, optional
+        Largest |measurement − model| counted as agreement (rad).
+    duration : float or None, optional
+        Longest span analysed after the release (s).
+    refine : float or None, optional
+        Span matched between trials when aligning (s), see :func:`align`.
+    fit : bool, optional
+        Fit joint friction and compare the damped model.
+    fit_options : dict or None, optional
+        Keyword arguments for :func:`passym.experiments.friction.fit_friction`.
+
+    Returns
+    -------
+    Analysis
+        Everything found.
+
+    Raises
+    ------
+    InputError
+        If there are no trials, their link counts differ from the chain's, or a step
+        of the pipeline rejects them.
+    """
     if not trials:
         raise InputError("angles", "", "give at least one angles CSV")
     for tr in trials:
@@ -725,7 +1272,7 @@ def analyse(
         shifts = np.broadcast_to(np.asarray(ff.shift, float), (starts.shape[0],))
         runs = [
             model_angles(c, st, al.t, omega0=om, torque=ff.torque, shift=sh)
-            for st, om, sh in zip(starts, om0s, shifts, strict=False)
+            for st, om, sh in zip(starts, om0s, shifts, strict=True)
         ]
         damped = np.mean(runs, axis=0)
         an.models["damped"] = compare_model(

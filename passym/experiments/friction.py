@@ -23,8 +23,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import least_squares
 from scipy.stats import t as student_t
 
@@ -47,7 +49,45 @@ UNITS = {
 
 @dataclass(frozen=True, eq=False)
 class FrictionFit:
-    """Fitted torques with standard errors and confidence intervals (SI)."""
+    """Fitted torques with standard errors and confidence intervals (SI).
+
+    Attributes
+    ----------
+    names : tuple of str
+        Parameter names, e.g. ``viscous1``, ``coulomb1``, ``drag1``, ``theta0_1``,
+        ``shift`` (``_t<j>`` suffixes for the nuisance parameters of several trials).
+    values : numpy.ndarray, shape (p,)
+        Fitted values in the units of :data:`UNITS` (``theta0_*`` are corrections to the
+        given release angles, rad; ``shift*`` release-time shifts, s).
+    stderr : numpy.ndarray, shape (p,)
+        Standard errors, same units.
+    ci_low, ci_high : numpy.ndarray, shape (p,)
+        Confidence interval bounds at ``confidence``.
+    confidence : float
+        Confidence level of the intervals, in (0, 1).
+    correlation : numpy.ndarray, shape (p, p)
+        Correlation matrix of the estimates.
+    torque : TorqueModel
+        The fitted joint torques.
+    theta0 : numpy.ndarray, shape (n,) or (k, n)
+        Fitted release angles (rad), one row per trial when ``k`` > 1.
+    shift : float or numpy.ndarray, shape (k,)
+        Fitted release-time shift(s) (s; 0 unless fitted): the model is released at ``shift``.
+    rms_start : float
+        RMS residual of the undamped model from the given release state (rad).
+    rms : float
+        RMS residual at the optimum (rad).
+    dof : int
+        Residual degrees of freedom, valid samples minus parameters.
+    lag1 : float
+        Lag-1 autocorrelation of the residuals.
+    status : int
+        ``scipy.optimize.least_squares`` status.
+    message : str
+        Its message.
+    nfev : int
+        Residual evaluations.
+    """
 
     names: tuple[str, ...]  # e.g. viscous1, coulomb1, drag1, theta0_1, shift
     values: np.ndarray
@@ -69,18 +109,58 @@ class FrictionFit:
 
     @property
     def widening(self) -> float:
-        """AR(1) factor by which correlated residuals would widen the intervals."""
+        """AR(1) factor by which correlated residuals would widen the intervals.
+
+        Returns
+        -------
+        float
+            ``sqrt((1 + r) / (1 - r))`` with ``r`` = :attr:`lag1` clipped to [0, 0.999].
+        """
         r = min(max(self.lag1, 0.0), 0.999)
         return math.sqrt((1 + r) / (1 - r))
 
     def value(self, name: str) -> float:
+        """The fitted value of one parameter.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`names`.
+
+        Returns
+        -------
+        float
+            The value, in the units of :data:`UNITS`.
+        """
         return float(self.values[self.names.index(name)])
 
     def interval(self, name: str) -> tuple[float, float]:
+        """The confidence interval of one parameter.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`names`.
+
+        Returns
+        -------
+        tuple of float
+            ``(low, high)`` at :attr:`confidence`, units of :data:`UNITS`.
+        """
         i = self.names.index(name)
         return float(self.ci_low[i]), float(self.ci_high[i])
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
+        """The fit as a JSON-ready mapping.
+
+        Returns
+        -------
+        dict of str to object
+            ``parameters`` (value, stderr, ci and unit of each), the confidence level,
+            correlation matrix, RMS residuals (rad) and improvement, dof, residual
+            autocorrelation and interval widening, solver status, message, evaluations
+            and the method.
+        """
         params = {}
         for i, nm in enumerate(self.names):
             kind = (
@@ -127,10 +207,10 @@ def _scales(chain: Chain) -> dict[str, np.ndarray]:
 
 def fit_friction(
     chain: Chain,
-    t,
-    theta,
-    theta0,
-    omega0=None,
+    t: ArrayLike,
+    theta: ArrayLike,
+    theta0: ArrayLike,
+    omega0: ArrayLike | None = None,
     *,
     viscous: bool = True,
     coulomb: bool = True,
@@ -155,6 +235,46 @@ def fit_friction(
     shift as nuisance parameters. Both are on by default: a release instant found to a tenth
     of a frame (2 ms at 50 frames/s) still puts the model ~0.6° out of phase with a 90° swing,
     and left unfitted that error is absorbed by the friction terms. NaN samples are skipped.
+
+    Parameters
+    ----------
+    chain : Chain
+        The pendulum chain, ``n`` links.
+    t : array_like, shape (m,)
+        Sample times from the release (s).
+    theta : array_like, shape (m, n) or (k, m, n)
+        Measured absolute link angles (rad); NaN where lost.
+    theta0 : array_like, shape (n,) or (k, n)
+        Release angles (rad), per trial.
+    omega0 : array_like, shape (n,) or (k, n), optional
+        Release angular rates (rad/s); default zero.
+    viscous : bool, optional
+        Fit a viscous coefficient per joint (N m s/rad).
+    coulomb : bool, optional
+        Fit a Coulomb friction torque per joint (N m).
+    drag : bool, optional
+        Fit a quadratic drag coefficient per link (N m s²/rad²).
+    fit_theta0 : bool, optional
+        Fit each trial's release angles as nuisance parameters.
+    fit_shift : bool, optional
+        Fit each trial's release-time shift as a nuisance parameter.
+    coulomb_eps : float, optional
+        Smoothing rate of the Coulomb term (rad/s), see :class:`TorqueModel`.
+    confidence : float, optional
+        Confidence level of the intervals, in (0, 1).
+    rtol : float, optional
+        Relative tolerance of the integrator.
+
+    Returns
+    -------
+    FrictionFit
+        Fitted torques with standard errors, intervals and diagnostics.
+
+    Raises
+    ------
+    InputError
+        If no torque term is chosen, ``confidence`` is outside (0, 1), or there are not
+        more valid samples than parameters.
     """
     n = chain.n
     t = np.asarray(t, float)
@@ -175,45 +295,52 @@ def fit_friction(
         raise InputError("--confidence", "", f"must be between 0 and 1, got {confidence}")
     ok = np.isfinite(theta)
     sc = _scales(chain)
-    names, scale, x0, lo, hi = [], [], [], [], []
+    names: list[str] = []
+    scale_l: list[float] = []
+    x0: list[float] = []
+    lo: list[float] = []
+    hi: list[float] = []
     owner: list[int] = []  # the trial a nuisance parameter belongs to (-1: shared)
     for kind, on in (("viscous", viscous), ("coulomb", coulomb), ("drag", drag)):
         if on:
             for j in range(n):
                 names.append(f"{kind}{j + 1}")
-                scale.append(sc[kind][j])
+                scale_l.append(sc[kind][j])
                 x0.append(1.0 if kind != "drag" else 0.5)
                 lo.append(0.0)
                 hi.append(np.inf)
                 owner.append(-1)
     n_torque = len(names)
-    tag = (lambda j: "") if k_tr == 1 else (lambda j: f"_t{j + 1}")
+
+    def _tag(j: int) -> str:
+        return "" if k_tr == 1 else f"_t{j + 1}"
+
     for j in range(k_tr):
         if fit_theta0:
             for i in range(n):
-                names.append(f"theta0_{i + 1}{tag(j)}")
-                scale.append(0.01)
+                names.append(f"theta0_{i + 1}{_tag(j)}")
+                scale_l.append(0.01)
                 x0.append(0.0)
                 lo.append(-20.0)
                 hi.append(20.0)
                 owner.append(j)
         if fit_shift:
-            names.append(f"shift{tag(j)}")
-            scale.append(0.01)
+            names.append(f"shift{_tag(j)}")
+            scale_l.append(0.01)
             x0.append(0.0)
             lo.append(-10.0)
             hi.append(10.0)
             owner.append(j)
-    scale = np.array(scale)
+    scale = np.array(scale_l)
     m, p = int(ok.sum()), len(names)
     if m <= p:
         raise InputError("angles", "", f"{m} valid samples cannot fit {p} parameters")
     per_trial = (n if fit_theta0 else 0) + (1 if fit_shift else 0)
 
-    def unpack(x: np.ndarray):
+    def _unpack(x: NDArray[np.float64]) -> tuple[TorqueModel, np.ndarray, np.ndarray]:
         phys = x * scale
         vals = {kind: np.zeros(n) for kind in ("viscous", "coulomb", "drag")}
-        for nm, v in zip(names[:n_torque], phys[:n_torque], strict=False):
+        for nm, v in zip(names[:n_torque], phys[:n_torque], strict=True):
             vals[nm.rstrip("0123456789")][int(nm.lstrip("abcdefghijklmnopqrstuvwxyz")) - 1] = v
         torque = TorqueModel(
             viscous=tuple(vals["viscous"]),
@@ -233,8 +360,8 @@ def fit_friction(
 
     c = coefficients(chain)
 
-    def resid(x: np.ndarray) -> np.ndarray:
-        torque, starts, shifts = unpack(x)
+    def _resid(x: NDArray[np.float64]) -> np.ndarray:
+        torque, starts, shifts = _unpack(x)
         parts = []
         for j in range(k_tr):
             model = model_angles(
@@ -254,7 +381,7 @@ def fit_friction(
     # each trial's nuisance parameters move only that trial's residuals: a sparse Jacobian
     rows_of = np.repeat(np.arange(k_tr), ok.reshape(k_tr, -1).sum(axis=1))
     sparsity = np.array([[True] * m if o < 0 else list(rows_of == o) for o in owner]).T
-    opts = dict(
+    opts: dict[str, Any] = dict(
         bounds=(np.array(lo), np.array(hi)),
         method="trf",
         jac="3-point",
@@ -267,7 +394,7 @@ def fit_friction(
     )
     if k_tr > 1 and per_trial:
         opts["jac_sparsity"] = sparsity
-    res = least_squares(resid, np.array(x0), **opts)
+    res = least_squares(_resid, np.array(x0), **opts)
     J = res.jac.toarray() if hasattr(res.jac, "toarray") else np.asarray(res.jac)
     dof = m - p
     s2 = 2 * res.cost / dof
@@ -282,7 +409,7 @@ def fit_friction(
     corr = cov / np.outer(d, d)
     q = float(student_t.ppf((1 + confidence) / 2, dof))
     vals = res.x * scale
-    torque, starts, shifts = unpack(res.x)
+    torque, starts, shifts = _unpack(res.x)
     r = res.fun
     lag1 = float(np.corrcoef(r[:-1], r[1:])[0, 1]) if r.size > 3 and np.std(r) > 0 else 0.0
     return FrictionFit(
@@ -308,15 +435,44 @@ def fit_friction(
 
 # -- matched systems with the same bearing ---------------------------------------------------
 def joint_loads(chain: Chain) -> np.ndarray:
-    """Static load (N) on each joint: the weight of everything it carries."""
+    """Static load (N) on each joint: the weight of everything it carries.
+
+    Parameters
+    ----------
+    chain : Chain
+        The chain.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        ``g`` times the total mass of links ``j..n`` for each joint ``j`` (N).
+    """
     return np.array(
         [chain.gravity * sum(link.own_mass for link in chain.links[j:]) for j in range(chain.n)]
     )
 
 
 def bearing_torque(fit_torque: TorqueModel, fitted: Chain, other: Chain) -> TorqueModel:
-    """``fit_torque`` moved to ``other`` as the *same bearing*: Coulomb friction scaled with
-    the load each joint carries (μ = friction arm × load), viscous and drag unchanged."""
+    """``fit_torque`` moved to ``other`` as the *same bearing*.
+
+    Coulomb friction is scaled with the load each joint carries (μ = friction arm × load),
+    viscous and drag unchanged.
+
+    Parameters
+    ----------
+    fit_torque : TorqueModel
+        Torques fitted on ``fitted``.
+    fitted : Chain
+        The chain the torques were fitted on.
+    other : Chain
+        The chain to move them to (same number of links).
+
+    Returns
+    -------
+    TorqueModel
+        ``fit_torque`` with each Coulomb torque (N m) multiplied by the ratio of the joint
+        loads, other / fitted.
+    """
     n = fitted.n
     mu = np.asarray(fit_torque.packed(n)[n : 2 * n])
     scale = joint_loads(other) / joint_loads(fitted)
@@ -329,7 +485,22 @@ def bearing_torque(fit_torque: TorqueModel, fitted: Chain, other: Chain) -> Torq
 
 
 def amplitude(tr: Trajectory, rest: np.ndarray, window: float = 1.5) -> float:
-    """Largest |θ1 − rest| in the last ``window`` s of a run (rad)."""
+    """Largest |θ1 − rest| in the last ``window`` s of a run (rad).
+
+    Parameters
+    ----------
+    tr : Trajectory
+        A simulated run.
+    rest : numpy.ndarray, shape (n,)
+        Equilibrium angles (rad); only link 1 is used.
+    window : float, optional
+        Length of the end of the run looked at (s).
+
+    Returns
+    -------
+    float
+        Link 1's largest excursion from rest in that window (rad).
+    """
     sel = tr.t >= tr.t[-1] - window
     return float(np.max(np.abs(tr.theta[sel, 0] - rest[0])))
 
@@ -338,18 +509,41 @@ def same_bearing_runs(
     fit_torque: TorqueModel,
     fitted: Chain,
     chains: list[Chain],
-    theta0,
+    theta0: ArrayLike,
     *,
     duration: float,
     rate: float,
-) -> list[dict]:
-    """Each of ``chains`` (KMC-matched to ``fitted``) run from θ0 with (a) the identical
-    fitted torques and (b) the same bearing (load-scaled Coulomb friction).
+) -> list[dict[str, Any]]:
+    """Each of ``chains`` (KMC-matched to ``fitted``) run from θ0 with two torque models.
 
-    Matched kinematics need matched torques: with (a) every matched system moves alike; with
-    (b) the heavier ones lose amplitude faster — the thesis's slight amplitude differences.
-    Returns one dict per chain with the end amplitude (rad) and the largest difference from
-    ``fitted``'s own run (rad) for both cases, plus the trajectories.
+    The two are (a) the identical fitted torques and (b) the same bearing (load-scaled
+    Coulomb friction). Matched kinematics need matched torques: with (a) every matched
+    system moves alike; with (b) the heavier ones lose amplitude faster — the thesis's
+    slight amplitude differences.
+
+    Parameters
+    ----------
+    fit_torque : TorqueModel
+        Torques fitted on ``fitted``.
+    fitted : Chain
+        The chain the torques were fitted on.
+    chains : list of Chain
+        Chains matched to ``fitted``.
+    theta0 : array_like, shape (n,)
+        Release angles (rad), released from rest.
+    duration : float
+        Length of each run (s).
+    rate : float
+        Output sample rate (Hz).
+
+    Returns
+    -------
+    list of dict
+        One dict per chain: ``system``, ``total_mass_kg``, ``coulomb_same_bearing_nm``,
+        the end amplitudes ``amplitude_identical_rad`` / ``amplitude_same_bearing_rad``
+        and the largest differences from ``fitted``'s own run
+        ``max_diff_identical_rad`` / ``max_diff_same_bearing_rad`` (rad), plus the two
+        trajectories as ``runs``.
     """
     rest = equilibrium(coefficients(fitted))
     ref = simulate(
