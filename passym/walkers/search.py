@@ -76,6 +76,7 @@ from pathlib import Path
 from typing import Any, Protocol
 
 import numpy as np
+import numpy.typing as npt
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
@@ -130,7 +131,25 @@ DEFAULTS = {"method": "sobol", "budget": 256, "chunk_size": 64, "seed": 0, "sigm
 # =========================================================================================
 @dataclass(frozen=True)
 class SearchConfig:
-    """Settings of a run (``budget`` is the number of candidates actually planned)."""
+    """Settings of a run (``budget`` is the number of candidates actually planned).
+
+    Attributes
+    ----------
+    method : str
+        Candidate generator: ``"grid"``, ``"random"``, ``"sobol"`` or ``"cmaes"``.
+    budget : int
+        Number of candidates planned (for CMA-ES a whole number of generations).
+    chunk_size : int
+        Candidates per chunk (task and chunk file).
+    seed : int
+        Seed of the candidates (random, Sobol scrambling, CMA-ES draws).
+    grid_levels : tuple of int
+        Grid: values per parameter (one entry per free parameter); empty otherwise.
+    population : int
+        CMA-ES: λ, the candidates per generation; 0 otherwise.
+    sigma : float
+        CMA-ES: the first step size, as a fraction of each parameter's range.
+    """
 
     method: str
     budget: int
@@ -141,6 +160,13 @@ class SearchConfig:
     sigma: float = 0.3
 
     def as_dict(self) -> dict[str, Any]:
+        """JSON-ready form of the settings.
+
+        Returns
+        -------
+        dict
+            The fields by name (``grid_levels`` as a list).
+        """
         d = asdict(self)
         d["grid_levels"] = list(self.grid_levels)
         return d
@@ -148,7 +174,19 @@ class SearchConfig:
 
 @dataclass(frozen=True)
 class Chunk:
-    """Chunk ``id``: candidate indices ``start .. stop-1`` (CMA-ES: of ``generation``)."""
+    """Chunk ``id``: candidate indices ``start .. stop-1`` (CMA-ES: of ``generation``).
+
+    Attributes
+    ----------
+    id : int
+        Chunk number (0-based; names the chunk file).
+    start : int
+        First candidate index.
+    stop : int
+        One past the last candidate index.
+    generation : int
+        CMA-ES generation the chunk belongs to; −1 for the other methods.
+    """
 
     id: int
     start: int
@@ -156,16 +194,41 @@ class Chunk:
     generation: int = -1
 
     @property
-    def indices(self) -> np.ndarray:
+    def indices(self) -> IntArray:
+        """The chunk's candidate indices.
+
+        Returns
+        -------
+        numpy.ndarray of int64, shape (size,)
+            ``start, start + 1, ..., stop − 1``.
+        """
         return np.arange(self.start, self.stop, dtype=np.int64)
 
     @property
     def size(self) -> int:
+        """Number of candidates in the chunk.
+
+        Returns
+        -------
+        int
+            ``stop − start``.
+        """
         return self.stop - self.start
 
 
 def default_population(d: int) -> int:
-    """CMA-ES default λ = 4 + ⌊3 ln d⌋ (Hansen 2016)."""
+    """CMA-ES default λ = 4 + ⌊3 ln d⌋ (Hansen 2016).
+
+    Parameters
+    ----------
+    d : int
+        Number of free parameters (values below 1 count as 1).
+
+    Returns
+    -------
+    int
+        The population size λ.
+    """
     return 4 + math.floor(3 * math.log(max(d, 1)))
 
 
@@ -178,10 +241,52 @@ def resolve_config(
     seed: int | None = None,
 ) -> SearchConfig:
     """Options given > the SPACE file's ``[search]`` > defaults; the grid's size and CMA-ES's
-    generations decide the effective budget."""
+    generations decide the effective budget.
+
+    Parameters
+    ----------
+    space : Space
+        The search space (its ``[search]`` table gives defaults; its dimension sizes the
+        grid and the CMA-ES population).
+    method : str or None
+        ``"grid"``, ``"random"``, ``"sobol"`` or ``"cmaes"``; None: the space's, else sobol.
+    budget : int or None
+        Candidates wanted; None: the space's, else 256. A grid takes the largest full grid
+        within it (or all ``grid_levels``^d points, at most ``budget``); CMA-ES rounds it
+        down to whole generations (at least one).
+    chunk_size : int or None
+        Candidates per chunk; None: the space's, else 64.
+    seed : int or None
+        Seed of the candidates; None: the space's, else 0.
+
+    Returns
+    -------
+    SearchConfig
+        The settings of the run.
+
+    Raises
+    ------
+    passym.core.errors.InputError
+        If the method is unknown, or the budget, chunk size, seed or population is out of
+        range.
+    """
     s = space.search
 
     def pick(name: str, given: Any) -> Any:
+        """The option ``name``: as ``given``, else the space's, else the default.
+
+        Parameters
+        ----------
+        name : str
+            Option name (a key of ``[search]`` and of ``DEFAULTS``).
+        given : object
+            The value given to :func:`resolve_config`, or None.
+
+        Returns
+        -------
+        object
+            The value to use (None if there is none).
+        """
         return given if given is not None else s.get(name, DEFAULTS.get(name))
 
     method = pick("method", method)
@@ -226,7 +331,19 @@ def resolve_config(
 
 
 def plan(cfg: SearchConfig) -> list[Chunk]:
-    """The run's chunks, in id order."""
+    """The run's chunks, in id order.
+
+    Parameters
+    ----------
+    cfg : SearchConfig
+        The run's settings.
+
+    Returns
+    -------
+    list of Chunk
+        Consecutive index ranges of at most ``chunk_size`` candidates covering
+        ``0 .. budget − 1``; for CMA-ES each generation is split on its own.
+    """
     out: list[Chunk] = []
     if cfg.method == "cmaes":
         lam = cfg.population
@@ -246,10 +363,35 @@ def candidate_unit(
     method: str,
     d: int,
     seed: int,
-    indices: Iterable[int] | np.ndarray,
+    indices: Iterable[int] | NDArray[np.integer[Any]],
     grid_levels: tuple[int, ...] | list[int] = (),
-) -> np.ndarray:
-    """Unit-cube points (n, d) of candidates ``indices`` of a grid/random/sobol run."""
+) -> FloatArray:
+    """Unit-cube points (n, d) of candidates ``indices`` of a grid/random/sobol run.
+
+    Parameters
+    ----------
+    method : str
+        ``"grid"``, ``"random"`` or ``"sobol"``.
+    d : int
+        Number of free parameters.
+    seed : int
+        The run's seed (random and sobol).
+    indices : iterable of int or numpy.ndarray of int, shape (n,)
+        Candidate indices (non-negative).
+    grid_levels : tuple or list of int
+        Grid: values per parameter (length d).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, d)
+        The points of the unit cube (a grid parameter with one level sits at 0.5).
+
+    Raises
+    ------
+    ValueError
+        For ``"cmaes"`` or an unknown method: its candidates are not a function of the
+        index alone.
+    """
     idx = np.asarray(indices, dtype=np.int64)
     if idx.size == 0:
         return np.zeros((0, d))
@@ -273,8 +415,23 @@ def candidate_unit(
     raise ValueError(f"candidates of method {method!r} are not a function of the index alone")
 
 
-def candidate_values(space: Space, cfg: SearchConfig, chunk: Chunk) -> np.ndarray:
-    """Parameter values (SI) of a grid/random/sobol chunk."""
+def candidate_values(space: Space, cfg: SearchConfig, chunk: Chunk) -> FloatArray:
+    """Parameter values (SI) of a grid/random/sobol chunk.
+
+    Parameters
+    ----------
+    space : Space
+        The search space.
+    cfg : SearchConfig
+        The run's settings (method, seed, grid levels).
+    chunk : Chunk
+        The chunk.
+
+    Returns
+    -------
+    numpy.ndarray, shape (chunk.size, d)
+        The candidates' parameter values (SI), in :attr:`Space.names` order.
+    """
     return space.from_unit(
         candidate_unit(cfg.method, space.dim, cfg.seed, chunk.indices, cfg.grid_levels)
     )
@@ -292,13 +449,61 @@ class CMAES:
       ties keep index order (stable sort);
     * the state after generation g is a pure function of the fitness values of generations
       0..g (no other randomness), so a resumed run replays it exactly.
+
+    Parameters
+    ----------
+    d : int
+        Dimension n of the search (number of free parameters), at least 1.
+    lam : int
+        Population size λ (points per generation), at least 2.
+    sigma : float
+        First step size σ, in unit-cube coordinates (a fraction of each parameter's range).
+    seed : int
+        Seed of the draws (generation g uses ``default_rng([seed, g])``).
+
+    Attributes
+    ----------
+    d, lam, seed : int
+        As given.
+    mu : int
+        μ = ⌊λ/2⌋, the number of points recombined.
+    w : numpy.ndarray, shape (mu,)
+        Recombination weights (positive, summing to 1, best first).
+    mueff : float
+        Variance-effective selection mass μ_eff = 1/Σ w_i².
+    cs, ds : float
+        Step-size cumulation rate c_σ and damping d_σ.
+    cc, c1, cmu : float
+        Covariance cumulation rate c_c and the rank-one and rank-μ learning rates c_1, c_μ.
+    chi : float
+        E‖N(0, I)‖ ≈ √n (1 − 1/(4n) + 1/(21n²)).
+    m : numpy.ndarray, shape (d,)
+        Distribution mean (unit cube).
+    sigma : float
+        Current step size σ (unit cube); capped at 1 after each update.
+    C : numpy.ndarray, shape (d, d)
+        Covariance matrix (symmetric).
+    B : numpy.ndarray, shape (d, d)
+        Eigenvectors of ``C`` (columns).
+    D : numpy.ndarray, shape (d,)
+        Square roots of ``C``'s eigenvalues (floored at 1e-10).
+    ps, pc : numpy.ndarray, shape (d,)
+        Evolution paths of σ and of C.
+    g : int
+        Number of generations told so far (the next generation's number).
+
+    Notes
+    -----
+    The step-size cap σ ≤ 1 (the whole cube) and the out-of-cube penalty are this
+    module's additions to the tutorial's algorithm; only positive recombination weights
+    are used (no active CMA).
     """
 
-    def __init__(self, d: int, lam: int, sigma: float, seed: int):
+    def __init__(self, d: int, lam: int, sigma: float, seed: int) -> None:
         self.d, self.lam, self.seed = d, lam, seed
         self.mu = lam // 2
         w = math.log((lam + 1) / 2) - np.log(np.arange(1, self.mu + 1))
-        self.w = w / w.sum()
+        self.w: FloatArray = w / w.sum()
         self.mueff = 1.0 / float(np.sum(self.w**2))
         n, me = d, self.mueff
         self.cs = (me + 2) / (n + me + 5)
@@ -307,20 +512,39 @@ class CMAES:
         self.c1 = 2 / ((n + 1.3) ** 2 + me)
         self.cmu = min(1 - self.c1, 2 * (me - 2 + 1 / me) / ((n + 2) ** 2 + me))
         self.chi = math.sqrt(n) * (1 - 1 / (4 * n) + 1 / (21 * n * n))
-        self.m = np.full(d, 0.5)
+        self.m: FloatArray = np.full(d, 0.5)
         self.sigma = float(sigma)
-        self.C = np.eye(d)
-        self.B, self.D = np.eye(d), np.ones(d)
-        self.ps, self.pc = np.zeros(d), np.zeros(d)
+        self.C: FloatArray = np.eye(d)
+        self.B: FloatArray = np.eye(d)
+        self.D: FloatArray = np.ones(d)
+        self.ps: FloatArray = np.zeros(d)
+        self.pc: FloatArray = np.zeros(d)
         self.g = 0
 
-    def ask(self) -> np.ndarray:
-        """Raw points (λ, d) of the current generation (evaluate them clipped)."""
-        z = np.random.default_rng([self.seed, self.g]).standard_normal((self.lam, self.d))
-        return self.m + self.sigma * (z * self.D) @ self.B.T
+    def ask(self) -> FloatArray:
+        """Raw points (λ, d) of the current generation (evaluate them clipped).
 
-    def tell(self, x: np.ndarray, fitness: np.ndarray) -> None:
-        """Update from the raw points ``x`` of :meth:`ask` and their fitness."""
+        Returns
+        -------
+        numpy.ndarray, shape (lam, d)
+            x = m + σ B D z with z ~ N(0, I) drawn from ``default_rng([seed, g])``; the
+            same generation gives the same points until :meth:`tell` is called.
+        """
+        z = np.random.default_rng([self.seed, self.g]).standard_normal((self.lam, self.d))
+        x: FloatArray = self.m + self.sigma * (z * self.D) @ self.B.T
+        return x
+
+    def tell(self, x: FloatArray, fitness: npt.ArrayLike) -> None:
+        """Update from the raw points ``x`` of :meth:`ask` and their fitness.
+
+        Parameters
+        ----------
+        x : numpy.ndarray, shape (lam, d)
+            The raw (unclipped) points of this generation, as :meth:`ask` returned them.
+        fitness : array_like, shape (lam,)
+            Fitness of each point evaluated at its clip to the unit cube (smaller is
+            better; non-finite values rank last).
+        """
         xc = np.clip(x, 0.0, 1.0)
         f = np.asarray(fitness, dtype=float) + 10.0 * np.sum((x - xc) ** 2, axis=1)
         f = np.where(np.isfinite(f), f, 1e300)
@@ -630,7 +854,7 @@ def _angles(
     u = np.linspace(0.0, 1.0, SAMPLES)
     g = geo.slope[w]
     for k in range(2):
-        y, _, _, _ = solve_dense(  # type: ignore[no-untyped-call]
+        y, _, _, _ = solve_dense(
             chain_rhs,
             0.0,
             starts[k],
@@ -650,21 +874,55 @@ def _angles(
 # =========================================================================================
 @dataclass(frozen=True, eq=False)
 class Reference:
-    """BASE's gait as the candidates see it (computed by the same batch code)."""
+    """BASE's gait as the candidates see it (computed by the same batch code).
 
-    x: np.ndarray  # stride fixed point, left stance (φ_st, φ̇_st, φ̇_sw)
-    length: dict[str, Any]  # side -> cycle step length (m); a 'left' step lands the left foot
-    time: dict[str, Any]
-    angles: np.ndarray  # (2, SAMPLES, 2)
+    Attributes
+    ----------
+    x : numpy.ndarray, shape (3,)
+        Stride fixed point, left stance: φ_st (rad), φ̇_st, φ̇_sw (rad/s).
+    length : dict of str to float
+        Landing side to the cycle's step length (m); a ``"left"`` step lands the left foot.
+    time : dict of str to float
+        Landing side to the cycle's step time (s).
+    angles : numpy.ndarray, shape (2, SAMPLES, 2)
+        Walker angles φ_st, φ_sw (rad) of each of the stride's two steps, sampled at
+        ``SAMPLES`` points of the step's own duration.
+    angle_scale : float
+        Peak-to-peak stance angle over the stride (rad).
+    walk_length : dict of str to float
+        Landing side to the mean step length of the ten steps (m).
+    walk_time : dict of str to float
+        Landing side to the mean step time of the ten steps (s).
+    stable : bool
+        Whether the stride's Floquet multipliers are all inside the unit circle.
+    max_multiplier : float
+        Largest stride multiplier modulus.
+    t_max : float
+        Step-time limit of the candidates (s).
+    note : str
+        Which gait this is and what the gait search found.
+    """
+
+    x: FloatArray  # stride fixed point, left stance (φ_st, φ̇_st, φ̇_sw)
+    length: dict[str, float]  # side -> cycle step length (m); a 'left' step lands the left foot
+    time: dict[str, float]
+    angles: FloatArray  # (2, SAMPLES, 2)
     angle_scale: float  # peak-to-peak stance angle (rad)
-    walk_length: dict[str, Any]  # side -> mean of the ten steps
-    walk_time: dict[str, Any]
+    walk_length: dict[str, float]  # side -> mean of the ten steps
+    walk_time: dict[str, float]
     stable: bool
     max_multiplier: float
     t_max: float  # step-time limit of the candidates
     note: str
 
     def as_dict(self) -> dict[str, Any]:
+        """JSON-ready form of the reference (without the sampled angles).
+
+        Returns
+        -------
+        dict
+            The fields by name except ``angles`` (``x`` as a list), SI.
+        """
         return {
             "x": self.x.tolist(),
             "length": self.length,
@@ -692,6 +950,23 @@ def reference_gait(base: Walker, t_max: float | None = None) -> Reference:
 
     ``t_max`` (default 20 √(L/g)) caps the steps; the candidates' step-time limit is the
     smaller of it and ``STEP_TIME_LIMIT`` (4) of BASE's step times (``Reference.t_max``).
+
+    Parameters
+    ----------
+    base : Walker
+        The BASE walker.
+    t_max : float or None
+        Step-time limit (s); default 20 √(L/g), L the mean leg length.
+
+    Returns
+    -------
+    Reference
+        BASE's gait (cached per process by BASE and ``t_max``).
+
+    Raises
+    ------
+    ValueError
+        If BASE has no gait, or its gait does not converge as a stride.
     """
     sec = cyc.section(base)
     t_max = float(t_max) if t_max is not None else 20.0 / float(sec.scale[1])
@@ -808,7 +1083,18 @@ UNITS = {
 
 
 def columns(space: Space) -> list[str]:
-    """Column order of a chunk's records."""
+    """Column order of a chunk's records.
+
+    Parameters
+    ----------
+    space : Space
+        The search space (its parameter paths are columns).
+
+    Returns
+    -------
+    list of str
+        Bookkeeping columns, the parameters, then the string, bool, int and float columns.
+    """
     return (
         ["index", "chunk", "generation", "seed", "method"]
         + space.names
@@ -819,10 +1105,36 @@ def columns(space: Space) -> list[str]:
     )
 
 
-def objective_values(rec: dict[str, Any]) -> dict[str, Any]:
-    """The objectives of one record (a missing gait counts as 1)."""
+def objective_values(rec: dict[str, Any]) -> dict[str, float]:
+    """The objectives of one record (a missing gait counts as 1).
+
+    Parameters
+    ----------
+    rec : dict
+        One candidate's record (column name to value).
+
+    Returns
+    -------
+    dict of str to float
+        ``kmc``, ``gait``, ``asymmetry`` (fractions; 1 where missing) and ``multiplier``
+        (2 where missing).
+    """
 
     def fin(v: Any, dflt: float) -> float:
+        """``v`` as a float, or ``dflt`` when it is None or not finite.
+
+        Parameters
+        ----------
+        v : object
+            A record's value (float, None or NaN).
+        dflt : float
+            The value for a missing one.
+
+        Returns
+        -------
+        float
+            The value.
+        """
         return float(v) if v is not None and math.isfinite(v) else dflt
 
     asym = max(abs(fin(rec.get("asym_length"), 1.0)), abs(fin(rec.get("asym_time"), 1.0)))
@@ -834,8 +1146,21 @@ def objective_values(rec: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-def fitness(rec: dict[str, Any], objectives: dict[str, Any]) -> float:
-    """Weighted objectives plus the status penalty (see the module docstring)."""
+def fitness(rec: dict[str, Any], objectives: dict[str, float]) -> float:
+    """Weighted objectives plus the status penalty (see the module docstring).
+
+    Parameters
+    ----------
+    rec : dict
+        One candidate's record (needs ``status``, ``stable`` and the objectives' columns).
+    objectives : dict of str to float
+        Objective name to weight (:attr:`Space.objectives`).
+
+    Returns
+    -------
+    float
+        Σ weight × objective + the ``PENALTY`` of the status.
+    """
     ov = objective_values(rec)
     f = sum(w * ov[k] for k, w in objectives.items())
     st = rec["status"]
@@ -846,8 +1171,8 @@ def fitness(rec: dict[str, Any], objectives: dict[str, Any]) -> float:
 def evaluate_points(
     base: Walker,
     space: Space,
-    indices: Iterable[int] | np.ndarray,
-    values: np.ndarray,
+    indices: Iterable[int] | NDArray[np.integer[Any]],
+    values: npt.ArrayLike,
     *,
     seed: int,
     method: str,
@@ -856,7 +1181,35 @@ def evaluate_points(
     reference: Reference | None = None,
 ) -> pd.DataFrame:
     """Evaluate candidates ``indices`` at parameter ``values`` (n, d; SI). Pure: the records
-    depend on nothing but the arguments."""
+    depend on nothing but the arguments.
+
+    Parameters
+    ----------
+    base : Walker
+        The BASE walker.
+    space : Space
+        The search space.
+    indices : iterable of int or numpy.ndarray of int, shape (n,)
+        The candidates' indices (recorded, not used to generate anything).
+    values : array_like, shape (n, d)
+        The candidates' parameter values (SI), in :attr:`Space.names` order.
+    seed : int
+        The run's seed (recorded).
+    method : str
+        The run's method (recorded).
+    chunk : int
+        Chunk id (recorded; −1 outside a run).
+    generation : int
+        CMA-ES generation (recorded; −1 otherwise).
+    reference : Reference or None
+        BASE's gait; None computes it (:func:`reference_gait`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per candidate, columns :func:`columns` (units in ``UNITS``; see the
+        module docstring).
+    """
     idx = np.asarray(indices, dtype=np.int64)
     vals = np.atleast_2d(np.asarray(values, dtype=float)).reshape(idx.size, space.dim)
     ref = reference if reference is not None else reference_gait(base, space.t_max())
@@ -913,26 +1266,78 @@ class BatchCycles:
     """Stride gaits of many walkers (:func:`batch_cycles`); per walker ``w``:
     ``converged[w]``, fixed point ``x[w]`` (left stance), ``length[w]``/``time[w]`` =
     (step 1 on the left leg, landing right; step 2 landing left), ``jac[w]`` (∂P/∂x),
-    ``message[w]``; ``walk`` is the ten-step walk from the start."""
+    ``message[w]``; ``walk`` is the ten-step walk from the start.
 
-    converged: np.ndarray
-    x: np.ndarray
-    length: np.ndarray
-    time: np.ndarray
-    jac: np.ndarray
-    residual: np.ndarray
-    iterations: np.ndarray
-    y_mid: np.ndarray
+    Attributes
+    ----------
+    converged : numpy.ndarray of bool, shape (W,)
+        Whether a (non-degenerate) stride gait was found.
+    x : numpy.ndarray, shape (W, 3)
+        Stride fixed point, left stance: φ_st (rad), φ̇_st, φ̇_sw (rad/s).
+    length : numpy.ndarray, shape (W, 2)
+        Step lengths (m): step 1 (left stance, landing right), step 2 (landing left).
+    time : numpy.ndarray, shape (W, 2)
+        Step times (s), as ``length``.
+    jac : numpy.ndarray, shape (W, 3, 3)
+        ∂P/∂x of the stride map at the fixed point.
+    residual : numpy.ndarray, shape (W,)
+        Final max |P(x) − x| (scaled).
+    iterations : numpy.ndarray of int64, shape (W,)
+        Newton iterations to convergence.
+    y_mid : numpy.ndarray, shape (W, 4)
+        Chain state after step 1 (right-stance chain) ``[θ1, θ2, θ̇1, θ̇2]``.
+    message : list of str
+        Per walker: ``"converged"`` or why not.
+    walk : passym.walkers.batch.BatchResult
+        The ten-step walk from the start.
+    packed : passym.walkers.batch.Packed
+        The walkers packed for the batch kernel.
+    geometry : _Geometry
+        Per-walker section data.
+    """
+
+    converged: NDArray[np.bool_]
+    x: FloatArray
+    length: FloatArray
+    time: FloatArray
+    jac: FloatArray
+    residual: FloatArray
+    iterations: IntArray
+    y_mid: FloatArray
     message: list[str]
     walk: BatchResult
     packed: Packed = field(repr=False)
     geometry: _Geometry = field(repr=False)
 
-    def floquet(self, w: int) -> np.ndarray:
-        return cyc.floquet(self.jac[w])
+    def floquet(self, w: int) -> NDArray[np.complex128]:
+        """Floquet multipliers of walker ``w``'s stride gait.
+
+        Parameters
+        ----------
+        w : int
+            Walker number.
+
+        Returns
+        -------
+        numpy.ndarray of complex, shape (3,)
+            Eigenvalues of ``jac[w]``, largest modulus first (NaN where no gait).
+        """
+        mult: NDArray[np.complex128] = cyc.floquet(self.jac[w])
+        return mult
 
     def asymmetry(self, w: int) -> tuple[float, float]:
-        """Eq. 3.29 (left − right) of the gait's step length and time (NaN: no gait)."""
+        """Eq. 3.29 (left − right) of the gait's step length and time (NaN: no gait).
+
+        Parameters
+        ----------
+        w : int
+            Walker number.
+
+        Returns
+        -------
+        tuple of (float, float)
+            Step-length and step-time asymmetry (fractions).
+        """
         if not self.converged[w]:
             return math.nan, math.nan
         return (
@@ -941,12 +1346,27 @@ class BatchCycles:
         )
 
 
-def batch_cycles(walkers: list[Walker], x0: np.ndarray, t_max: float) -> BatchCycles:
+def batch_cycles(walkers: list[Walker], x0: npt.ArrayLike, t_max: float) -> BatchCycles:
     """Stride gaits of ``walkers`` by the vectorised Newton-Broyden of this module, from
     section point(s) ``x0`` ((3,) or (W, 3), left stance), with a second try from where ten
     steps from ``x0`` lead; a degenerate zero-length step (under 1 % of the leg) is no gait.
     Where the right (swing) leg is shorter and cannot reach the slope at ``x0``'s stance angle,
-    the start's stance angle is raised to 0.02 rad beyond the smallest that exists."""
+    the start's stance angle is raised to 0.02 rad beyond the smallest that exists.
+
+    Parameters
+    ----------
+    walkers : list of Walker
+        The walkers (W of them).
+    x0 : array_like, shape (3,) or (W, 3)
+        Start section point(s), left stance: φ_st (rad), φ̇_st, φ̇_sw (rad/s).
+    t_max : float
+        Step-time limit (s).
+
+    Returns
+    -------
+    BatchCycles
+        The walkers' stride gaits.
+    """
     pk = pack_walkers(walkers)
     geo = _Geometry.of(walkers)
     W = len(walkers)
@@ -965,7 +1385,7 @@ def batch_cycles(walkers: list[Walker], x0: np.ndarray, t_max: float) -> BatchCy
         first = [nr.message[w] for w in retry]
         x2 = _to_x(geo, retry, wk.y_next[retry, WALK_STEPS - 1])
         nr = _newton(pk, geo, retry, x2, t_max, nr)
-        for w, m in zip(map(int, retry), first, strict=False):
+        for w, m in zip(map(int, retry), first, strict=True):
             if not nr.converged[w]:
                 nr.message[w] = f"{m}; from the state after ten steps: {nr.message[w]}"
     min_len = 0.01 * np.minimum(geo.L_left, geo.L_right)
@@ -1058,12 +1478,12 @@ def _gaits(
 def evaluate_chunk(
     base: Walker,
     space: Space,
-    indices: Iterable[int] | np.ndarray,
+    indices: Iterable[int] | NDArray[np.integer[Any]],
     seed: int,
     *,
     method: str = "sobol",
     grid_levels: tuple[int, ...] = (),
-    points: np.ndarray | None = None,
+    points: npt.ArrayLike | None = None,
     chunk: int = -1,
     generation: int = -1,
     reference: Reference | None = None,
@@ -1073,6 +1493,35 @@ def evaluate_chunk(
     The candidates are generated from (method, seed, index) for grid/random/sobol; CMA-ES
     passes its generation's ``points`` (SI values, one row per index). ``reference``
     (BASE's gait) is computed once per process when not given.
+
+    Parameters
+    ----------
+    base : Walker
+        The BASE walker.
+    space : Space
+        The search space.
+    indices : iterable of int or numpy.ndarray of int, shape (n,)
+        The candidates' indices.
+    seed : int
+        The run's seed.
+    method : str
+        The run's method (``"grid"``, ``"random"``, ``"sobol"``, ``"cmaes"``).
+    grid_levels : tuple of int
+        Grid: values per parameter.
+    points : array_like, shape (n, d), or None
+        The candidates' parameter values (SI); required for CMA-ES, else None to generate
+        them from (method, seed, index).
+    chunk : int
+        Chunk id (recorded).
+    generation : int
+        CMA-ES generation (recorded; −1 otherwise).
+    reference : Reference or None
+        BASE's gait; None computes it.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per candidate (see :func:`evaluate_points`).
     """
     idx = np.asarray(indices, dtype=np.int64)
     if points is None:
@@ -1099,7 +1548,7 @@ def _task(
     space_source: str,
     chunk: Chunk,
     cfg: dict[str, Any],
-    points: np.ndarray | None,
+    points: FloatArray | None,
     reference: Reference,
 ) -> pd.DataFrame:
     """The pure task a worker runs: rebuild BASE and SPACE from plain data, evaluate."""
@@ -1123,11 +1572,42 @@ def _task(
 # chunk files
 # =========================================================================================
 def chunk_path(out: Path, k: int) -> Path:
+    """The file of chunk ``k`` of the run in ``out``.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The run's directory.
+    k : int
+        Chunk id.
+
+    Returns
+    -------
+    pathlib.Path
+        ``out/chunks/chunk_<k, 6 digits>.parquet``.
+    """
     return Path(out) / "chunks" / f"chunk_{k:06d}.parquet"
 
 
 def write_chunk(out: Path, chunk: Chunk, df: pd.DataFrame, run_id: str) -> Path:
-    """Write a chunk's records atomically (Parquet in memory, temporary file, rename)."""
+    """Write a chunk's records atomically (Parquet in memory, temporary file, rename).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The run's directory.
+    chunk : Chunk
+        The chunk (its id, start and stop go into the file's metadata).
+    df : pandas.DataFrame
+        The chunk's records.
+    run_id : str
+        The run's id (stored in the file's metadata).
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     table = pa.Table.from_pandas(df, preserve_index=False)
     meta = dict(table.schema.metadata or {})
     meta.update(
@@ -1146,7 +1626,24 @@ def write_chunk(out: Path, chunk: Chunk, df: pd.DataFrame, run_id: str) -> Path:
 
 def read_chunk(path: Path, chunk: Chunk, run_id: str, cols: list[str]) -> pd.DataFrame | None:
     """A finished chunk's records, or None when the file is unreadable, of another run, or
-    does not hold exactly the chunk's indices with the expected columns."""
+    does not hold exactly the chunk's indices with the expected columns.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The chunk file.
+    chunk : Chunk
+        The chunk it should hold.
+    run_id : str
+        The run's id it should carry.
+    cols : list of str
+        The columns it should have, in order (:func:`columns`).
+
+    Returns
+    -------
+    pandas.DataFrame or None
+        The records, or None if the file is not this chunk of this run.
+    """
     try:
         table = pq.read_table(path)
         meta = table.schema.metadata or {}
@@ -1166,6 +1663,22 @@ def read_chunk(path: Path, chunk: Chunk, run_id: str, cols: list[str]) -> pd.Dat
 # runs
 # =========================================================================================
 def run_id_of(base: Walker, space: Space, cfg: SearchConfig) -> str:
+    """The run's id: a hash of the format, BASE, the SPACE data and the settings.
+
+    Parameters
+    ----------
+    base : Walker
+        The BASE walker.
+    space : Space
+        The search space.
+    cfg : SearchConfig
+        The run's settings.
+
+    Returns
+    -------
+    str
+        The first 20 hex digits of the SHA-256 of their JSON.
+    """
     blob = json.dumps(
         {"format": FORMAT, "base": walker_parts(base), "space": space.raw, "config": cfg.as_dict()},
         sort_keys=True,
@@ -1177,6 +1690,29 @@ def run_id_of(base: Walker, space: Space, cfg: SearchConfig) -> str:
 def manifest(
     base: Walker, space: Space, cfg: SearchConfig, run_id: str, base_file: str, space_file: str
 ) -> dict[str, Any]:
+    """The run description written to ``search.json``.
+
+    Parameters
+    ----------
+    base : Walker
+        The BASE walker.
+    space : Space
+        The search space.
+    cfg : SearchConfig
+        The run's settings.
+    run_id : str
+        The run's id (:func:`run_id_of`).
+    base_file : str
+        Name of the BASE walker file (recorded).
+    space_file : str
+        Name of the SPACE file (recorded).
+
+    Returns
+    -------
+    dict
+        Format, id, files, BASE (as parts and as a walker file), SPACE data, settings,
+        parameters, ``columns`` (None; :func:`run_search` fills it in) and ``UNITS``.
+    """
     return {
         "format": FORMAT,
         "run_id": run_id,
@@ -1204,13 +1740,43 @@ class Runner(Protocol):
     workers: int
     description: str
 
-    def share(self, obj: Any) -> Any: ...
+    def share(self, obj: Any) -> Any:
+        """Make ``obj`` available to every task.
+
+        Parameters
+        ----------
+        obj : object
+            A (picklable) task argument shared by many tasks.
+
+        Returns
+        -------
+        object
+            What to pass to the tasks in its place.
+        """
+        ...
 
     def run(
         self, fn: Callable[..., pd.DataFrame], calls: list[Call]
-    ) -> Iterator[tuple[Chunk, pd.DataFrame]]: ...
+    ) -> Iterator[tuple[Chunk, pd.DataFrame]]:
+        """Run ``fn(*args)`` for each ``(chunk, args, key)`` of ``calls``.
 
-    def close(self) -> None: ...
+        Parameters
+        ----------
+        fn : callable
+            The task function; returns one chunk's records.
+        calls : list of tuple of (Chunk, tuple, str)
+            Per task: its chunk, the arguments of ``fn`` and a key unique per run and chunk.
+
+        Yields
+        ------
+        tuple of (Chunk, pandas.DataFrame)
+            Each task's chunk and result, in any order.
+        """
+        ...
+
+    def close(self) -> None:
+        """Release the runner's resources."""
+        ...
 
 
 class SerialRunner:
@@ -1220,20 +1786,82 @@ class SerialRunner:
     description = "in-process (serial)"
 
     def share(self, obj: Any) -> Any:
+        """Nothing to share in one process.
+
+        Parameters
+        ----------
+        obj : object
+            A task argument.
+
+        Returns
+        -------
+        object
+            ``obj`` itself.
+        """
         return obj
 
     def run(
         self, fn: Callable[..., pd.DataFrame], calls: list[Call]
     ) -> Iterator[tuple[Chunk, pd.DataFrame]]:
+        """Run ``fn(*args)`` for each ``(chunk, args, key)``, in order.
+
+        Parameters
+        ----------
+        fn : callable
+            The task function; returns one chunk's records.
+        calls : list of tuple of (Chunk, tuple, str)
+            Per task: its chunk, the arguments of ``fn`` and its key (unused here).
+
+        Yields
+        ------
+        tuple of (Chunk, pandas.DataFrame)
+            Each task's chunk and result, in the order of ``calls``.
+        """
         for tag, args, _key in calls:
             yield tag, fn(*args)
 
     def close(self) -> None:
-        pass
+        """Nothing to release."""
 
 
 @dataclass
 class SearchSummary:
+    """What :func:`run_search` did (also written to ``summary.json``).
+
+    Attributes
+    ----------
+    out : str
+        The run's directory.
+    run_id : str
+        The run's id.
+    config : dict
+        The settings (:meth:`SearchConfig.as_dict`).
+    total : int
+        Candidates in the run (the budget).
+    reused : int
+        Candidates read from finished chunk files.
+    computed : int
+        Candidates computed in this session.
+    redone_bad : int
+        Damaged or foreign chunk files set aside (renamed ``*.bad``) and recomputed.
+    seconds : float
+        Wall-clock time of this session's computation (s).
+    rate : float
+        Candidates computed per second in this session.
+    workers : int
+        Number of workers of the runner.
+    counts : dict of str to int
+        Candidates per status (``ok``, ``fell``, ``no cycle``, ``invalid``) and ``stable``.
+    matches : int
+        Number of matches (:func:`matches`).
+    best : dict or None
+        The best-fitness candidate's main values and parameters, None if there are no rows.
+    reference : dict
+        BASE's gait (:meth:`Reference.as_dict`).
+    files : dict of str to str
+        Paths of ``chunks``, ``candidates`` and ``summary``.
+    """
+
     out: str
     run_id: str
     config: dict[str, Any]
@@ -1244,13 +1872,20 @@ class SearchSummary:
     seconds: float
     rate: float
     workers: int
-    counts: dict[str, Any]
+    counts: dict[str, int]
     matches: int
     best: dict[str, Any] | None
     reference: dict[str, Any]
-    files: dict[str, Any] = field(default_factory=dict)
+    files: dict[str, str] = field(default_factory=dict)
 
     def as_dict(self) -> dict[str, Any]:
+        """JSON-ready form of the summary.
+
+        Returns
+        -------
+        dict
+            The fields by name.
+        """
         return asdict(self)
 
 
@@ -1305,6 +1940,42 @@ def run_search(
 
     ``runner``: :class:`SerialRunner` (default) or :class:`passym.walkers.distributed.DaskRunner`;
     ``on_start(done, total)`` and ``on_chunk(chunk, rows)`` report progress.
+
+    Parameters
+    ----------
+    base : Walker
+        The BASE walker.
+    space : Space
+        The search space.
+    out : str or os.PathLike
+        The run's directory (created if missing).
+    cfg : SearchConfig
+        The run's settings (:func:`resolve_config`).
+    runner : Runner or None
+        Where the tasks run; None: :class:`SerialRunner`.
+    resume : bool
+        Finish a search already in ``out`` (which must have the same inputs).
+    base_file : str
+        Name of the BASE walker file, recorded in ``search.json``.
+    space_file : str
+        Name of the SPACE file, recorded in ``search.json``.
+    on_start : callable or None
+        ``on_start(done, total)``: candidates already done and in all, called once.
+    on_chunk : callable or None
+        ``on_chunk(chunk, rows)``, called after each chunk computed and written.
+
+    Returns
+    -------
+    SearchSummary
+        What the run holds and what this session did.
+
+    Raises
+    ------
+    passym.core.errors.InputError
+        If ``out`` holds a search and ``resume`` is not set, or holds one with other
+        inputs.
+    ValueError
+        If BASE has no gait (see :func:`reference_gait`).
     """
     out = Path(out)
     runner = runner or SerialRunner()
@@ -1349,7 +2020,21 @@ def run_search(
     cfg_d = cfg.as_dict()
     computed = 0
 
-    def calls_for(todo: list[Chunk], points: dict[int, np.ndarray]) -> list[Call]:
+    def calls_for(todo: list[Chunk], points: dict[int, FloatArray]) -> list[Call]:
+        """The task calls of the chunks ``todo``.
+
+        Parameters
+        ----------
+        todo : list of Chunk
+            The chunks to compute.
+        points : dict of int to numpy.ndarray, shape (chunk.size, d)
+            CMA-ES: chunk id to its candidates' values (SI); empty for the other methods.
+
+        Returns
+        -------
+        list of tuple of (Chunk, tuple, str)
+            Per chunk: the chunk, the arguments of the task and its key.
+        """
         return [
             (
                 c,
@@ -1360,6 +2045,13 @@ def run_search(
         ]
 
     def consume(calls: list[Call]) -> None:
+        """Run ``calls`` and write each chunk's records as they arrive.
+
+        Parameters
+        ----------
+        calls : list of tuple of (Chunk, tuple, str)
+            The task calls (:func:`calls_for`).
+        """
         nonlocal computed
         for c, df in runner.run(_task, calls):
             write_chunk(out, c, df, run_id)
@@ -1461,9 +2153,34 @@ def _plain(v: Any) -> Any:
 
 
 def objective_frame(df: pd.DataFrame) -> pd.DataFrame:
-    """The objectives of every row (vectorised :func:`objective_values`)."""
+    """The objectives of every row (vectorised :func:`objective_values`).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        Candidate records (:func:`columns`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``kmc``, ``gait``, ``asymmetry``, ``multiplier`` on ``df``'s index.
+    """
 
     def fin(col: str, dflt: float) -> Any:
+        """Column ``col`` as floats, ``dflt`` where not finite.
+
+        Parameters
+        ----------
+        col : str
+            Column name.
+        dflt : float
+            The value for a missing entry.
+
+        Returns
+        -------
+        pandas.Series
+            The column.
+        """
         return df[col].astype(float).where(np.isfinite(df[col].astype(float)), dflt)
 
     return pd.DataFrame(
@@ -1478,7 +2195,20 @@ def objective_frame(df: pd.DataFrame) -> pd.DataFrame:
 
 
 def matches(df: pd.DataFrame, space: Space) -> pd.DataFrame:
-    """Stable ``ok`` rows within every threshold of the space, best fitness first."""
+    """Stable ``ok`` rows within every threshold of the space, best fitness first.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        Candidate records.
+    space : Space
+        The search space (its thresholds).
+
+    Returns
+    -------
+    pandas.DataFrame
+        The matching rows, by fitness then index.
+    """
     if not len(df):
         return df
     ok = (df["status"] == "ok") & df["stable"].astype(bool)
@@ -1489,7 +2219,24 @@ def matches(df: pd.DataFrame, space: Space) -> pd.DataFrame:
 
 
 def load_results(out: str | os.PathLike[str]) -> tuple[dict[str, Any], Walker, Space, pd.DataFrame]:
-    """(run description, BASE, SPACE, every finished chunk's rows by index) of ``out``."""
+    """(run description, BASE, SPACE, every finished chunk's rows by index) of ``out``.
+
+    Parameters
+    ----------
+    out : str or os.PathLike
+        The run's directory.
+
+    Returns
+    -------
+    tuple of (dict, Walker, Space, pandas.DataFrame)
+        The contents of ``search.json``, BASE, SPACE and the records of every valid chunk
+        file (in chunk order; chunks not yet done are missing).
+
+    Raises
+    ------
+    passym.core.errors.InputError
+        If ``out`` holds no search, or ``search.json`` cannot be read.
+    """
     out = Path(out)
     man = _load_manifest(out)
     if man is None:
@@ -1510,11 +2257,36 @@ def load_results(out: str | os.PathLike[str]) -> tuple[dict[str, Any], Walker, S
 
 
 def iter_chunks(cfg: SearchConfig) -> Iterable[Chunk]:
+    """The run's chunks, in id order, as an iterator.
+
+    Parameters
+    ----------
+    cfg : SearchConfig
+        The run's settings.
+
+    Returns
+    -------
+    iterator of Chunk
+        The chunks of :func:`plan`.
+    """
     return iter(plan(cfg))
 
 
-def pareto_front(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """Indices of the points not dominated in (x, y) (both minimised), by x."""
+def pareto_front(x: FloatArray, y: FloatArray) -> NDArray[np.int_]:
+    """Indices of the points not dominated in (x, y) (both minimised), by x.
+
+    Parameters
+    ----------
+    x : numpy.ndarray, shape (n,)
+        First objective.
+    y : numpy.ndarray, shape (n,)
+        Second objective.
+
+    Returns
+    -------
+    numpy.ndarray of int
+        Indices of the non-dominated points, in increasing ``x`` (ties: the least ``y``).
+    """
     order = np.lexsort((y, x))
     keep, best = [], math.inf
     for i in order:
