@@ -33,12 +33,15 @@ import io
 import math
 import re
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from importlib.resources import files
 from pathlib import Path
+from typing import Any, cast
 
 import numpy as np
+from matplotlib.figure import Figure
+from numpy.typing import NDArray
 
 from ..chains.model import PointMass
 from ..core.files import write_atomic
@@ -56,7 +59,7 @@ from ..walkers import cycle as cyc
 from ..walkers import kmc as wkmc
 from ..walkers import sweep as wsweep
 from ..walkers.compare import compare_walkers
-from ..walkers.gait import Walk, sample_walk, walk, walker_angles
+from ..walkers.gait import Step, StepTrajectory, Walk, sample_walk, walk, walker_angles
 from ..walkers.io import load_walker, save_walker
 from ..walkers.match import matching_analysis
 from ..walkers.model import LEFT, RIGHT, Leg, Walker
@@ -64,7 +67,8 @@ from .html import Cell, Chapter, Markup, Section, bullet_list, code, escape, fig
 from .html import units as units_line
 
 Progress = Callable[[str], None]
-EXAMPLES = files("passym") / "examples" / "walkers"
+# the package is installed as files, so this Traversable is a pathlib.Path
+EXAMPLES = cast(Path, files("passym") / "examples" / "walkers")
 
 # -- settings -------------------------------------------------------------------------------
 STEPS = 10  # the thesis compares its walkers "after ten steps" (§3.2.2)
@@ -167,7 +171,17 @@ def _plain(v: object) -> object:
 
 @dataclass
 class Out:
-    """Where the chapter writes its files (``root/walkers``) and which files it wrote."""
+    """Where the chapter writes its files (``root/walkers``) and which files it wrote.
+
+    Attributes
+    ----------
+    root : pathlib.Path
+        The report folder.
+    progress : callable
+        ``progress(message)`` called at each stage.
+    written : list of str
+        Files written so far, relative to ``root``.
+    """
 
     root: Path
     progress: Progress
@@ -175,6 +189,13 @@ class Out:
 
     @property
     def dir(self) -> Path:
+        """The chapter's folder, ``root/walkers``.
+
+        Returns
+        -------
+        pathlib.Path
+            The folder.
+        """
         return self.root / "walkers"
 
     def _record(self, path: Path) -> str:
@@ -183,13 +204,44 @@ class Out:
         return rel
 
     def csv(self, name: str, header: Sequence[object], rows: Sequence[Sequence[object]]) -> str:
+        """Write a CSV table into the chapter's folder.
+
+        Parameters
+        ----------
+        name : str
+            File name, relative to :attr:`dir`.
+        header : sequence of object
+            Column headings.
+        rows : sequence of sequence of object
+            The rows; cells and markup are written as plain text, booleans as yes/no,
+            floats and complex numbers with 12 significant figures.
+
+        Returns
+        -------
+        str
+            The file's path relative to ``root``.
+        """
         buf = io.StringIO()
         w = csv.writer(buf, lineterminator="\n")
         w.writerow([_plain(h) for h in header])
         w.writerows([_plain(v) for v in row] for row in rows)
         return self._record(write_atomic(self.dir / name, buf.getvalue()))
 
-    def dict_csv(self, name: str, rows: Sequence[dict]) -> str:
+    def dict_csv(self, name: str, rows: Sequence[Mapping[str, object]]) -> str:
+        """Write records as a CSV table, one column per key of the first record.
+
+        Parameters
+        ----------
+        name : str
+            File name, relative to :attr:`dir`.
+        rows : sequence of mapping of str to object
+            The records, all with the first record's keys.
+
+        Returns
+        -------
+        str
+            The file's path relative to ``root``.
+        """
         header = list(rows[0]) if rows else []
         return self.csv(name, header, [[r[k] for k in header] for r in rows])
 
@@ -202,22 +254,87 @@ class Out:
         caption: str,
         digits: int = 6,
     ) -> Markup:
-        """An HTML table and the same table as ``walkers/<name>``, noted under the table."""
+        """An HTML table and the same table as ``walkers/<name>``, noted under the table.
+
+        Parameters
+        ----------
+        name : str
+            CSV file name, relative to :attr:`dir`.
+        header : sequence of object
+            Column headings.
+        rows : sequence of sequence of object
+            The rows (see :func:`passym.report.html.table`).
+        caption : str
+            Table caption.
+        digits : int, optional
+            Significant figures of real numbers in the HTML table.
+
+        Returns
+        -------
+        Markup
+            The table and the data note.
+        """
         rel = self.csv(name, header, rows)
         return Markup(
             table(header, rows, caption=caption, digits=digits)
             + para(f"Data: {rel}", class_="note")
         )
 
-    def figure(self, name: str, fig, caption: str, dpi: int = 100) -> Markup:
+    def figure(self, name: str, fig: Figure, caption: str, dpi: int = 100) -> Markup:
+        """Write ``fig`` as PNG into the chapter's folder and embed it.
+
+        Parameters
+        ----------
+        name : str
+            PNG file name, relative to :attr:`dir`.
+        fig : matplotlib.figure.Figure
+            The figure.
+        caption : str
+            Figure caption (the file's path is appended).
+        dpi : int, optional
+            Resolution (dots per inch).
+
+        Returns
+        -------
+        Markup
+            The embedded figure.
+        """
         png = to_png(fig, dpi=dpi)
         rel = self._record(write_atomic(self.dir / name, png))
         return figure(png, f"{caption} [{rel}]")
 
     def walker(self, w: Walker, name: str, comment: str) -> str:
+        """Save a walker file into the chapter's folder.
+
+        Parameters
+        ----------
+        w : passym.walkers.model.Walker
+            The walker.
+        name : str
+            TOML file name, relative to :attr:`dir`.
+        comment : str
+            Comment written at the top of the file.
+
+        Returns
+        -------
+        str
+            The file's path relative to ``root``.
+        """
         return self._record(save_walker(w, self.dir / name, comment=comment))
 
     def gif(self, path: Path) -> str:
+        """Note an animation written under the chapter's folder.
+
+        Parameters
+        ----------
+        path : pathlib.Path
+            The GIF file, under ``root``.
+
+        Returns
+        -------
+        str
+            Its path relative to ``root``.
+        """
         return self._record(path)
 
 
@@ -230,7 +347,7 @@ def _cfmt(z: complex, digits: int = 4) -> str:
     return f"{z.real:.{digits}g} {sign} {abs(z.imag):.{digits}g}i"
 
 
-def _multipliers(lam: Sequence[complex]) -> str:
+def _multipliers(lam: Iterable[complex]) -> str:
     return ", ".join(_cfmt(z) for z in lam)
 
 
@@ -248,6 +365,11 @@ def _verdict(ok: bool, yes: str = "agrees", no: str = "does not agree") -> Cell:
 
 def _pct(x: float | None, digits: int = 3) -> str:
     return "—" if x is None or not math.isfinite(x) else f"{100 * x:+.{digits}g} %"
+
+
+def _y_next(step: Step) -> NDArray[np.float64]:
+    """Post-impact state of a step that did not fall (only a fall leaves ``y_next`` None)."""
+    return cast(NDArray[np.float64], step.y_next)
 
 
 def _stable_gait(search: cyc.CycleSearch) -> cyc.Cycle:
@@ -282,10 +404,34 @@ def section_published(
     out: Out,
     classic: Walker,
     simplest: Walker,
-    searches: dict,
+    searches: dict[str, cyc.CycleSearch],
     classic_pd: float | None,
     simplest_cont: wsweep.Continuation,
-) -> tuple[Section, dict]:
+) -> tuple[Section, dict[str, Any]]:
+    """The published gaits of the classic compass gait and the simplest walking model.
+
+    Parameters
+    ----------
+    out : Out
+        Where the section's files go.
+    classic : passym.walkers.model.Walker
+        The classic compass-gait walker (Goswami et al. 1998).
+    simplest : passym.walkers.model.Walker
+        The simplest walking model (Garcia et al. 1998).
+    searches : dict of str to passym.walkers.cycle.CycleSearch
+        The gaits found for each walker, under ``"classic"`` and ``"simplest"``.
+    classic_pd : float or None
+        Slope (rad) of the classic walker's first period doubling, from the sweep.
+    simplest_cont : passym.walkers.sweep.Continuation
+        The simplest walker's stable gait followed over slopes (rad).
+
+    Returns
+    -------
+    tuple of (Section, dict of str to object)
+        The section and its summary: each published value (see :data:`PUBLISHED`) against
+        the computed one, and every gait found (post-impact state, step length in m, step
+        time in s, Floquet multipliers).
+    """
     out.progress("walkers: published gaits")
     sec = Section("Published gaits reproduced", id="walkers-published")
     sec.add(
@@ -482,7 +628,27 @@ def section_published(
 # -- 2. the base walker -----------------------------------------------------------------------
 def section_base(
     out: Out, base: Walker, search: cyc.CycleSearch, walk_steps: int
-) -> tuple[Section, dict, list]:
+) -> tuple[Section, dict[str, Any], list[StepTrajectory]]:
+    """The base walker: its parameters, gaits, steps on the stable gait and their figures.
+
+    Parameters
+    ----------
+    out : Out
+        Where the section's files go.
+    base : passym.walkers.model.Walker
+        The symmetric base walker (``base.toml``).
+    search : passym.walkers.cycle.CycleSearch
+        Its gaits.
+    walk_steps : int
+        Steps walked from the stable gait.
+
+    Returns
+    -------
+    tuple of (Section, dict of str to object, list of passym.walkers.gait.StepTrajectory)
+        The section; its summary (the stable gait's state, walker angles, step length in
+        m, step time in s and Floquet multipliers, the number of gaits, the walk's
+        asymmetry); and the sampled steps of the walk.
+    """
     out.progress("walkers: base walker gait")
     sec = Section("The base walker (Fig 3.8a)", id="walkers-base")
     sec.add(
@@ -552,7 +718,7 @@ def section_base(
     w = walk(base, g.state, stance=g.stance, steps=walk_steps)
     srows = []
     for k, s in enumerate(w.steps, start=1):
-        a = walker_angles(base, s.y_next)
+        a = walker_angles(base, _y_next(s))  # walked on the stable gait: no step falls
         srows.append([k, s.stance, s.landing, s.length, s.time, s.energy_lost, a[0], a[2], a[3]])
     sec.add(
         out.table(
@@ -611,7 +777,23 @@ def section_base(
     return sec, summary, trajs
 
 
-def section_kmc(out: Out, base: Walker) -> tuple[Section, dict]:
+def section_kmc(out: Out, base: Walker) -> tuple[Section, dict[str, Any]]:
+    """The walker KMCs of the base walker, their counts and relations.
+
+    Parameters
+    ----------
+    out : Out
+        Where the section's files go.
+    base : passym.walkers.model.Walker
+        The base walker.
+
+    Returns
+    -------
+    tuple of (Section, dict of str to object)
+        The section and its summary (see :func:`passym.walkers.kmc.walker_kmc`): ``kmc``
+        (M in kg·m², G in kg·m), ``reduced``, the counts, the relations' residuals and the
+        numerical rank check.
+    """
     out.progress("walkers: KMCs, counts and relations")
     sec = Section("Walker KMCs, counts and relations", id="walkers-kmc")
     sec.add(
@@ -703,7 +885,7 @@ def section_kmc(out: Out, base: Walker) -> tuple[Section, dict]:
     )
     rel = [
         [r, _computed(v)]
-        for r, v in zip(data["relations"], data["relation_residuals"].values(), strict=False)
+        for r, v in zip(data["relations"], data["relation_residuals"].values(), strict=True)
     ]
     sec.add(
         out.table(
@@ -761,7 +943,18 @@ def section_kmc(out: Out, base: Walker) -> tuple[Section, dict]:
 def heavy_left_walker(classic: Walker) -> Walker:
     """The 6 kg-left-leg walker: the classic walker's right leg, a 9 kg hip, and a left leg of
     125/81 kg at 0.1 m and 361/81 kg at 10/19 m (S1 = 2.5 kg·m, S2 = 1.25 kg·m², as the classic
-    leg's 5 kg at 0.5 m)."""
+    leg's 5 kg at 0.5 m).
+
+    Parameters
+    ----------
+    classic : passym.walkers.model.Walker
+        The classic compass-gait walker (5 kg at 0.5 m on each 1 m leg, 10 kg hip).
+
+    Returns
+    -------
+    passym.walkers.model.Walker
+        The asymmetric walker with the classic walker's KMCs.
+    """
     left = Leg(classic.left.length, (PointMass(125 / 81, 0.1), PointMass(361 / 81, 10 / 19)))
     return Walker(
         classic.slope,
@@ -774,18 +967,52 @@ def heavy_left_walker(classic: Walker) -> Walker:
 
 
 def max_state_difference(a: Walk, b: Walk) -> float:
-    """Largest max-norm difference of the post-impact states and step times of two walks."""
+    """Largest max-norm difference of the post-impact states and step times of two walks.
+
+    Parameters
+    ----------
+    a : passym.walkers.gait.Walk
+        One walk.
+    b : passym.walkers.gait.Walk
+        The other.
+
+    Returns
+    -------
+    float
+        The largest difference over the steps (rad, rad/s and s mixed, max norm); inf if
+        either walk falls or they have different numbers of steps.
+    """
     d = 0.0
-    for sa, sb in zip(a.steps, b.steps, strict=False):
+    for sa, sb in zip(a.steps, b.steps, strict=False):  # unequal lengths give inf below
         if sa.fell or sb.fell:
             return math.inf
-        d = max(d, float(np.max(np.abs(sa.y_next - sb.y_next))), abs(sa.time - sb.time))
+        d = max(d, float(np.max(np.abs(_y_next(sa) - _y_next(sb)))), abs(sa.time - sb.time))
     return d if len(a.steps) == len(b.steps) else math.inf
 
 
 def section_matching(
     out: Out, walkers: dict[str, Walker], classic: Walker, classic_gait: cyc.Cycle
-) -> tuple[Section, dict]:
+) -> tuple[Section, dict[str, Any]]:
+    """Which asymmetric walkers can match a symmetric one, with the 6 kg-left-leg example.
+
+    Parameters
+    ----------
+    out : Out
+        Where the section's files go.
+    walkers : dict of str to passym.walkers.model.Walker
+        The walkers analysed (:func:`passym.walkers.match.matching_analysis`), by label.
+    classic : passym.walkers.model.Walker
+        The classic walker, partner of :func:`heavy_left_walker`.
+    classic_gait : passym.walkers.cycle.Cycle
+        Its stable gait, from which both walk.
+
+    Returns
+    -------
+    tuple of (Section, dict of str to object)
+        The section and its summary: the matching analysis of each walker and the
+        6 kg-left-leg walker's KMC difference and walk difference from the classic walker
+        (masses in kg).
+    """
     out.progress("walkers: which asymmetric walkers can match a symmetric one")
     sec = Section("Which asymmetric walkers can match a symmetric one", id="walkers-matching")
     sec.add(
@@ -938,7 +1165,25 @@ _EQ = {
 _EQ_B = {"f": "B.13", "g": "B.14", "h": "B.15", "j": "B.16", "k": "B.17", "i": "B.18"}
 
 
-def section_typos(out: Out, base: Walker, exact: Walker) -> tuple[Section, dict]:
+def section_typos(out: Out, base: Walker, exact: Walker) -> tuple[Section, dict[str, Any]]:
+    """The printed Table 3.4 / appendix B formulas checked against the derivation.
+
+    Parameters
+    ----------
+    out : Out
+        Where the section's files go.
+    base : passym.walkers.model.Walker
+        The base walker, on which the formulas are evaluated.
+    exact : passym.walkers.model.Walker
+        Its exact asymmetric match, compared letter by letter.
+
+    Returns
+    -------
+    tuple of (Section, dict of str to object)
+        The section and its summary: the check of every letter, the number of typos and
+        their letters, whether appendix B has them right, the exact pair's largest
+        difference by the printed formulas, and the known table typos.
+    """
     out.progress("walkers: printed formulas against the derivation")
     sec = Section("Typos in the printed Table 3.4 / appendix B formulas", id="walkers-typos")
     sec.add(
@@ -1040,9 +1285,24 @@ def section_typos(out: Out, base: Walker, exact: Walker) -> tuple[Section, dict]
 
 
 # -- 3. comparison with the asymmetric walkers --------------------------------------------------
-def step_asymmetry(a: Walk, b: Walk) -> dict:
+def step_asymmetry(a: Walk, b: Walk) -> dict[str, dict[str, float]]:
     """Eq. 3.29 between two walks: (A − B)/(0.5 (A + B)) of the mean left and the mean right
-    step lengths (fractions); a left step ends with the left foot landing."""
+    step lengths (fractions); a left step ends with the left foot landing.
+
+    Parameters
+    ----------
+    a : passym.walkers.gait.Walk
+        Walk A.
+    b : passym.walkers.gait.Walk
+        Walk B.
+
+    Returns
+    -------
+    dict of str to dict of str to float
+        Per side (``"left"``, ``"right"``): ``mean_a_m`` and ``mean_b_m`` (m, NaN if a walk
+        has no such step), ``fraction`` (eq. 3.29, dimensionless) and ``steps`` (A's
+        number of steps on that side).
+    """
     out = {}
     for side in (LEFT, RIGHT):
         la, lb = a.lengths(side), b.lengths(side)
@@ -1056,11 +1316,13 @@ def step_asymmetry(a: Walk, b: Walk) -> dict:
     return out
 
 
-def _step_differences(wa: Walker, ta: list, wb: Walker, tb: list) -> list:
+def _step_differences(
+    wa: Walker, ta: list[StepTrajectory], wb: Walker, tb: list[StepTrajectory]
+) -> list[tuple[NDArray[np.float64], NDArray[np.float64]]]:
     """Per step: (global time of A, max |Δφ| over both legs), within the time both walkers'
     steps last, B resampled on A's samples."""
     curves, t0 = [], 0.0
-    for a, b in zip(ta, tb, strict=False):
+    for a, b in zip(ta, tb, strict=False):  # the steps both walks have
         end = min(a.t[-1], b.t[-1])
         t = a.t[a.t <= end]
         pa = np.array([walker_angles(wa, y)[:2] for y in a.y[: t.size]])
@@ -1071,9 +1333,27 @@ def _step_differences(wa: Walker, ta: list, wb: Walker, tb: list) -> list:
     return curves
 
 
-def difference_figure(pairs: Sequence[tuple[str, Walker, list, Walker, list, Walk, Walk]]):
+def difference_figure(
+    pairs: Sequence[
+        tuple[str, Walker, list[StepTrajectory], Walker, list[StepTrajectory], Walk, Walk]
+    ],
+) -> Figure:
     """|Δφ| (rad, log scale) of each pair's walks against time, with the post-impact state
-    differences marked at each heel strike."""
+    differences marked at each heel strike.
+
+    Parameters
+    ----------
+    pairs : sequence of tuple
+        Per pair: its label, walker A, A's sampled steps, walker B, B's sampled steps, and
+        the two walks (:class:`~passym.walkers.gait.Walk`, neither falling). Times in s,
+        chain states in rad and rad/s.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        max |Δφ| within each step and max |Δ state| after each impact (log scale) against
+        walker A's time (s).
+    """
     fig = new_figure(9.0, 4.6)
     ax = fig.add_subplot()
     for k, (label, wa, ta, wb, tb, walk_a, walk_b) in enumerate(pairs):
@@ -1088,8 +1368,8 @@ def difference_figure(pairs: Sequence[tuple[str, Walker, list, Walker, list, Wal
             )
         ti = np.cumsum([s.time for s in walk_a.steps])
         dy = [
-            max(float(np.max(np.abs(sa.y_next - sb.y_next))), DIFF_FLOOR)
-            for sa, sb in zip(walk_a.steps, walk_b.steps, strict=False)
+            max(float(np.max(np.abs(_y_next(sa) - _y_next(sb)))), DIFF_FLOOR)
+            for sa, sb in zip(walk_a.steps, walk_b.steps, strict=False)  # steps both have
         ]
         ax.plot(
             ti[: len(dy)],
@@ -1120,8 +1400,36 @@ def _short(w: Walker, name: str) -> Walker:
 
 
 def section_compare(
-    out: Out, base: Walker, exact: Walker, near: Walker, base_gait: cyc.Cycle, searches: dict
-) -> tuple[Section, dict]:
+    out: Out,
+    base: Walker,
+    exact: Walker,
+    near: Walker,
+    base_gait: cyc.Cycle,
+    searches: dict[str, cyc.CycleSearch],
+) -> tuple[Section, dict[str, Any]]:
+    """The asymmetric walkers against the base walker (Fig 3.8, Table 3.5, Fig 3.9).
+
+    Parameters
+    ----------
+    out : Out
+        Where the section's files go.
+    base : passym.walkers.model.Walker
+        The symmetric base walker.
+    exact : passym.walkers.model.Walker
+        Its exact asymmetric match (``asymmetric.toml``).
+    near : passym.walkers.model.Walker
+        The near match (``asymmetric_near.toml``, the exact one rounded).
+    base_gait : passym.walkers.cycle.Cycle
+        The base walker's stable gait, from which all three walk.
+    searches : dict of str to passym.walkers.cycle.CycleSearch
+        The gaits found for each walker, under ``"base"``, ``"exact"`` and ``"near"``.
+
+    Returns
+    -------
+    tuple of (Section, dict of str to object)
+        The section and its summary: the KMC comparisons, the largest walk differences,
+        Table 3.5 (ours beside the printed %) and each walker's own stable gait.
+    """
     out.progress("walkers: asymmetric walkers against the base walker")
     sec = Section(
         "Asymmetric walkers against the base walker (Fig 3.8, Table 3.5, Fig 3.9)",
@@ -1163,7 +1471,7 @@ def section_compare(
         compare_walkers(base, near, tol=1e-9).matched,
     )
     rows = []
-    for re_, rn in zip(ce.rows, cn.rows, strict=False):
+    for re_, rn in zip(ce.rows, cn.rows, strict=True):
         unit = "kg·m²" if ".M" in re_.name else "kg·m"
         rows.append(
             [
@@ -1178,6 +1486,18 @@ def section_compare(
         )
 
     def yn(b: bool) -> str:
+        """Yes or no.
+
+        Parameters
+        ----------
+        b : bool
+            The flag.
+
+        Returns
+        -------
+        str
+            ``"yes"`` or ``"no"``.
+        """
         return "yes" if b else "no"
 
     sec.sub(
@@ -1426,7 +1746,33 @@ def section_sweep(
     bm: basin_mod.BasinMap,
     n_slopes: int,
     grid: tuple[int, int],
-) -> tuple[Section, dict]:
+) -> tuple[Section, dict[str, Any]]:
+    """The classic walker over slopes (bifurcation diagram, Floquet multipliers) and a basin.
+
+    Parameters
+    ----------
+    out : Out
+        Where the section's files go.
+    classic : passym.walkers.model.Walker
+        The classic compass-gait walker.
+    gait : passym.walkers.cycle.Cycle
+        Its stable gait at its own slope.
+    res : passym.walkers.sweep.SweepResult
+        The sweep over slopes (with its diagram).
+    bm : passym.walkers.basin.BasinMap
+        The basin of attraction of ``gait``.
+    n_slopes : int
+        Number of slopes swept.
+    grid : tuple of (int, int)
+        Size of the basin's grid.
+
+    Returns
+    -------
+    tuple of (Section, dict of str to object)
+        The section and its summary: the slope range, the period doubling and loss of
+        stability (deg), the first slopes with period two, chaos and a fall, and the
+        basin's class fractions.
+    """
     out.progress("walkers: bifurcation diagram and basin")
     sec = Section("The classic walker over slopes; basin of attraction", id="walkers-sweep")
     sec.add(
@@ -1435,7 +1781,8 @@ def section_sweep(
             "basin axes: post-impact stance angle (rad) and rate (rad/s)."
         )
     )
-    cont, dia = res.continuation, res.diagram
+    # the sweep records a diagram (n_record > 0)
+    cont, dia = res.continuation, cast(wsweep.Diagram, res.diagram)
     pd = res.period_doubling
     loss = res.loss_of_stability
     sec.add(
@@ -1461,9 +1808,9 @@ def section_sweep(
     )
     n = dia.distinct(1e-5)
     deg = np.degrees(dia.slopes)
-    first2 = next((float(d) for d, k in zip(deg, n, strict=False) if k == 2), math.nan)
-    chaos = next((float(d) for d, k in zip(deg, n, strict=False) if k > 4), math.nan)
-    fell = next((float(d) for d, f in zip(deg, dia.fell, strict=False) if f), math.nan)
+    first2 = next((float(d) for d, k in zip(deg, n, strict=True) if k == 2), math.nan)
+    chaos = next((float(d) for d, k in zip(deg, n, strict=True) if k > 4), math.nan)
+    fell = next((float(d) for d, f in zip(deg, dia.fell, strict=True) if f), math.nan)
     rows = [
         [
             "first period doubling (continuation)",
@@ -1564,7 +1911,29 @@ def section_sweep(
 
 # -- 5. animation --------------------------------------------------------------------------------
 def gif_figure(gif: bytes, caption: str, href: str, alt: str) -> Markup:
-    """An embedded GIF (base64 data URI) with a caption and a link to the file."""
+    """An embedded GIF (base64 data URI) with a caption and a link to the file.
+
+    Parameters
+    ----------
+    gif : bytes
+        The GIF file's content.
+    caption : str
+        Figure caption; the link follows it.
+    href : str
+        Link to the GIF file (relative to the report).
+    alt : str
+        Alternative text.
+
+    Returns
+    -------
+    Markup
+        The ``<figure>`` element.
+
+    Raises
+    ------
+    ValueError
+        If ``gif`` does not start with a GIF signature.
+    """
     if not gif.startswith((b"GIF87a", b"GIF89a")):
         raise ValueError("not GIF data")
     uri = "data:image/gif;base64," + base64.b64encode(gif).decode("ascii")
@@ -1577,7 +1946,32 @@ def gif_figure(gif: bytes, caption: str, href: str, alt: str) -> Markup:
 
 def section_animation(
     out: Out, base: Walker, gait: cyc.Cycle, steps: int, fps: float
-) -> tuple[Section, dict]:
+) -> tuple[Section, dict[str, Any]]:
+    """An animation of the base walker on its gait (GIF, embedded) and a still frame.
+
+    Parameters
+    ----------
+    out : Out
+        Where the section's files go.
+    base : passym.walkers.model.Walker
+        The base walker.
+    gait : passym.walkers.cycle.Cycle
+        Its stable gait, from which it walks.
+    steps : int
+        Steps animated.
+    fps : float
+        Frames per second of the GIF (real time).
+
+    Returns
+    -------
+    tuple of (Section, dict of str to object)
+        The section and its summary: the GIF's file, size in bytes, steps and fps.
+
+    Raises
+    ------
+    RuntimeError
+        If the GIF is larger than :data:`MAX_GIF_BYTES`.
+    """
     out.progress("walkers: animation")
     sec = Section("Animation", id="walkers-animation")
     sec.add(
@@ -1661,6 +2055,21 @@ def build(out_root: Path, progress: Progress | None = None, *, quick: bool = Fal
 
     ``quick`` builds a reduced version (fewer slopes, a coarse basin, a shorter and sparser
     animation) for tests; the published values, the KMC algebra and Table 3.5 are the same.
+
+    Parameters
+    ----------
+    out_root : pathlib.Path
+        The report folder; the chapter's files go to ``out_root/walkers``.
+    progress : callable, optional
+        ``progress(message)`` called at each stage.
+    quick : bool, optional
+        Build the reduced version.
+
+    Returns
+    -------
+    passym.report.html.Chapter
+        The chapter's section and its JSON-ready summary (published gaits, base walker,
+        KMCs, matching, printed formulas, comparison, sweep, animation, timings in s).
     """
     out = Out(Path(out_root), progress or (lambda _msg: None))
     out.dir.mkdir(parents=True, exist_ok=True)
@@ -1698,7 +2107,7 @@ def build(out_root: Path, progress: Progress | None = None, *, quick: bool = Fal
     timings["sweep_s"] = time.perf_counter() - t1
 
     chapter = Section("Passive dynamic walkers (thesis §3.2)", [_overview()], id="walkers")
-    summary: dict = {"quick": quick}
+    summary: dict[str, Any] = {"quick": quick}
     sec, summary["published"] = section_published(
         out, classic, simplest, searches, res.period_doubling, simplest_cont
     )
