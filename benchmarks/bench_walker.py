@@ -17,7 +17,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description="walker-steps/s: batch kernel vs solve_ivp")
     ap.add_argument("--out", type=Path, default=Path("benchmarks/results/walker.json"))
     ap.add_argument("--seconds", type=float, default=2.0, help="time budget per measurement")
-    ap.add_argument("--starts", type=int, default=64, help="starts per batch call")
+    ap.add_argument("--starts", type=int, default=128, help="starts per batch call")
     ap.add_argument("--steps", type=int, default=20, help="steps per walk")
     args = ap.parse_args()
     text = json.dumps(run(seconds=args.seconds, starts=args.starts, steps=args.steps), indent=2)

@@ -17,10 +17,13 @@ import numba
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from ..chains.simulate import chain_rhs
 from ..walkers import batch, gait
-from ..walkers.contact import MIDSTANCE_FRACTION, impact
+from ..walkers.contact import MIDSTANCE_FRACTION, guard_heelstrike, guard_midstance, impact
 from ..walkers.io import load_walker
+from ..walkers.lanes import DEFAULT_LANES
 from ..walkers.model import LEFT, other
+from ..walkers.stepper import guard_emerge
 
 RTOL = 1e-9
 START = (0.27102868, -1.09219706, -0.37730951)  # the classic gait's post-impact state
@@ -149,27 +152,65 @@ def timed(fn, min_seconds: float):
     return best, calls
 
 
-def run(*, seconds: float = 2.0, starts: int = 64, steps: int = 20) -> dict:
-    """Measure both routes (one core, then the kernel on two threads); a JSON-ready dict."""
+def run(*, seconds: float = 2.0, starts: int = 128, steps: int = 20) -> dict[str, object]:
+    """Measure every route in one run; a JSON-ready dict.
+
+    Routes, all on one core unless stated, all DOP853 at rtol 1e-9 with the same step rule:
+    the lanes kernel (the default of :func:`passym.walkers.batch.run_batch`; also on two
+    threads), the scalar kernel with the specialised two-link RHS, the scalar kernel with the
+    general chain RHS (what every chain uses), and ``solve_ivp`` with Python events.
+
+    Parameters
+    ----------
+    seconds : float
+        Time budget per measurement (s); each route runs at least three times, the best
+        time counts.
+    starts : int
+        Walks per batch call.
+    steps : int
+        Steps per walk.
+
+    Returns
+    -------
+    dict
+        Rates in walker-steps per second (``*_steps_per_s``), ``ratio`` = lanes kernel on
+        one core / solve_ivp, the lanes used, and the largest difference between the kernel
+        and the solve_ivp route (step times s, lengths m, post-impact states rad and rad/s).
+    """
     w = load_walker(files("passym") / "examples" / "walkers" / "classic.toml")
     y0 = gait.start_state(w, LEFT, *START)
     K, N = steps, starts
     pk = batch.pack_walkers(w)
     Y = np.repeat(y0[None], N, axis=0)
     threads = numba.get_num_threads()
+    wi = np.zeros(N, dtype=np.int64)
+    no_targets = np.zeros((1, 0, 5))
 
-    def run_kernel(parallel: bool):
-        return batch.run_batch(pk, Y, steps=K, rtol=RTOL, parallel=parallel)
+    def lanes(parallel: bool) -> batch.BatchResult:
+        return batch.run_batch(pk, Y, steps=K, rtol=RTOL, parallel=parallel, kernel="lanes")
+
+    def scalar() -> batch.BatchResult:
+        return batch.run_batch(pk, Y, steps=K, rtol=RTOL, parallel=False, kernel="scalar")
+
+    def scalar_general() -> object:  # the kernel as every chain uses it (any n, torques)
+        return batch.batch_walk_serial(
+            chain_rhs, guard_midstance, guard_heelstrike, guard_emerge, pk.P, pk.parts,
+            pk.legs, wi, wi, Y, K, 5.0, RTOL, no_targets, 0.0,
+        )  # fmt: skip
 
     try:
         numba.set_num_threads(1)  # one core
-        r = run_kernel(False)  # warm (cache load)
+        r = lanes(False)  # warm (cache load)
         assert (r.n_done == K).all()
-        t_kernel, _ = timed(lambda: run_kernel(False), seconds)
+        rs = scalar()
+        scalar_general()
+        t_lanes, _ = timed(lambda: lanes(False), seconds)
+        t_scalar, _ = timed(scalar, seconds)
+        t_general, _ = timed(scalar_general, seconds)
         two = min(2, numba.config.NUMBA_NUM_THREADS)
         numba.set_num_threads(two)
-        run_kernel(True)
-        t_kernel2, _ = timed(lambda: run_kernel(True), seconds)
+        lanes(True)
+        t_lanes2, _ = timed(lambda: lanes(True), seconds)
     finally:
         numba.set_num_threads(threads)
 
@@ -181,7 +222,8 @@ def run(*, seconds: float = 2.0, starts: int = 64, steps: int = 20) -> dict:
     d_time = max(abs(ref[k][0] - r.time[0, k]) for k in range(K))
     d_len = max(abs(ref[k][1] - r.length[0, k]) for k in range(K))
     d_state = max(float(np.max(np.abs(ref[k][2] - r.y_next[0, k]))) for k in range(K))
-    kernel_rate = N * K / t_kernel
+    d_scalar = float(np.max(np.abs(rs.y_next - r.y_next)))
+    kernel_rate = N * K / t_lanes
     py_rate = K / t_py
     return {
         "benchmark": "walker",
@@ -192,16 +234,26 @@ def run(*, seconds: float = 2.0, starts: int = 64, steps: int = 20) -> dict:
         "atol": RTOL * 1e-2,
         "steps_per_walk": K,
         "starts_per_batch": N,
+        "kernel": "lanes",
+        "lanes": DEFAULT_LANES,
         "kernel_steps_per_s": kernel_rate,
-        "kernel_steps_per_s_2cores": N * K / t_kernel2,
+        "kernel_steps_per_s_2cores": N * K / t_lanes2,
         "kernel_threads_2cores": two,
+        "scalar_kernel_steps_per_s": N * K / t_scalar,
+        "scalar_general_rhs_steps_per_s": N * K / t_general,
         "solve_ivp_steps_per_s": py_rate,
         "ratio": kernel_rate / py_rate,
+        "ratio_scalar": N * K / t_scalar / py_rate,
+        "lanes_over_scalar": t_scalar / t_lanes,
+        "two_cores_over_one": t_lanes / t_lanes2,
+        "c_reference_steps_per_s": 70_000,
         "max_error_vs_reference": max(d_time, d_len, d_state),
         "max_step_time_difference_s": d_time,
         "max_step_length_difference_m": d_len,
         "max_post_impact_state_difference": d_state,
-        "note": "one core unless stated; both routes use DOP853 at the same tolerances and "
-        "locate events on the dense output; the differences are the two codes' "
-        "rounding and root-finding",
+        "max_lanes_vs_scalar_difference": d_scalar,
+        "note": "one core unless stated; all routes use DOP853 at the same tolerances and "
+        "locate events on the dense output; the differences are the codes' rounding and "
+        "root-finding; c_reference is the issue's figure for a plain C implementation on "
+        "this machine, not measured here",
     }

@@ -20,7 +20,7 @@ def walker(
     ),
     json_out: bool = typer.Option(False, "--json", help="Print JSON."),
 ) -> None:
-    """Walker-steps per second of the batch kernel (1 and 2 cores) vs solve_ivp, rtol 1e-9."""
+    """Walker-steps per second of the batch kernels (1 and 2 cores) vs solve_ivp, rtol 1e-9."""
     from ..bench.walker import run
 
     result = run(seconds=seconds)
@@ -30,6 +30,8 @@ def walker(
     for key in (
         "kernel_steps_per_s",
         "kernel_steps_per_s_2cores",
+        "scalar_kernel_steps_per_s",
+        "scalar_general_rhs_steps_per_s",
         "solve_ivp_steps_per_s",
         "ratio",
         "rtol",
