@@ -350,7 +350,8 @@ class Diagram:
     stance : numpy.ndarray of int, shape (n, n_record)
         Stance leg of each recorded step: 0 left, 1 right, −1 where the walker fell.
     fell : numpy.ndarray of bool, shape (n,)
-        True where every start at that slope fell.
+        True where no start at that slope walked all ``n_transient + n_record`` steps
+        (each fell, or was off the section).
     n_transient : int
         Steps walked before recording began.
     """
