@@ -6,23 +6,19 @@ peek out either side, in front of a cluttered wall; the camera adds motion blur 
 frame interval), sensor noise and optionally JPEG compression, and the frames go into a
 video file through OpenCV's ``VideoWriter``.
 
-Geometry
---------
-Image coordinates are pixels, x to the right and y **down**; the chain convention (angles
+Notes
+-----
+**Geometry.** Image coordinates are pixels, x to the right and y **down**; the chain convention (angles
 from the downward vertical, counter-clockwise positive) is what a camera sees with image y
 up. A point at chain coordinates (X, Y) (m, Y up) is drawn at pixel
 ``(px + s·X, py − s·Y)`` with ``s`` px/m, so a link at angle θ points along image
 direction ``(sin θ, cos θ)`` and ``θ = atan2(Δx, Δy)`` in image coordinates.
 
-Timing
-------
-Frame ``k`` is exposed around ``t_k = k / fps`` (mid-exposure). The chain is held at θ0 until
+**Timing.** Frame ``k`` is exposed around ``t_k = k / fps`` (mid-exposure). The chain is held at θ0 until
 ``hold`` seconds, then released from rest (or with ω0 when ``hold`` is 0). The true angles
 returned are those at each frame's mid-exposure time.
 
-Codecs
-------
-``codec="auto"`` picks MJPG for ``.avi``, mp4v for ``.mp4`` and the lossless FFV1 for
+**Codecs.** ``codec="auto"`` picks MJPG for ``.avi``, mp4v for ``.mp4`` and the lossless FFV1 for
 ``.mkv``; any FourCC the OpenCV build writes may be named instead. Every file is read back
 after writing, so a codec this build cannot round-trip is refused rather than leaving an
 unreadable video.
@@ -33,11 +29,14 @@ from __future__ import annotations
 import math
 import os
 import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, cast
 
 import cv2
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.interpolate import CubicHermiteSpline
 
 from ..chains.model import Chain
@@ -63,14 +62,47 @@ AUTO_CODEC = {".avi": "MJPG", ".mp4": "mp4v", ".mkv": "FFV1"}
 
 
 def hsv_to_bgr(hue_deg: float, sat: int, val: int) -> tuple[int, int, int]:
-    """One HSV colour (hue in degrees, S and V 0-255) as an 8-bit BGR triple."""
+    """One HSV colour (hue in degrees, S and V 0-255) as an 8-bit BGR triple.
+
+    Parameters
+    ----------
+    hue_deg : float
+        Hue (degrees, 0-360).
+    sat : int
+        Saturation (0-255).
+    val : int
+        Value (0-255).
+
+    Returns
+    -------
+    tuple of int
+        ``(blue, green, red)``, each 0-255.
+    """
     px = np.array([[[int(round(hue_deg / 2.0)) % 180, sat, val]]], dtype=np.uint8)
     b, g, r = cv2.cvtColor(px, cv2.COLOR_HSV2BGR)[0, 0]
     return int(b), int(g), int(r)
 
 
 def colour_bgr(name: str, source: str = "--colours") -> tuple[int, int, int]:
-    """BGR of a named colour (see :data:`COLOURS`); an unknown name is an InputError."""
+    """BGR of a named colour (see :data:`COLOURS`); an unknown name is an InputError.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`COLOURS` (case and surrounding spaces ignored).
+    source : str, optional
+        Names the input in error messages.
+
+    Returns
+    -------
+    tuple of int
+        ``(blue, green, red)``, each 0-255.
+
+    Raises
+    ------
+    InputError
+        If the name is not in :data:`COLOURS`.
+    """
     key = name.strip().lower()
     if key not in COLOURS:
         raise InputError(source, name, f"unknown colour (use one of {', '.join(COLOURS)})")
@@ -83,22 +115,43 @@ class RenderSettings:
 
     Attributes
     ----------
-    fps : frames per second (the thesis filmed at 50).
-    size : (width, height) of the frames, px.
-    scale : px per metre; ``None`` fits the chain's reach into 42 % of the smaller side.
-    pivot : pivot position (x, y) in px, y down; ``None`` puts it at (W/2, 0.45 H).
-    colours : one colour name per link (see :data:`COLOURS`).
-    link_width : width of the coloured bars, px.
-    clutter : number of background objects (desaturated, so they never match a link colour).
-    noise : standard deviation of the Gaussian sensor noise, 8-bit levels.
-    exposure : shutter-open fraction of the frame interval (0 = no motion blur).
-    blur_samples : sub-frames averaged over the exposure when ``exposure`` > 0.
-    jpeg_quality : re-encode each frame as JPEG at this quality (1-100) before writing.
-    supersample : frames are drawn this many times larger and reduced (anti-aliasing).
-    occluder : a grey board (x0, y0, x1, y1) px drawn in front of the chain.
-    hold : seconds the chain is held at θ0 before release.
-    codec : FourCC or ``"auto"`` (see the module docstring).
-    seed : random seed of the clutter and the noise.
+    fps : float
+        Frames per second (the thesis filmed at 50).
+    size : tuple of int
+        (width, height) of the frames, px.
+    scale : float or None
+        px per metre; ``None`` fits the chain's reach into 42 % of the smaller side.
+    pivot : tuple of float or None
+        Pivot position (x, y) in px, y down; ``None`` puts it at (W/2, 0.45 H).
+    colours : tuple of str
+        One colour name per link (see :data:`COLOURS`).
+    link_width : float
+        Width of the coloured bars, px.
+    clutter : int
+        Number of background objects (desaturated, so they never match a link colour).
+    noise : float
+        Standard deviation of the Gaussian sensor noise, 8-bit levels.
+    exposure : float
+        Shutter-open fraction of the frame interval (0 = no motion blur).
+    blur_samples : int
+        Sub-frames averaged over the exposure when ``exposure`` > 0.
+    jpeg_quality : int or None
+        Re-encode each frame as JPEG at this quality (1-100) before writing.
+    supersample : int
+        Frames are drawn this many times larger and reduced (anti-aliasing), 1-8.
+    occluder : tuple of float or None
+        A grey board (x0, y0, x1, y1) px drawn in front of the chain.
+    hold : float
+        Seconds the chain is held at θ0 before release.
+    codec : str
+        FourCC or ``"auto"`` (see the module docstring).
+    seed : int
+        Random seed of the clutter and the noise.
+
+    Raises
+    ------
+    InputError
+        If a setting is out of range or a colour unknown.
     """
 
     fps: float = 50.0
@@ -142,7 +195,31 @@ class RenderSettings:
 
 @dataclass(frozen=True, eq=False)
 class RenderResult:
-    """What was rendered: the file, the true angles per frame and the picture's geometry."""
+    """What was rendered: the file, the true angles per frame and the picture's geometry.
+
+    Attributes
+    ----------
+    path : pathlib.Path
+        The video written.
+    t : numpy.ndarray, shape (frames,)
+        Mid-exposure time of each frame (s).
+    theta : numpy.ndarray, shape (frames, n)
+        True absolute angles (rad, chain convention) at those times.
+    release_time : float
+        Time of the release (s).
+    pivot : tuple of float
+        Pivot (x, y) in px, y down.
+    scale : float
+        px per metre.
+    joint_px : tuple of float
+        Pivot-to-joint length of each non-last link (px).
+    colours : tuple of str
+        Colour name of each link.
+    codec : str
+        FourCC written.
+    settings : RenderSettings
+        The settings used.
+    """
 
     path: Path
     t: np.ndarray  # (frames,) s, mid-exposure time of each frame
@@ -157,9 +234,24 @@ class RenderResult:
 
     @property
     def frames(self) -> int:
+        """Number of frames.
+
+        Returns
+        -------
+        int
+            ``t.size``.
+        """
         return int(self.t.size)
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
+        """The render as a JSON-ready mapping.
+
+        Returns
+        -------
+        dict of str to object
+            Video path, frames, fps, size (px), codec, pivot (px), scale (px/m), joint
+            lengths (px), colours and release time (s).
+        """
         return {
             "video": str(self.path),
             "frames": self.frames,
@@ -174,12 +266,18 @@ class RenderResult:
         }
 
     def truth_csv(self) -> str:
-        """CSV text ``t,theta1..`` (s, rad) of the true angles, one row per frame."""
+        """CSV text ``t,theta1..`` (s, rad) of the true angles, one row per frame.
+
+        Returns
+        -------
+        str
+            The CSV text, header first.
+        """
         n = self.theta.shape[1]
         head = ",".join(["t"] + [f"theta{i + 1}" for i in range(n)])
         rows = [
             ",".join(f"{v:.12g}" for v in (t, *th))
-            for t, th in zip(self.t, self.theta, strict=False)
+            for t, th in zip(self.t, self.theta, strict=True)
         ]
         return head + "\n" + "\n".join(rows) + "\n"
 
@@ -187,18 +285,42 @@ class RenderResult:
 # -- the motion ------------------------------------------------------------------------------
 def angle_function(
     chain: Chain,
-    theta0,
-    omega0=None,
+    theta0: ArrayLike,
+    omega0: ArrayLike | None = None,
     *,
     duration: float,
     hold: float = 0.0,
     torque: TorqueModel = PASSIVE,
-):
+) -> Callable[[ArrayLike], np.ndarray]:
     """θ(t) (rad) for any times in [0, duration]: held at θ0 until ``hold``, then simulated.
 
-    Returns a callable mapping an array of times (s) to angles of shape (len(t), n). The
-    simulation is sampled at 1 kHz and interpolated with cubic Hermite splines on (θ, θ̇),
-    whose error (~h⁴θ⁽⁴⁾/384) is far below a pixel.
+    The simulation is sampled at 1 kHz and interpolated with cubic Hermite splines on
+    (θ, θ̇), whose error (~h⁴θ⁽⁴⁾/384) is far below a pixel.
+
+    Parameters
+    ----------
+    chain : Chain
+        The chain, ``n`` links.
+    theta0 : array_like, shape (n,)
+        Release angles (rad).
+    omega0 : array_like, shape (n,), optional
+        Release rates (rad/s); default zero.
+    duration : float
+        Span covered (s).
+    hold : float, optional
+        Time the chain is held at θ0 before release (s).
+    torque : TorqueModel, optional
+        Joint torques; default passive.
+
+    Returns
+    -------
+    callable
+        Maps an array of times (s) to angles of shape (len(t), n) (rad).
+
+    Raises
+    ------
+    InputError
+        If the simulation fails.
     """
     n = chain.n
     th0 = np.broadcast_to(np.asarray(theta0, float), (n,)).copy()
@@ -208,7 +330,7 @@ def angle_function(
         raise InputError("simulation", "", f"failed: {tr.message}")
     spline = CubicHermiteSpline(tr.t, tr.theta, tr.omega, axis=0)
 
-    def theta_at(times) -> np.ndarray:
+    def _theta_at(times: ArrayLike) -> np.ndarray:
         tt = np.atleast_1d(np.asarray(times, float)) - hold
         out = np.empty((tt.size, n))
         before = tt <= 0
@@ -217,7 +339,7 @@ def angle_function(
             out[~before] = spline(np.clip(tt[~before], 0.0, tr.t[-1]))
         return out
 
-    return theta_at
+    return _theta_at
 
 
 # -- drawing ---------------------------------------------------------------------------------
@@ -226,7 +348,8 @@ def _reach(chain: Chain) -> tuple[list[float], float]:
     lengths = []
     for i, link in enumerate(chain.links):
         if i < chain.n - 1:
-            lengths.append(float(link.length))
+            # Chain guarantees every link but the last a length
+            lengths.append(float(cast(float, link.length)))
         else:
             far = [p.along for p in link.masses] + ([link.rod.length] if link.rod else [])
             lengths.append(max(far) * 1.08 if far else 0.05)
@@ -276,7 +399,7 @@ def _pt(x: float, y: float) -> tuple[int, int]:
     return int(round(x * _ONE)), int(round(y * _ONE))
 
 
-def _chain_points(chain: Chain, theta: np.ndarray, geo: dict) -> list[np.ndarray]:
+def _chain_points(chain: Chain, theta: np.ndarray, geo: dict[str, Any]) -> list[np.ndarray]:
     """Pivot, joints and far end of the chain at ``theta``, output px (y down)."""
     p = np.array(geo["pivot"], float)
     pts = [p]
@@ -287,7 +410,11 @@ def _chain_points(chain: Chain, theta: np.ndarray, geo: dict) -> list[np.ndarray
 
 
 def _draw_chain(
-    img: np.ndarray, chain: Chain, theta: np.ndarray, geo: dict, origin: tuple[int, int] = (0, 0)
+    img: np.ndarray,
+    chain: Chain,
+    theta: np.ndarray,
+    geo: dict[str, Any],
+    origin: tuple[int, int] = (0, 0),
 ) -> None:
     """Draw the chain at ``theta`` onto ``img``, a supersampled canvas whose top-left corner is
     at supersampled pixel ``origin`` of the full frame (in place).
@@ -302,7 +429,8 @@ def _draw_chain(
     p0 = np.array(geo["pivot"], float) * ss - o
     p = p0.copy()
     heaviest = max((q.mass for link in chain.links for q in link.masses), default=1.0)
-    joints, segments = [], []
+    joints: list[np.ndarray] = []
+    segments: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
     for i, th in enumerate(theta):
         u = np.array([math.sin(th), math.cos(th)])  # image direction (y down)
         end = p + geo["lengths"][i] * s * u
@@ -311,12 +439,12 @@ def _draw_chain(
             joints.append(end.copy())
             p = end
     # lead weights sit on the back of the links: dark discs peeking out either side of the bar
-    for (a, _, u), link in zip(segments, chain.links, strict=False):
+    for (a, _, u), link in zip(segments, chain.links, strict=True):
         for q in link.masses:
             c = a + q.along * s * u + q.across * s * np.array([u[1], -u[0]])
             r = width * (0.55 + 0.3 * math.sqrt(q.mass / heaviest))
             cv2.circle(img, _pt(*c), int(round(r * _ONE)), (55, 55, 60), -1, cv2.LINE_AA, _SHIFT)
-    for (a, b, _), bgr in zip(segments, geo["bgr"], strict=False):
+    for (a, b, _), bgr in zip(segments, geo["bgr"], strict=True):
         cv2.line(img, _pt(*a), _pt(*b), bgr, max(1, int(round(width))), cv2.LINE_AA, _SHIFT)
     for j in joints:  # the small bearing between links
         cv2.circle(
@@ -328,7 +456,7 @@ def _draw_chain(
     _draw_occluder(img, geo, o)
 
 
-def _draw_occluder(img: np.ndarray, geo: dict, o: np.ndarray | None = None) -> None:
+def _draw_occluder(img: np.ndarray, geo: dict[str, Any], o: np.ndarray | None = None) -> None:
     if o is None:
         o = np.full(2, -(geo["ss"] - 1) / 2.0)
     if geo["occluder"] is not None:
@@ -353,7 +481,9 @@ def _box(points: np.ndarray, pad: float, w: int, h: int) -> tuple[int, int, int,
     return x0, y0, max(x1, x0 + 1), max(y1, y0 + 1)
 
 
-def _open_writer(path: Path, codec: str, fps: float, size: tuple[int, int]):
+def _open_writer(
+    path: Path, codec: str, fps: float, size: tuple[int, int]
+) -> tuple[cv2.VideoWriter, Path, str]:
     ext = path.suffix.lower()
     fourcc = AUTO_CODEC.get(ext) if codec == "auto" else codec
     if fourcc is None:
@@ -368,7 +498,7 @@ def _open_writer(path: Path, codec: str, fps: float, size: tuple[int, int]):
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=ext, dir=path.parent)
     os.close(fd)
-    writer = cv2.VideoWriter(tmp, cv2.VideoWriter_fourcc(*fourcc), float(fps), size)
+    writer = cv2.VideoWriter(tmp, cv2.VideoWriter.fourcc(*fourcc), float(fps), size)
     if not writer.isOpened():
         os.unlink(tmp)
         raise InputError(
@@ -397,18 +527,45 @@ def _check_readable(tmp: Path, frames: int, path: Path, fourcc: str) -> None:
 
 def render_video(
     chain: Chain,
-    theta0,
-    out,
+    theta0: ArrayLike,
+    out: str | os.PathLike[str],
     *,
     duration: float,
-    omega0=None,
+    omega0: ArrayLike | None = None,
     settings: RenderSettings = RenderSettings(),
     torque: TorqueModel = PASSIVE,
 ) -> RenderResult:
     """Simulate ``chain`` from θ0 (rad) and film it into ``out`` (see the module docstring).
 
-    Returns the true angles at each frame's mid-exposure time with the picture's geometry.
     The file is written to a temporary sibling, read back, then moved into place.
+
+    Parameters
+    ----------
+    chain : Chain
+        The chain, ``n`` links.
+    theta0 : array_like, shape (n,)
+        Release angles (rad).
+    out : str or os.PathLike
+        The video file (``.avi``, ``.mp4``, ``.mkv`` with ``codec="auto"``).
+    duration : float
+        Length of the video (s).
+    omega0 : array_like, shape (n,), optional
+        Release rates (rad/s); default zero.
+    settings : RenderSettings, optional
+        How the footage looks.
+    torque : TorqueModel, optional
+        Joint torques; default passive.
+
+    Returns
+    -------
+    RenderResult
+        The true angles at each frame's mid-exposure time with the picture's geometry.
+
+    Raises
+    ------
+    InputError
+        On a bad duration or colours, a failed simulation, or a codec this OpenCV build
+        cannot write or read back.
     """
     out = Path(out)
     st = settings
@@ -424,7 +581,7 @@ def render_video(
     lengths, reach = _reach(chain)
     scale = st.scale if st.scale is not None else 0.42 * min(w, h) / reach
     pivot = st.pivot if st.pivot is not None else (w / 2.0, 0.45 * h)
-    geo = {
+    geo: dict[str, Any] = {
         "ss": st.supersample,
         "scale": scale,
         "width": st.link_width,
@@ -464,16 +621,18 @@ def render_video(
                 canvas = crop.copy()
                 _draw_chain(canvas, chain, th, geo, (x0 * ss, y0 * ss))
                 acc += canvas
-            frame = bg_small.copy()
+            frame: np.ndarray = bg_small.copy()
             frame[y0:y1, x0:x1] = cv2.resize(
                 acc / len(sub), (x1 - x0, y1 - y0), interpolation=cv2.INTER_AREA
             )
             if st.noise > 0:
-                cv2.randn(noise, 0.0, float(st.noise))
+                # OpenCV takes scalars for mean and stddev; its stubs only list arrays
+                cv2.randn(noise, 0.0, float(st.noise))  # type: ignore[call-overload]
             frame = cv2.add(frame, noise, dtype=cv2.CV_8U)  # rounds and saturates to 0..255
             if st.jpeg_quality is not None:
                 ok, buf = cv2.imencode(".jpg", frame, [cv2.IMWRITE_JPEG_QUALITY, st.jpeg_quality])
-                frame = cv2.imdecode(buf, cv2.IMREAD_COLOR)
+                # decoding the JPEG just encoded gives an image (the stubs allow None)
+                frame = cast(np.ndarray, cv2.imdecode(buf, cv2.IMREAD_COLOR))
             writer.write(frame)
     except BaseException:
         writer.release()

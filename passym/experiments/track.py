@@ -1,7 +1,9 @@
 """Track coloured pendulum links in a video: each link's angle per frame from its colour.
 
-Method
-------
+Notes
+-----
+**Method.**
+
 1. Every frame is converted to HSV and each link's colour window is thresholded
    (:class:`ColourRange`; red wraps around hue 0). A 3×3 opening removes speckle, and
    connected pieces smaller than ``min_pixels`` or than 10 % of the largest piece are dropped.
@@ -42,11 +44,14 @@ import math
 import os
 import re
 import tempfile
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Any
 
 import cv2
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.errors import InputError
 from ..core.files import write_atomic
@@ -58,7 +63,19 @@ SAT_MIN, VAL_MIN = 90, 60  # 0-255; clutter and motion-blurred edges below these
 
 @dataclass(frozen=True)
 class ColourRange:
-    """An HSV window: hue in degrees (0-360, ``hue_lo > hue_hi`` wraps through 0), S, V 0-255."""
+    """An HSV window: hue in degrees (0-360, ``hue_lo > hue_hi`` wraps through 0), S, V 0-255.
+
+    Attributes
+    ----------
+    name : str
+        The spec it came from (a colour name, ``#rrggbb`` or an explicit window).
+    hue_lo, hue_hi : float
+        Hue window (degrees, 0-360); ``hue_lo > hue_hi`` wraps through 0.
+    sat : tuple of int
+        Saturation window (0-255).
+    val : tuple of int
+        Value window (0-255).
+    """
 
     name: str
     hue_lo: float
@@ -67,19 +84,37 @@ class ColourRange:
     val: tuple[int, int] = (VAL_MIN, 255)
 
     def mask(self, hsv: np.ndarray) -> np.ndarray:
-        """uint8 mask (255 inside) of an OpenCV HSV image (H in 0-179)."""
+        """uint8 mask (255 inside) of an OpenCV HSV image (H in 0-179).
+
+        Parameters
+        ----------
+        hsv : numpy.ndarray of uint8, shape (h, w, 3)
+            Image in OpenCV HSV (H 0-179, S and V 0-255).
+
+        Returns
+        -------
+        numpy.ndarray of uint8, shape (h, w)
+            255 where the pixel is inside the window, else 0.
+        """
         lo_h, hi_h = self.hue_lo / 2.0, self.hue_hi / 2.0
 
-        def rng(a: float, b: float) -> np.ndarray:
+        def _rng(a: float, b: float) -> np.ndarray:
             lo = np.array([math.floor(a), self.sat[0], self.val[0]], np.uint8)
             hi = np.array([min(179, math.ceil(b)), self.sat[1], self.val[1]], np.uint8)
             return cv2.inRange(hsv, lo, hi)
 
         if lo_h <= hi_h:
-            return rng(lo_h, hi_h)
-        return cv2.bitwise_or(rng(lo_h, 179.0), rng(0.0, hi_h))
+            return _rng(lo_h, hi_h)
+        return cv2.bitwise_or(_rng(lo_h, 179.0), _rng(0.0, hi_h))
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
+        """The window as a JSON-ready mapping.
+
+        Returns
+        -------
+        dict of str to object
+            ``name``, ``hue_deg`` ([low, high], degrees), ``sat`` and ``val`` (0-255).
+        """
         return {
             "name": self.name,
             "hue_deg": [self.hue_lo, self.hue_hi],
@@ -97,8 +132,27 @@ _EXPLICIT = re.compile(
 
 
 def colour_range(spec: str, source: str = "--links") -> ColourRange:
-    """A colour window from a name (``red``), a picked value (``#c83232``, hue ± 16°) or an
-    explicit window ``h=340..20;s=90..255;v=60..255`` (hue in degrees)."""
+    """A colour window from a name, a picked value or an explicit window.
+
+    Parameters
+    ----------
+    spec : str
+        A name (``red``), a picked value (``#c83232``, hue ± 16°) or an explicit window
+        ``h=340..20;s=90..255;v=60..255`` (hue in degrees).
+    source : str, optional
+        Names the input in error messages.
+
+    Returns
+    -------
+    ColourRange
+        The HSV window.
+
+    Raises
+    ------
+    InputError
+        If ``spec`` is none of these, the picked colour is too grey, or a window is out
+        of range.
+    """
     text = spec.strip().lower()
     if text in COLOURS:
         hue = COLOURS[text][0]
@@ -142,7 +196,26 @@ def colour_range(spec: str, source: str = "--links") -> ColourRange:
     )
 
 
-def colour_ranges(specs, source: str = "--links") -> list[ColourRange]:
+def colour_ranges(specs: str | Sequence[str], source: str = "--links") -> list[ColourRange]:
+    """Colour windows from a comma-separated list or a sequence of specs.
+
+    Parameters
+    ----------
+    specs : str or sequence of str
+        Specs as :func:`colour_range` reads them, e.g. ``"red,blue"``; blank ones skipped.
+    source : str, optional
+        Names the input in error messages.
+
+    Returns
+    -------
+    list of ColourRange
+        One window per spec, in order.
+
+    Raises
+    ------
+    InputError
+        If there is no spec, or one cannot be read.
+    """
     items = [s for s in (specs.split(",") if isinstance(specs, str) else specs) if s.strip()]
     if not items:
         raise InputError(source, "", "give at least one link colour, e.g. red,blue")
@@ -210,10 +283,25 @@ def _major(S: np.ndarray) -> np.ndarray:
 
 
 def axis_angle(px: np.ndarray, p: np.ndarray, r_min: float = 0.0, r_max: float = math.inf) -> float:
-    """Angle (rad, chain convention) of the principal axis of the weighted pixels ``px``
-    (rows x, y, weight) about ``p``, signed toward the blob, using the pixels at distance
-    ``r_min``..``r_max`` from ``p`` (all of them when fewer than 8 fall inside); NaN without
-    pixels."""
+    """Angle (rad, chain convention) of the principal axis of the weighted pixels about ``p``.
+
+    The axis is signed toward the blob and uses the pixels at distance ``r_min``..``r_max``
+    from ``p`` (all of them when fewer than 8 fall inside).
+
+    Parameters
+    ----------
+    px : numpy.ndarray, shape (N, 3)
+        Pixel rows (x, y, weight), image coordinates (px, y down).
+    p : numpy.ndarray, shape (2,)
+        The point the axis goes through (px).
+    r_min, r_max : float, optional
+        Distance window from ``p`` (px).
+
+    Returns
+    -------
+    float
+        ``atan2(dx, dy)`` of the axis (rad, from the downward vertical); NaN without pixels.
+    """
     d = px[:, :2] - p
     w = px[:, 2]
     if r_min > 0 or math.isfinite(r_max):
@@ -230,33 +318,50 @@ def axis_angle(px: np.ndarray, p: np.ndarray, r_min: float = 0.0, r_max: float =
 
 
 # -- pivot and joints -------------------------------------------------------------------------
-def locate_pivot(moments: np.ndarray, valid: np.ndarray) -> tuple[np.ndarray, dict]:
+def locate_pivot(moments: np.ndarray, valid: np.ndarray) -> tuple[np.ndarray, dict[str, Any]]:
     """Least-squares intersection of link 1's axis lines (see the module docstring).
 
-    ``moments`` (frames, 6) of link 1, ``valid`` (frames,) bool. Returns the pivot (x, y) px
-    and diagnostics (lines used, rms distance of the lines from it, the axis angle spread,
-    and the circle-fit centre of the centroids).
+    Parameters
+    ----------
+    moments : numpy.ndarray, shape (frames, 6)
+        Weighted raw moments of link 1 (area, Σx, Σy, Σx², Σxy, Σy²; px).
+    valid : numpy.ndarray of bool, shape (frames,)
+        Frames where link 1 is seen.
+
+    Returns
+    -------
+    pivot : numpy.ndarray, shape (2,)
+        The pivot (x, y) in px, y down.
+    info : dict of str to object
+        Diagnostics: lines used, rms distance of the lines from the pivot (px), the axis
+        angle spread (deg), and the circle-fit centre of the centroids (px).
+
+    Raises
+    ------
+    InputError
+        If too few frames show an elongated link 1, or it turns less than 4°.
     """
     idx = np.flatnonzero(valid)
     if idx.size < 3:
         raise InputError(
             "--pivot", "auto", "too few frames show link 1 to locate the pivot; give it as X,Y (px)"
         )
-    cs, es = [], []
+    cs_l: list[np.ndarray] = []
+    es_l: list[np.ndarray] = []
     for k in idx:
         c, cov = _central(moments[k])
         w, v = np.linalg.eigh(cov)
         if w[1] < 2.0 * max(w[0], 1e-9):  # not elongated: no reliable axis
             continue
-        cs.append(c)
-        es.append(v[:, 1])
-    if len(cs) < 3:
+        cs_l.append(c)
+        es_l.append(v[:, 1])
+    if len(cs_l) < 3:
         raise InputError(
             "--pivot",
             "auto",
             "link 1's blob is not elongated enough to find its axis; give the pivot as X,Y (px)",
         )
-    cs, es = np.array(cs), np.array(es)
+    cs, es = np.array(cs_l), np.array(es_l)
     ang = np.unwrap(2 * np.arctan2(es[:, 0], es[:, 1])) / 2
     spread = float(np.degrees(ang.max() - ang.min()))
     if spread < 4.0:
@@ -294,11 +399,26 @@ def locate_pivot(moments: np.ndarray, valid: np.ndarray) -> tuple[np.ndarray, di
 def refine_pivot(
     moments: np.ndarray, valid: np.ndarray, p0: np.ndarray
 ) -> tuple[np.ndarray, float]:
-    """The point p minimising Σ_k λ_min(S_k(p)): the pixels' summed squared distance from the
-    best line *through p* in each frame (every link-1 axis passes through the pivot).
+    """The point p minimising Σ_k λ_min(S_k(p)).
 
-    ``moments`` (frames, 6) weighted raw moments, ``valid`` (frames,) bool, ``p0`` the start.
-    Returns p and the rms across-axis distance of the pixels (px).
+    That is the pixels' summed squared distance from the best line *through p* in each
+    frame (every link-1 axis passes through the pivot).
+
+    Parameters
+    ----------
+    moments : numpy.ndarray, shape (frames, 6)
+        Weighted raw moments of link 1 (px).
+    valid : numpy.ndarray of bool, shape (frames,)
+        Frames where link 1 is seen.
+    p0 : numpy.ndarray, shape (2,)
+        Starting point (px).
+
+    Returns
+    -------
+    pivot : numpy.ndarray, shape (2,)
+        The refined pivot (px); ``p0`` with fewer than three usable frames.
+    rms : float
+        RMS across-axis distance of the pixels (px; NaN with fewer than three frames).
     """
     from scipy.optimize import minimize
 
@@ -307,7 +427,7 @@ def refine_pivot(
         return p0, float("nan")
     a = m[:, 0]
 
-    def cost(p: np.ndarray) -> float:
+    def _cost(p: np.ndarray) -> float:
         sxx = m[:, 3] - 2 * p[0] * m[:, 1] + a * p[0] ** 2
         sxy = m[:, 4] - p[0] * m[:, 2] - p[1] * m[:, 1] + a * p[0] * p[1]
         syy = m[:, 5] - 2 * p[1] * m[:, 2] + a * p[1] ** 2
@@ -316,10 +436,10 @@ def refine_pivot(
         return float(lam.sum())
 
     res = minimize(
-        cost,
+        _cost,
         np.asarray(p0, float),
         method="Nelder-Mead",
-        options={"xatol": 1e-4, "fatol": 1e-9 * cost(p0), "maxiter": 400},
+        options={"xatol": 1e-4, "fatol": 1e-9 * _cost(p0), "maxiter": 400},
     )
     return res.x, float(math.sqrt(max(res.fun, 0.0) / a.sum()))
 
@@ -331,8 +451,33 @@ def joint_distance(
     pivot_a: np.ndarray,
     valid: np.ndarray,
 ) -> tuple[float, str]:
-    """Pivot-to-joint distance (px) of link a from where link b's axis crosses link a's axis."""
-    est = []
+    """Pivot-to-joint distance (px) of link a from where link b's axis crosses link a's axis.
+
+    Parameters
+    ----------
+    mom_a, mom_b : numpy.ndarray, shape (frames, 6)
+        Weighted raw moments of links a and b (px).
+    theta_a : numpy.ndarray, shape (frames,)
+        Angles of link a (rad).
+    pivot_a : numpy.ndarray, shape (frames, 2)
+        Pivot of link a in each frame (px).
+    valid : numpy.ndarray of bool, shape (frames,)
+        Frames where both links are seen.
+
+    Returns
+    -------
+    distance : float
+        Median pivot-to-joint distance (px).
+    method : str
+        ``"axis crossing"``, or the blob-extent fallback when the axes never cross at
+        more than 20°.
+
+    Raises
+    ------
+    InputError
+        If the links are never seen together.
+    """
+    est: list[float] = []
     for k in np.flatnonzero(valid):
         u = np.array([math.sin(theta_a[k]), math.cos(theta_a[k])])
         c, cov = _central(mom_b[k])
@@ -362,7 +507,41 @@ def joint_distance(
 # -- the tracker -----------------------------------------------------------------------------
 @dataclass(frozen=True, eq=False)
 class TrackResult:
-    """Angles per frame: ``theta`` (frames, n) rad with NaN where ``lost`` (frames, n) is set."""
+    """Angles per frame: ``theta`` (frames, n) rad with NaN where ``lost`` (frames, n) is set.
+
+    Attributes
+    ----------
+    video : pathlib.Path
+        The video tracked.
+    t : numpy.ndarray, shape (frames,)
+        Frame times (s), from 0.
+    theta : numpy.ndarray, shape (frames, n)
+        Absolute link angles (rad, from the downward vertical), NaN where lost.
+    lost : numpy.ndarray of bool, shape (frames, n)
+        Whether each link was lost in each frame.
+    area : numpy.ndarray, shape (frames, n)
+        Weighted pixel area of each link's blob (px).
+    fps : float
+        Frame rate (Hz).
+    size : tuple of int
+        Frame size (width, height) in px.
+    pivot : tuple of float
+        Pivot (x, y) in px, y down.
+    pivot_info : dict of str to object
+        How the pivot was found, with diagnostics.
+    joints : tuple of float
+        Pivot-to-joint distance of links 1..n-1 (px).
+    joint_method : str
+        How the joint distances were found.
+    colours : tuple of ColourRange
+        Colour window of each link.
+    extent : tuple of float
+        Median length of each link's blob from its pivot (px).
+    width : tuple of float
+        Median width of each link's bar (px).
+    joint_px : numpy.ndarray, shape (frames, n, 2)
+        Pivot of each link in each frame (px).
+    """
 
     video: Path
     t: np.ndarray
@@ -372,7 +551,7 @@ class TrackResult:
     fps: float
     size: tuple[int, int]
     pivot: tuple[float, float]
-    pivot_info: dict
+    pivot_info: dict[str, Any]
     joints: tuple[float, ...]  # px pivot-to-joint distance of links 1..n-1
     joint_method: str
     colours: tuple[ColourRange, ...]
@@ -382,21 +561,44 @@ class TrackResult:
 
     @property
     def n(self) -> int:
+        """Number of links.
+
+        Returns
+        -------
+        int
+            ``theta.shape[1]``.
+        """
         return int(self.theta.shape[1])
 
     def to_csv(self) -> str:
+        """The angles as CSV text, as :func:`read_csv` reads them.
+
+        Returns
+        -------
+        str
+            Columns ``t`` (s), ``theta1``… (rad, ``nan`` where lost) and ``lost1``… (0/1).
+        """
         head = ",".join(
             ["t"]
             + [f"theta{i + 1}" for i in range(self.n)]
             + [f"lost{i + 1}" for i in range(self.n)]
         )
         rows = []
-        for t, th, lo in zip(self.t, self.theta, self.lost, strict=False):
+        for t, th, lo in zip(self.t, self.theta, self.lost, strict=True):
             vals = [f"{t:.9g}"] + ["nan" if not math.isfinite(v) else f"{v:.9g}" for v in th]
             rows.append(",".join(vals + [str(int(b)) for b in lo]))
         return head + "\n" + "\n".join(rows) + "\n"
 
-    def summary(self) -> dict:
+    def summary(self) -> dict[str, Any]:
+        """Tracking summary as a JSON-ready mapping.
+
+        Returns
+        -------
+        dict of str to object
+            Video, frame count, fps, size, links, colours, pivot (px) and how it was found,
+            joint distances (px), link extents and widths (px), lost and partial frame
+            counts and median blob areas (px) per link.
+        """
         return {
             "video": str(self.video),
             "frames": int(self.t.size),
@@ -413,7 +615,7 @@ class TrackResult:
             "lost_frames": [int(v) for v in self.lost.sum(axis=0)],
             "partial_frames": [
                 int(((a < 0.9 * np.median(a[a > 0])) & ~lo).sum()) if (a > 0).any() else 0
-                for a, lo in zip(self.area.T, self.lost.T, strict=False)
+                for a, lo in zip(self.area.T, self.lost.T, strict=True)
             ],
             "median_area_px": [
                 float(np.median(a[a > 0])) if (a > 0).any() else 0.0 for a in self.area.T
@@ -431,10 +633,10 @@ def _open(video: Path) -> cv2.VideoCapture:
 
 
 def track_video(
-    video,
-    colours,
+    video: str | os.PathLike[str],
+    colours: str | Sequence[str | ColourRange],
     *,
-    pivot=None,
+    pivot: ArrayLike | None = None,
     fps: float | None = None,
     joints: list[float] | None = None,
     min_pixels: int = 12,
@@ -444,12 +646,32 @@ def track_video(
 
     Parameters
     ----------
-    video : path of the video.
-    colours : colour specs (names, ``#rrggbb`` or explicit windows) or :class:`ColourRange`.
-    pivot : (x, y) px with y down, or ``None`` to locate it from the motion.
-    fps : frame rate; default the container's.
-    joints : pivot-to-joint distances (px) of links 1..n-1; default estimated.
-    min_pixels, min_area_fraction : the lost-link rule.
+    video : str or os.PathLike
+        Path of the video.
+    colours : str or sequence of str or ColourRange
+        Colour specs (names, ``#rrggbb`` or explicit windows, comma-separated in a string)
+        or :class:`ColourRange` objects, one per link from the pivot outwards.
+    pivot : array_like, shape (2,), optional
+        (x, y) px with y down, or ``None`` to locate it from the motion.
+    fps : float or None, optional
+        Frame rate (Hz); default the container's.
+    joints : list of float or None, optional
+        Pivot-to-joint distances (px) of links 1..n-1; default estimated.
+    min_pixels : int, optional
+        A blob with fewer pixels is lost.
+    min_area_fraction : float, optional
+        A blob below this fraction of its median area is lost, in (0, 1).
+
+    Returns
+    -------
+    TrackResult
+        Angles (rad), lost flags and tracking geometry (px) per frame.
+
+    Raises
+    ------
+    InputError
+        If the video cannot be read, a colour is never seen, no frame rate is known, or
+        the pivot or a joint cannot be located.
     """
     video = Path(video)
     ranges = [
@@ -467,7 +689,7 @@ def track_video(
         raise InputError(str(video), "fps", "the video does not say its frame rate; give --fps")
     kernel = np.ones((3, 3), np.uint8)
     pix: list[list[np.ndarray]] = []
-    size = None
+    size: tuple[int, int] = (0, 0)
     while True:
         ok, frame = cap.read()
         if not ok:
@@ -506,7 +728,7 @@ def track_video(
     given = pivot is not None
     if given:
         p = np.asarray(pivot, float)
-        pinfo = {"method": "given"}
+        pinfo: dict[str, Any] = {"method": "given"}
     else:
         p, pinfo = locate_pivot(mom[:, 0], ~lost[:, 0])
         p, rms = refine_pivot(mom[:, 0], ~lost[:, 0], p)
@@ -535,8 +757,8 @@ def track_video(
     theta, piv = _angles(pix, lost, p, dists, windows)
     extent = []
     for i in range(n):  # a uniform bar from its pivot to L has <s^2> = L^2 / 3
-        ok = np.flatnonzero(~lost[:, i])
-        ext = [math.sqrt(3 * np.linalg.eigvalsh(_about(mom[k, i], piv[k, i]))[1]) for k in ok]
+        seen_k = np.flatnonzero(~lost[:, i])
+        ext = [math.sqrt(3 * np.linalg.eigvalsh(_about(mom[k, i], piv[k, i]))[1]) for k in seen_k]
         extent.append(float(np.median(ext)) if ext else float("nan"))
     t = np.arange(frames) / rate
     return TrackResult(
@@ -567,7 +789,11 @@ def _window(px: np.ndarray, p: np.ndarray, r_min: float, r_max: float) -> np.nda
 
 
 def _angles(
-    pix, lost: np.ndarray, p: np.ndarray, dists: list[float], windows: list[tuple[float, float]]
+    pix: list[list[np.ndarray]],
+    lost: np.ndarray,
+    p: np.ndarray,
+    dists: list[float],
+    windows: list[tuple[float, float]],
 ) -> tuple[np.ndarray, np.ndarray]:
     """Angles (frames, n) and link pivots (frames, n, 2) for the links whose joint distances
     are known (``len(dists) + 1`` of them; the rest stay NaN)."""
@@ -598,7 +824,30 @@ def _unwrap(x: np.ndarray) -> np.ndarray:
 
 
 def read_csv(text: str, source: str = "<angles>") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Parse a tracker CSV (``t,theta1..,lost1..``) into (t, theta, lost); lost may be absent."""
+    """Parse a tracker CSV (``t,theta1..,lost1..``) into (t, theta, lost); lost may be absent.
+
+    Parameters
+    ----------
+    text : str
+        CSV text; blank lines and ``#`` comments are skipped.
+    source : str, optional
+        Names the input in error messages.
+
+    Returns
+    -------
+    t : numpy.ndarray, shape (frames,)
+        Times (s), increasing.
+    theta : numpy.ndarray, shape (frames, n)
+        Angles (rad), NaN where lost.
+    lost : numpy.ndarray of bool, shape (frames, n)
+        Lost flags (also set where an angle is not finite).
+
+    Raises
+    ------
+    InputError
+        On a missing or malformed header, a row of the wrong length, a non-number, or
+        times that are not finite and increasing.
+    """
     lines = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
     if len(lines) < 2:
         raise InputError(source, "", "no data rows")
@@ -696,9 +945,31 @@ def _reach(res: TrackResult) -> list[float]:
     return list(res.joints) + [res.extent[-1] if math.isfinite(res.extent[-1]) else 50.0]
 
 
-def write_overlay(res: TrackResult, out, *, sheet_frames: int = 12) -> Path:
-    """Draw the tracked axes on the video: a contact sheet if ``out`` ends in ``.png``
-    (``sheet_frames`` frames spread over the video, lost frames included), else a video."""
+def write_overlay(res: TrackResult, out: str | os.PathLike[str], *, sheet_frames: int = 12) -> Path:
+    """Draw the tracked axes on the video: a contact sheet (``.png``) or a video.
+
+    Parameters
+    ----------
+    res : TrackResult
+        The tracking result (its video is read again).
+    out : str or os.PathLike
+        Destination: ``.png`` for a contact sheet of ``sheet_frames`` frames spread over
+        the video (lost frames included), else a video with a codec of
+        :data:`passym.experiments.render.AUTO_CODEC`.
+    sheet_frames : int, optional
+        Frames on the contact sheet (a few lost frames are added).
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+
+    Raises
+    ------
+    InputError
+        If the extension is not supported, the video cannot be read, or OpenCV cannot
+        write the codec.
+    """
     out = Path(out)
     reach = _reach(res)
     cap = _open(res.video)
@@ -713,14 +984,14 @@ def write_overlay(res: TrackResult, out, *, sheet_frames: int = 12) -> Path:
                     np.linspace(0, lost_idx.size - 1, min(3, lost_idx.size)).round().astype(int)
                 ]
             )
-        pick = sorted(pick)
+        picked = sorted(pick)
         tiles = []
         k = 0
         while True:
             ok, frame = cap.read()
-            if not ok or k > pick[-1]:
+            if not ok or k > picked[-1]:
                 break
-            if k in pick:
+            if k in picked:
                 tiles.append(_annotate(frame, res, k, reach))
             k += 1
         cap.release()
@@ -746,7 +1017,7 @@ def write_overlay(res: TrackResult, out, *, sheet_frames: int = 12) -> Path:
     fd, tmp = tempfile.mkstemp(prefix=f".{out.stem}.", suffix=ext, dir=out.parent)
     os.close(fd)
     height = res.size[1] + 14 * (res.n + 1) + 4  # the caption bar sits above each frame
-    writer = cv2.VideoWriter(tmp, cv2.VideoWriter_fourcc(*fourcc), res.fps, (res.size[0], height))
+    writer = cv2.VideoWriter(tmp, cv2.VideoWriter.fourcc(*fourcc), res.fps, (res.size[0], height))
     try:
         if not writer.isOpened():
             raise InputError(str(out), "", f"this OpenCV build cannot write {fourcc} video")
