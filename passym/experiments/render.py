@@ -8,20 +8,20 @@ video file through OpenCV's ``VideoWriter``.
 
 Notes
 -----
-**Geometry.** Image coordinates are pixels, x to the right and y **down**; the chain convention (angles
-from the downward vertical, counter-clockwise positive) is what a camera sees with image y
-up. A point at chain coordinates (X, Y) (m, Y up) is drawn at pixel
+**Geometry.** Image coordinates are pixels, x to the right and y **down**; the chain
+convention (angles from the downward vertical, counter-clockwise positive) is what a camera
+sees with image y up. A point at chain coordinates (X, Y) (m, Y up) is drawn at pixel
 ``(px + s·X, py − s·Y)`` with ``s`` px/m, so a link at angle θ points along image
 direction ``(sin θ, cos θ)`` and ``θ = atan2(Δx, Δy)`` in image coordinates.
 
-**Timing.** Frame ``k`` is exposed around ``t_k = k / fps`` (mid-exposure). The chain is held at θ0 until
-``hold`` seconds, then released from rest (or with ω0 when ``hold`` is 0). The true angles
-returned are those at each frame's mid-exposure time.
+**Timing.** Frame ``k`` is exposed around ``t_k = k / fps`` (mid-exposure). The chain is held
+at θ0 until ``hold`` seconds, then released from rest (or with ω0 when ``hold`` is 0). The
+true angles returned are those at each frame's mid-exposure time.
 
-**Codecs.** ``codec="auto"`` picks MJPG for ``.avi``, mp4v for ``.mp4`` and the lossless FFV1 for
-``.mkv``; any FourCC the OpenCV build writes may be named instead. Every file is read back
-after writing, so a codec this build cannot round-trip is refused rather than leaving an
-unreadable video.
+**Codecs.** ``codec="auto"`` picks MJPG for ``.avi``, mp4v for ``.mp4`` and the lossless FFV1
+for ``.mkv``; any FourCC the OpenCV build writes may be named instead. Every file is read
+back after writing, so a codec this build cannot round-trip is refused rather than leaving
+an unreadable video.
 """
 
 from __future__ import annotations
