@@ -46,9 +46,10 @@ Candidates, chunks, determinism
 Candidate ``i`` of a run is a pure function of (method, seed, i): ``grid`` (mixed radix over
 ``grid_levels`` values per parameter, first parameter slowest), ``random`` (uniform, from
 ``numpy.random.default_rng([seed, i])``), ``sobol`` (``scipy.stats.qmc.Sobol`` scrambled with
-the seed, point ``i`` of the sequence). ``cmaes`` (:class:`CMAES`) draws generation ``g`` from
-``default_rng([seed, g])`` and a state that is a pure function of the earlier generations'
-records, so it is replayed exactly on resume. Chunk ``k`` holds a fixed index range (for
+the seed, point ``i`` of the sequence). ``cmaes`` (:func:`cma_optimizer`, the ``cmaes`` library's
+CMA-ES seeded with the seed) draws generation ``g`` from a state that is a pure function of
+the earlier generations' records, so it is replayed exactly on resume (and checked against
+the stored chunks). Chunk ``k`` holds a fixed index range (for
 ``cmaes`` a piece of one generation), is computed by a pure function and written by the
 driver as ``chunks/chunk_00000k.parquet`` atomically (temporary file + rename): a run killed
 at any moment loses at most the chunks in flight; ``resume`` reads the finished chunks
@@ -95,7 +96,7 @@ from .model import LEFT, RIGHT, Walker
 from .space import METHODS, Space, build_walker, space_from_dict, walker_parts
 
 __all__ = [
-    "CMAES",
+    "cma_optimizer",
     "BatchCycles",
     "Chunk",
     "Reference",
@@ -437,146 +438,42 @@ def candidate_values(space: Space, cfg: SearchConfig, chunk: Chunk) -> FloatArra
     )
 
 
-class CMAES:
-    """A small (μ/μ_w, λ)-CMA-ES (Hansen, "The CMA Evolution Strategy: A Tutorial", 2016),
-    minimising in the unit cube of the free parameters.
-
-    * start: mean at the centre of the cube, step ``sigma`` (a fraction of each range),
-      C = I; weights w_i ∝ ln((λ + 1)/2) − ln i for the best μ = ⌊λ/2⌋, the tutorial's
-      default learning rates c_σ, d_σ, c_c, c_1, c_μ, cumulation with the h_σ stall;
-    * generation g: z ~ N(0, I) from ``default_rng([seed, g])``, x = m + σ B D z; a point is
-      evaluated at its clip to [0, 1]^d and ranked by ``fitness + 10·|x − clip(x)|²``;
-      ties keep index order (stable sort);
-    * the state after generation g is a pure function of the fitness values of generations
-      0..g (no other randomness), so a resumed run replays it exactly.
+def cma_optimizer(space_dim: int, population: int, sigma: float, seed: int) -> Any:
+    """The CMA-ES of the ``cmaes`` method: ``cmaes.CMA`` on the unit cube of the free parameters.
 
     Parameters
     ----------
-    d : int
-        Dimension n of the search (number of free parameters), at least 1.
-    lam : int
+    space_dim : int
+        Number of free parameters (at least 1).
+    population : int
         Population size λ (points per generation), at least 2.
     sigma : float
         First step size σ, in unit-cube coordinates (a fraction of each parameter's range).
     seed : int
-        Seed of the draws (generation g uses ``default_rng([seed, g])``).
+        Seed of the optimizer's draws.
 
-    Attributes
-    ----------
-    d, lam, seed : int
-        As given.
-    mu : int
-        μ = ⌊λ/2⌋, the number of points recombined.
-    w : numpy.ndarray, shape (mu,)
-        Recombination weights (positive, summing to 1, best first).
-    mueff : float
-        Variance-effective selection mass μ_eff = 1/Σ w_i².
-    cs, ds : float
-        Step-size cumulation rate c_σ and damping d_σ.
-    cc, c1, cmu : float
-        Covariance cumulation rate c_c and the rank-one and rank-μ learning rates c_1, c_μ.
-    chi : float
-        E‖N(0, I)‖ ≈ √n (1 − 1/(4n) + 1/(21n²)).
-    m : numpy.ndarray, shape (d,)
-        Distribution mean (unit cube).
-    sigma : float
-        Current step size σ (unit cube); capped at 1 after each update.
-    C : numpy.ndarray, shape (d, d)
-        Covariance matrix (symmetric).
-    B : numpy.ndarray, shape (d, d)
-        Eigenvectors of ``C`` (columns).
-    D : numpy.ndarray, shape (d,)
-        Square roots of ``C``'s eigenvalues (floored at 1e-10).
-    ps, pc : numpy.ndarray, shape (d,)
-        Evolution paths of σ and of C.
-    g : int
-        Number of generations told so far (the next generation's number).
+    Returns
+    -------
+    cmaes.CMA
+        Mean at the centre of the cube, covariance I, bounds [0, 1] per parameter (points
+        outside are redrawn, then clipped). Its ask/tell sequence is a pure function of the
+        seed and the fitness values told, so a resumed run replays it exactly.
 
     Notes
     -----
-    The step-size cap σ ≤ 1 (the whole cube) and the out-of-cube penalty are this
-    module's additions to the tutorial's algorithm; only positive recombination weights
-    are used (no active CMA).
+    `cmaes <https://github.com/CyberAgentAILab/cmaes>`_ (Nomura & Shibata, 2024)
+    implements Hansen's (μ/μ_w, λ)-CMA-ES ("The CMA Evolution Strategy: A Tutorial").
     """
+    from cmaes import CMA
 
-    def __init__(self, d: int, lam: int, sigma: float, seed: int) -> None:
-        self.d, self.lam, self.seed = d, lam, seed
-        self.mu = lam // 2
-        w = math.log((lam + 1) / 2) - np.log(np.arange(1, self.mu + 1))
-        self.w: FloatArray = w / w.sum()
-        self.mueff = 1.0 / float(np.sum(self.w**2))
-        n, me = d, self.mueff
-        self.cs = (me + 2) / (n + me + 5)
-        self.ds = 1 + 2 * max(0.0, math.sqrt((me - 1) / (n + 1)) - 1) + self.cs
-        self.cc = (4 + me / n) / (n + 4 + 2 * me / n)
-        self.c1 = 2 / ((n + 1.3) ** 2 + me)
-        self.cmu = min(1 - self.c1, 2 * (me - 2 + 1 / me) / ((n + 2) ** 2 + me))
-        self.chi = math.sqrt(n) * (1 - 1 / (4 * n) + 1 / (21 * n * n))
-        self.m: FloatArray = np.full(d, 0.5)
-        self.sigma = float(sigma)
-        self.C: FloatArray = np.eye(d)
-        self.B: FloatArray = np.eye(d)
-        self.D: FloatArray = np.ones(d)
-        self.ps: FloatArray = np.zeros(d)
-        self.pc: FloatArray = np.zeros(d)
-        self.g = 0
-
-    def ask(self) -> FloatArray:
-        """Raw points (λ, d) of the current generation (evaluate them clipped).
-
-        Returns
-        -------
-        numpy.ndarray, shape (lam, d)
-            x = m + σ B D z with z ~ N(0, I) drawn from ``default_rng([seed, g])``; the
-            same generation gives the same points until :meth:`tell` is called.
-        """
-        z = np.random.default_rng([self.seed, self.g]).standard_normal((self.lam, self.d))
-        x: FloatArray = self.m + self.sigma * (z * self.D) @ self.B.T
-        return x
-
-    def tell(self, x: FloatArray, fitness: npt.ArrayLike) -> None:
-        """Update from the raw points ``x`` of :meth:`ask` and their fitness.
-
-        Parameters
-        ----------
-        x : numpy.ndarray, shape (lam, d)
-            The raw (unclipped) points of this generation, as :meth:`ask` returned them.
-        fitness : array_like, shape (lam,)
-            Fitness of each point evaluated at its clip to the unit cube (smaller is
-            better; non-finite values rank last).
-        """
-        xc = np.clip(x, 0.0, 1.0)
-        f = np.asarray(fitness, dtype=float) + 10.0 * np.sum((x - xc) ** 2, axis=1)
-        f = np.where(np.isfinite(f), f, 1e300)
-        order = np.argsort(f, kind="stable")[: self.mu]
-        y = (x[order] - self.m) / self.sigma
-        yw = self.w @ y
-        self.m = self.m + self.sigma * yw
-        inv_sqrt = self.B @ np.diag(1 / self.D) @ self.B.T
-        self.ps = (1 - self.cs) * self.ps + math.sqrt(self.cs * (2 - self.cs) * self.mueff) * (
-            inv_sqrt @ yw
-        )
-        g1 = self.g + 1
-        hs = (
-            np.linalg.norm(self.ps) / math.sqrt(1 - (1 - self.cs) ** (2 * g1))
-            < (1.4 + 2 / (self.d + 1)) * self.chi
-        )
-        self.pc = (1 - self.cc) * self.pc + hs * math.sqrt(
-            self.cc * (2 - self.cc) * self.mueff
-        ) * yw
-        dh = (1 - hs) * self.cc * (2 - self.cc)
-        self.C = (
-            (1 - self.c1 - self.cmu + self.c1 * dh) * self.C
-            + self.c1 * np.outer(self.pc, self.pc)
-            + self.cmu * (y.T * self.w) @ y
-        )
-        self.sigma *= math.exp((self.cs / self.ds) * (np.linalg.norm(self.ps) / self.chi - 1))
-        self.sigma = min(self.sigma, 1.0)
-        self.C = 0.5 * (self.C + self.C.T)
-        ev, B = np.linalg.eigh(self.C)
-        self.D = np.sqrt(np.maximum(ev, 1e-20))
-        self.B = B
-        self.g = g1
+    bounds = np.tile(np.array([0.0, 1.0]), (space_dim, 1))
+    return CMA(
+        mean=np.full(space_dim, 0.5),
+        sigma=float(sigma),
+        bounds=bounds,
+        seed=int(seed),
+        population_size=int(population),
+    )
 
 
 # =========================================================================================
@@ -2063,16 +1960,28 @@ def run_search(
     if cfg.method != "cmaes":
         consume(calls_for([c for c in chunks if c.id not in done], {}))
     else:
-        es = CMAES(space.dim, cfg.population, cfg.sigma, cfg.seed)
+        es = cma_optimizer(space.dim, cfg.population, cfg.sigma, cfg.seed)
+        names = space.names
         for g in range(cfg.budget // cfg.population):
             gen = [c for c in chunks if c.generation == g]
-            raw = es.ask()
-            vals = space.from_unit(np.clip(raw, 0.0, 1.0))
+            raw = np.array([es.ask() for _ in range(cfg.population)])
+            vals = space.from_unit(raw)
             a0 = g * cfg.population
             pts = {c.id: vals[c.start - a0 : c.stop - a0] for c in gen}
+            for c in gen:  # a resumed chunk must be the replay's (same seed, same cmaes)
+                if c.id in done and not np.allclose(
+                    done[c.id][names].to_numpy(dtype=float), pts[c.id], rtol=1e-12, atol=0.0
+                ):
+                    raise InputError(
+                        str(chunk_path(out, c.id)),
+                        "",
+                        "holds other CMA-ES candidates than the replay gives (was the run "
+                        "made with another version of cmaes?): use another --out",
+                    )
             consume(calls_for([c for c in gen if c.id not in done], pts))
             fit = np.concatenate([done[c.id]["fitness"].to_numpy() for c in gen])
-            es.tell(raw, fit)
+            fit = np.where(np.isfinite(fit), fit, 1e300)  # cmaes ranks finite values
+            es.tell(list(zip(raw, fit.tolist(), strict=True)))
     seconds = time.perf_counter() - t0
     frames = [done[c.id] for c in chunks]
     all_df = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=cols)
