@@ -200,6 +200,25 @@ def test_cmaes_is_replayed_on_resume(tmp_path):
     )
 
 
+def test_cmaes_resume_refuses_chunks_the_replay_does_not_give(tmp_path):
+    """A stored chunk whose candidates differ from the seeded replay (another cmaes, a
+    hand-edited file) is refused with a one-line error, not silently mixed in."""
+    import pyarrow as pa
+
+    space = write(tmp_path / "space.toml", SMALL_SPACE + "\n[search]\npopulation = 6\n")
+    out = tmp_path / "cma"
+    serial_run(out, space, method="cmaes", budget=12, chunk_size=6, seed=3)
+    p = S.chunk_path(out, 0)
+    table = pq.read_table(p)
+    name = load_space(space, load_walker(BASE)).names[0]
+    col = table.column(name).to_numpy() * (1 + 1e-6)
+    table = table.set_column(table.schema.get_field_index(name), name, pa.array(col))
+    pq.write_table(table, p)
+    S.chunk_path(out, 1).unlink()
+    with pytest.raises(S.InputError, match="CMA-ES candidates"):
+        serial_run(out, space, method="cmaes", budget=12, chunk_size=6, seed=3)
+
+
 # -----------------------------------------------------------------------------------------
 # space files
 # -----------------------------------------------------------------------------------------
