@@ -1,7 +1,9 @@
 """passym: passive symmetry in rotating chains, walkers and human gait.
 
-Conventions (stated once, used everywhere)
-------------------------------------------
+Notes
+-----
+Conventions, stated once and used everywhere:
+
 * SI units inside the package: kg, m, s, rad. Inputs carry units and are converted at the
   boundary (:mod:`passym.core.units`); outputs say their units.
 * Planar chains: link angles are *absolute*, measured from the downward vertical,

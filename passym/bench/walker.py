@@ -11,10 +11,14 @@ from __future__ import annotations
 import math
 import platform
 import time
+from collections.abc import Callable
 from importlib.resources import files
+from pathlib import Path
+from typing import TYPE_CHECKING, cast
 
 import numba
 import numpy as np
+from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
 
 from ..chains.simulate import chain_rhs
@@ -25,6 +29,15 @@ from ..walkers.lanes import DEFAULT_LANES
 from ..walkers.model import LEFT, other
 from ..walkers.stepper import guard_emerge
 
+if TYPE_CHECKING:
+    from ..chains.coefficients import ChainCoefficients
+    from ..walkers.model import Walker
+
+#: ``rhs(t, y) -> dy/dt`` as ``solve_ivp`` takes it
+NumpyRhs = Callable[[float, NDArray[np.float64]], NDArray[np.float64]]
+#: one step of the solve_ivp route: (step time s, step length m, next post-impact state)
+PyStep = tuple[float, float, NDArray[np.float64]]
+
 RTOL = 1e-9
 START = (0.27102868, -1.09219706, -0.37730951)  # the classic gait's post-impact state
 
@@ -32,12 +45,38 @@ START = (0.27102868, -1.09219706, -0.37730951)  # the classic gait's post-impact
 # ---------------------------------------------------------------------------------------
 # the naive route: solve_ivp with Python event functions and a NumPy right-hand side
 # ---------------------------------------------------------------------------------------
-def numpy_rhs_factory(c):
-    """dy/dt of a chain built with NumPy at every call (as in bench_chain.py)."""
+def numpy_rhs_factory(c: ChainCoefficients) -> NumpyRhs:
+    """dy/dt of a chain built with NumPy at every call (as in bench_chain.py).
+
+    Parameters
+    ----------
+    c : passym.chains.coefficients.ChainCoefficients
+        Coefficients of an n-link chain (kg·m², kg·m, m/s²).
+
+    Returns
+    -------
+    callable
+        ``rhs(t, y)`` for ``solve_ivp``: ``y`` = ``[θ (n), θ̇ (n)]`` (rad, rad/s) to
+        ``dy/dt`` = ``[θ̇, θ̈]`` (rad/s, rad/s²), shape (2n,), without torques.
+    """
     Mc, Ms, Gs, Gc, g = c.Mc, c.Ms, c.Gs, c.Gc, c.gravity
     n = c.n
 
-    def rhs(t, y):
+    def rhs(t: float, y: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Chain state derivative.
+
+        Parameters
+        ----------
+        t : float
+            Time (s); unused (autonomous).
+        y : numpy.ndarray, shape (2n,)
+            Angles and rates (rad, rad/s).
+
+        Returns
+        -------
+        numpy.ndarray, shape (2n,)
+            Rates and angular accelerations (rad/s, rad/s²).
+        """
         th, om = y[:n], y[n:]
         d = th[:, None] - th[None, :]
         M = Mc * np.cos(d) + Ms * np.sin(d)
@@ -50,44 +89,70 @@ def numpy_rhs_factory(c):
     return rhs
 
 
-def python_stepper(walker):
-    """take_step's rule (phases A and B until a heel strike past mid-stance) on solve_ivp."""
+def python_stepper(
+    walker: Walker,
+) -> Callable[[NDArray[np.float64], int], list[PyStep]]:
+    """take_step's rule (phases A and B until a heel strike past mid-stance) on solve_ivp.
+
+    Parameters
+    ----------
+    walker : passym.walkers.model.Walker
+        The walker; both stance sides are prepared.
+
+    Returns
+    -------
+    callable
+        ``walk(y0, steps)``: walks from the left stance's post-impact chain state ``y0``
+        (shape (4,), rad, rad/s) for up to ``steps`` steps and returns one
+        ``(step time s, step length m, next post-impact state (4,))`` per completed step,
+        stopping at the first fall.
+    """
     ph = gait.phases(walker)
     rhs = {s: numpy_rhs_factory(ph[s].coeffs) for s in ph}
     sg, cg = math.sin(walker.slope), math.cos(walker.slope)
 
-    def geometry(side):
+    def _geometry(
+        side: str,
+    ) -> tuple[
+        Callable[[float, NDArray[np.float64]], float],
+        Callable[[float, NDArray[np.float64]], float],
+        Callable[[float, NDArray[np.float64]], float],
+        Callable[[float, NDArray[np.float64]], float],
+        float,
+    ]:
+        """Event functions ``(ahead, height, hip, mid)`` (m) and the mid-stance margin (m)."""
         L1, L2 = ph[side].length_stance, ph[side].length_swing
 
-        def foot(y):
+        def _foot(y: NDArray[np.float64]) -> tuple[float, float]:
             return (
                 L1 * math.sin(y[0]) + L2 * math.sin(y[1]),
                 -L1 * math.cos(y[0]) - L2 * math.cos(y[1]),
             )
 
-        def ahead(t, y):
-            fx, fy = foot(y)
+        def _ahead(t: float, y: NDArray[np.float64]) -> float:
+            fx, fy = _foot(y)
             return fx * cg - fy * sg
 
-        def height(t, y):
-            fx, fy = foot(y)
+        def _height(t: float, y: NDArray[np.float64]) -> float:
+            fx, fy = _foot(y)
             return fx * sg + fy * cg
 
-        def hip(t, y):
+        def _hip(t: float, y: NDArray[np.float64]) -> float:
             return L1 * math.sin(y[0]) * sg - L1 * math.cos(y[0]) * cg
 
         margin = MIDSTANCE_FRACTION * L2
 
-        def mid(t, y):
-            return margin - ahead(t, y)
+        def _mid(t: float, y: NDArray[np.float64]) -> float:
+            return margin - _ahead(t, y)
 
-        for ev in (mid, height, hip):
-            ev.terminal, ev.direction = True, -1
-        return ahead, height, hip, mid, margin
+        for ev in (_mid, _height, _hip):
+            ev.terminal, ev.direction = True, -1  # type: ignore[attr-defined]  # solve_ivp reads event attributes
+        return _ahead, _height, _hip, _mid, margin
 
-    geo = {s: geometry(s) for s in ph}
+    geo = {s: _geometry(s) for s in ph}
 
-    def step(side, y0, t_max=5.0):
+    def _step(side: str, y0: NDArray[np.float64], t_max: float = 5.0) -> PyStep | None:
+        """One step from post-impact state ``y0`` on ``side``; None for a fall."""
         ahead, height, hip, mid, margin = geo[side]
         t, y = 0.0, np.asarray(y0, float)
         while True:
@@ -128,10 +193,25 @@ def python_stepper(walker):
         )
         return t, ahead(t, y), y_next
 
-    def walk(y0, steps):
-        out, y, side = [], y0, LEFT
+    def walk(y0: NDArray[np.float64], steps: int) -> list[PyStep]:
+        """Walk from the left stance until ``steps`` steps or a fall.
+
+        Parameters
+        ----------
+        y0 : numpy.ndarray, shape (4,)
+            Post-impact chain state of the left stance (rad, rad/s).
+        steps : int
+            Steps at most.
+
+        Returns
+        -------
+        list of tuple
+            ``(step time s, step length m, next post-impact state (4,))`` per step taken.
+        """
+        out: list[PyStep] = []
+        y, side = y0, LEFT
         for _ in range(steps):
-            s = step(side, y)
+            s = _step(side, y)
             if s is None:
                 break
             out.append(s)
@@ -141,8 +221,23 @@ def python_stepper(walker):
     return walk
 
 
-def timed(fn, min_seconds: float):
-    """Repeat ``fn`` until ``min_seconds`` have passed; (best seconds per call, calls)."""
+def timed(fn: Callable[[], object], min_seconds: float) -> tuple[float, int]:
+    """Repeat ``fn`` until ``min_seconds`` have passed; (best seconds per call, calls).
+
+    Parameters
+    ----------
+    fn : callable
+        Called without arguments; its result is discarded.
+    min_seconds : float
+        Total time to spend at least (s); ``fn`` runs at least three times.
+
+    Returns
+    -------
+    best : float
+        Shortest time of one call (s).
+    calls : int
+        Number of calls made.
+    """
     best, total, calls = np.inf, 0.0, 0
     while total < min_seconds or calls < 3:
         t0 = time.perf_counter()
@@ -177,7 +272,7 @@ def run(*, seconds: float = 2.0, starts: int = 128, steps: int = 20) -> dict[str
         one core / solve_ivp, the lanes used, and the largest difference between the kernel
         and the solve_ivp route (step times s, lengths m, post-impact states rad and rad/s).
     """
-    w = load_walker(files("passym") / "examples" / "walkers" / "classic.toml")
+    w = load_walker(cast(Path, files("passym") / "examples" / "walkers" / "classic.toml"))
     y0 = gait.start_state(w, LEFT, *START)
     K, N = steps, starts
     pk = batch.pack_walkers(w)
@@ -186,13 +281,13 @@ def run(*, seconds: float = 2.0, starts: int = 128, steps: int = 20) -> dict[str
     wi = np.zeros(N, dtype=np.int64)
     no_targets = np.zeros((1, 0, 5))
 
-    def lanes(parallel: bool) -> batch.BatchResult:
+    def _lanes(parallel: bool) -> batch.BatchResult:
         return batch.run_batch(pk, Y, steps=K, rtol=RTOL, parallel=parallel, kernel="lanes")
 
-    def scalar() -> batch.BatchResult:
+    def _scalar() -> batch.BatchResult:
         return batch.run_batch(pk, Y, steps=K, rtol=RTOL, parallel=False, kernel="scalar")
 
-    def scalar_general() -> object:  # the kernel as every chain uses it (any n, torques)
+    def _scalar_general() -> object:  # the kernel as every chain uses it (any n, torques)
         return batch.batch_walk_serial(
             chain_rhs, guard_midstance, guard_heelstrike, guard_emerge, pk.P, pk.parts,
             pk.legs, wi, wi, Y, K, 5.0, RTOL, no_targets, 0.0,
@@ -200,17 +295,17 @@ def run(*, seconds: float = 2.0, starts: int = 128, steps: int = 20) -> dict[str
 
     try:
         numba.set_num_threads(1)  # one core
-        r = lanes(False)  # warm (cache load)
+        r = _lanes(False)  # warm (cache load)
         assert (r.n_done == K).all()
-        rs = scalar()
-        scalar_general()
-        t_lanes, _ = timed(lambda: lanes(False), seconds)
-        t_scalar, _ = timed(scalar, seconds)
-        t_general, _ = timed(scalar_general, seconds)
-        two = min(2, numba.config.NUMBA_NUM_THREADS)
+        rs = _scalar()
+        _scalar_general()
+        t_lanes, _ = timed(lambda: _lanes(False), seconds)
+        t_scalar, _ = timed(_scalar, seconds)
+        t_general, _ = timed(_scalar_general, seconds)
+        two = min(2, numba.config.NUMBA_NUM_THREADS)  # type: ignore[attr-defined]  # numba.config sets its options at run time
         numba.set_num_threads(two)
-        lanes(True)
-        t_lanes2, _ = timed(lambda: lanes(True), seconds)
+        _lanes(True)
+        t_lanes2, _ = timed(lambda: _lanes(True), seconds)
     finally:
         numba.set_num_threads(threads)
 

@@ -7,10 +7,10 @@ same arguments (``atol = rtol·1e-2``, event time tolerance
 1e-12 s, at most 10⁶ steps per phase). Given the same ``rtol`` a batch walk reproduces
 :func:`~passym.walkers.gait.walk` to rounding (tested to 1e-9).
 
-Layout
-------
-``W`` walkers are packed by :func:`pack_walkers` into arrays indexed ``[walker, stance]``
-with stance 0 = left, 1 = right: chain parameters ``P (W, 2, n_p)``, swing-chain particles
+Notes
+-----
+Layout: ``W`` walkers are packed by :func:`pack_walkers` into arrays indexed
+``[walker, stance]`` with stance 0 = left, 1 = right: chain parameters ``P (W, 2, n_p)``, swing-chain particles
 ``parts (W, 2, n_parts, 4)`` (padded with zero-mass rows, which add exactly nothing to the
 impact's momenta) and leg lengths ``legs (W, 2)`` = (left, right). Each of ``N`` starts
 names its walker, its first stance and its post-impact chain state
@@ -28,12 +28,15 @@ from Python. Parallel over starts (``prange``); ``numba.set_num_threads`` contro
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numba
 import numpy as np
 from numba import njit, prange, types
+from numpy.typing import ArrayLike, NDArray
 
 from ..chains.simulate import chain_rhs
 from ..chains.two_link import two_link_rhs
@@ -68,7 +71,9 @@ _I1 = types.int64[::1]
 _I2 = types.int64[:, ::1]
 
 #: (code (N, K), time (N, K), length (N, K), y_next (N, K, 4), n_done (N,))
-_BATCH_SIG = types.Tuple((_I2, _A2, _A2, _A3, _I1))(
+_BATCH_SIG = types.Tuple(  # type: ignore[no-untyped-call]  # numba's types are partly untyped
+    (_I2, _A2, _A2, _A3, _I1)
+)(
     RHS_TYPE,
     GUARD_TYPE,
     GUARD_TYPE,
@@ -88,7 +93,10 @@ _BATCH_SIG = types.Tuple((_I2, _A2, _A2, _A3, _I1))(
 
 
 @njit(cache=True)
-def _near_target(targets, stance, y, tol):
+def _near_target(
+    targets: NDArray[np.float64], stance: int, y: NDArray[np.float64], tol: float
+) -> bool:
+    """Whether ``y`` is within ``tol`` (max norm) of a row of ``targets`` for ``stance``."""
     for r in range(targets.shape[0]):
         if int(targets[r, 0]) != stance:
             continue
@@ -102,28 +110,28 @@ def _near_target(targets, stance, y, tol):
 
 @njit(cache=True)
 def _walk_one(
-    rhs,
-    g_mid,
-    g_heel,
-    g_emerge,
-    P,
-    parts,
-    legs,
-    i,
-    w,
-    side,
-    y0,
-    n_steps,
-    t_max,
-    rtol,
-    targets,
-    target_tol,
-    code,
-    time,
-    length,
-    y_next,
-    n_done,
-):
+    rhs: Any,
+    g_mid: Any,
+    g_heel: Any,
+    g_emerge: Any,
+    P: NDArray[np.float64],
+    parts: NDArray[np.float64],
+    legs: NDArray[np.float64],
+    i: int,
+    w: int,
+    side: int,
+    y0: NDArray[np.float64],
+    n_steps: int,
+    t_max: float,
+    rtol: float,
+    targets: NDArray[np.float64],
+    target_tol: float,
+    code: NDArray[np.int64],
+    time: NDArray[np.float64],
+    length: NDArray[np.float64],
+    y_next: NDArray[np.float64],
+    n_done: NDArray[np.int64],
+) -> None:
     """Walk start ``i`` (walker ``w``, first stance ``side``), writing row ``i`` of the outputs."""
     y = y0.copy()
     for k in range(n_steps):
@@ -146,7 +154,16 @@ def _walk_one(
 
 
 @njit(cache=True)
-def _outputs(N, K):
+def _outputs(
+    N: int, K: int
+) -> tuple[
+    NDArray[np.int64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.int64],
+]:
+    """Outputs of :func:`batch_walk` for ``N`` walks of ``K`` steps: codes NOT_RUN, NaN, 0."""
     return (
         np.full((N, K), NOT_RUN, dtype=np.int64),
         np.full((N, K), np.nan),
@@ -158,37 +175,81 @@ def _outputs(N, K):
 
 @njit(_BATCH_SIG, cache=True, parallel=True)
 def batch_walk(
-    rhs,
-    g_mid,
-    g_heel,
-    g_emerge,
-    P,
-    parts,
-    legs,
-    walker,
-    stance,
-    y0,
-    n_steps,
-    t_max,
-    rtol,
-    targets,
-    target_tol,
-):
+    rhs: Any,
+    g_mid: Any,
+    g_heel: Any,
+    g_emerge: Any,
+    P: NDArray[np.float64],
+    parts: NDArray[np.float64],
+    legs: NDArray[np.float64],
+    walker: NDArray[np.int64],
+    stance: NDArray[np.int64],
+    y0: NDArray[np.float64],
+    n_steps: int,
+    t_max: float,
+    rtol: float,
+    targets: NDArray[np.float64],
+    target_tol: float,
+) -> tuple[
+    NDArray[np.int64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.int64],
+]:
     """Walk every start for up to ``n_steps`` steps (see the module docstring), in parallel.
+
+    Parameters
+    ----------
+    rhs : :data:`~passym.numerics.RHS_TYPE`
+        Swing-phase right-hand side ``rhs(t, y, p, out)``:
+        :func:`passym.chains.simulate.chain_rhs` (any chain) or
+        :func:`passym.chains.two_link.two_link_rhs` (passive two-link chains).
+    g_mid, g_heel, g_emerge : :data:`~passym.numerics.GUARD_TYPE`
+        :func:`~passym.walkers.contact.guard_midstance`,
+        :func:`~passym.walkers.contact.guard_heelstrike` and
+        :func:`passym.walkers.stepper.guard_emerge`, passed as first-class functions so that
+        the kernel is cached (see :mod:`passym.numerics.dop853`).
+    P : numpy.ndarray, shape (W, 2, n_p)
+        Packed chain parameters of each (walker, stance), each followed by
+        ``[L_stance, L_swing, sin γ, cos γ]`` (m; see :func:`pack_walkers`).
+    parts : numpy.ndarray, shape (W, 2, n_parts, 4)
+        Swing-chain particles of each (walker, stance), rows ``(link, along, across,
+        mass)`` (m, kg), padded with zero-mass rows.
+    legs : numpy.ndarray, shape (W, 2)
+        Leg lengths (m), left and right.
+    walker : numpy.ndarray of int64, shape (N,)
+        Each start's walker (index into the first axis of ``P``).
+    stance : numpy.ndarray of int64, shape (N,)
+        Each start's first stance (0 left, 1 right).
+    y0 : numpy.ndarray, shape (N, 4)
+        Post-impact chain states ``[θ1, θ2, θ̇1, θ̇2]`` (rad, rad/s) of the chain of each
+        start's first stance.
+    n_steps : int
+        Steps per walk at most (``K``).
+    t_max : float
+        Longest step (s); a step without a heel strike by then is a fall.
+    rtol : float
+        Relative tolerance of the integrator (``atol = rtol·1e-2``).
+    targets : numpy.ndarray, shape (W, T, 5)
+        Early-stop rows ``(stance 0/1, θ1, θ2, θ̇1, θ̇2)`` per walker (rad, rad/s; T may be 0).
+    target_tol : float
+        Max-norm distance to a target row that stops a walk (0: no early stop).
 
     Returns
     -------
-    code : int64 (N, K)
+    code : numpy.ndarray of int64, shape (N, K)
         :data:`OK` for a completed step, a fall code (:data:`FALL_CODES`) for the step that
         fell, :data:`REACHED` for the step that was not taken because a target was reached,
         :data:`NOT_RUN` after the end of a walk.
-    time : float64 (N, K)
+    time : numpy.ndarray, shape (N, K)
         Step time (s; for a fall, the time the step ended).
-    length : float64 (N, K)
+    length : numpy.ndarray, shape (N, K)
         Step length (m) along the slope, NaN for a fall.
-    y_next : float64 (N, K, 4)
-        Post-impact chain state of the next stance after the step (NaN for a fall).
-    n_done : int64 (N,)
+    y_next : numpy.ndarray, shape (N, K, 4)
+        Post-impact chain state of the next stance after the step (rad, rad/s; NaN for a
+        fall).
+    n_done : numpy.ndarray of int64, shape (N,)
         Completed steps.
     """
     code, time, length, y_next, n_done = _outputs(y0.shape[0], n_steps)
@@ -221,23 +282,80 @@ def batch_walk(
 
 @njit(_BATCH_SIG, cache=True)
 def batch_walk_serial(
-    rhs,
-    g_mid,
-    g_heel,
-    g_emerge,
-    P,
-    parts,
-    legs,
-    walker,
-    stance,
-    y0,
-    n_steps,
-    t_max,
-    rtol,
-    targets,
-    target_tol,
-):
-    """:func:`batch_walk` on one thread (no thread-pool start-up: for a few starts)."""
+    rhs: Any,
+    g_mid: Any,
+    g_heel: Any,
+    g_emerge: Any,
+    P: NDArray[np.float64],
+    parts: NDArray[np.float64],
+    legs: NDArray[np.float64],
+    walker: NDArray[np.int64],
+    stance: NDArray[np.int64],
+    y0: NDArray[np.float64],
+    n_steps: int,
+    t_max: float,
+    rtol: float,
+    targets: NDArray[np.float64],
+    target_tol: float,
+) -> tuple[
+    NDArray[np.int64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.int64],
+]:
+    """:func:`batch_walk` on one thread (no thread-pool start-up: for a few starts).
+
+    Parameters
+    ----------
+    rhs : :data:`~passym.numerics.RHS_TYPE`
+        Swing-phase right-hand side ``rhs(t, y, p, out)``:
+        :func:`passym.chains.simulate.chain_rhs` (any chain) or
+        :func:`passym.chains.two_link.two_link_rhs` (passive two-link chains).
+    g_mid, g_heel, g_emerge : :data:`~passym.numerics.GUARD_TYPE`
+        :func:`~passym.walkers.contact.guard_midstance`,
+        :func:`~passym.walkers.contact.guard_heelstrike` and
+        :func:`passym.walkers.stepper.guard_emerge`, passed as first-class functions so that
+        the kernel is cached (see :mod:`passym.numerics.dop853`).
+    P : numpy.ndarray, shape (W, 2, n_p)
+        Packed chain parameters of each (walker, stance), each followed by
+        ``[L_stance, L_swing, sin γ, cos γ]`` (m; see :func:`pack_walkers`).
+    parts : numpy.ndarray, shape (W, 2, n_parts, 4)
+        Swing-chain particles of each (walker, stance), rows ``(link, along, across,
+        mass)`` (m, kg), padded with zero-mass rows.
+    legs : numpy.ndarray, shape (W, 2)
+        Leg lengths (m), left and right.
+    walker : numpy.ndarray of int64, shape (N,)
+        Each start's walker (index into the first axis of ``P``).
+    stance : numpy.ndarray of int64, shape (N,)
+        Each start's first stance (0 left, 1 right).
+    y0 : numpy.ndarray, shape (N, 4)
+        Post-impact chain states ``[θ1, θ2, θ̇1, θ̇2]`` (rad, rad/s) of the chain of each
+        start's first stance.
+    n_steps : int
+        Steps per walk at most (``K``).
+    t_max : float
+        Longest step (s); a step without a heel strike by then is a fall.
+    rtol : float
+        Relative tolerance of the integrator (``atol = rtol·1e-2``).
+    targets : numpy.ndarray, shape (W, T, 5)
+        Early-stop rows ``(stance 0/1, θ1, θ2, θ̇1, θ̇2)`` per walker (rad, rad/s; T may be 0).
+    target_tol : float
+        Max-norm distance to a target row that stops a walk (0: no early stop).
+
+    Returns
+    -------
+    code : numpy.ndarray of int64, shape (N, K)
+        Step outcome codes, as :func:`batch_walk`.
+    time : numpy.ndarray, shape (N, K)
+        Step times (s).
+    length : numpy.ndarray, shape (N, K)
+        Step lengths (m) along the slope, NaN for a fall.
+    y_next : numpy.ndarray, shape (N, K, 4)
+        Post-impact chain state of the next stance after each step (rad, rad/s).
+    n_done : numpy.ndarray of int64, shape (N,)
+        Completed steps.
+    """
     code, time, length, y_next, n_done = _outputs(y0.shape[0], n_steps)
     for i in range(y0.shape[0]):
         _walk_one(
@@ -271,23 +389,62 @@ def batch_walk_serial(
 # =========================================================================================
 @dataclass(frozen=True, eq=False)
 class Packed:
-    """Walkers packed for :func:`batch_walk`."""
+    """Walkers packed for :func:`batch_walk`.
 
-    P: np.ndarray
-    parts: np.ndarray
-    legs: np.ndarray
+    Attributes
+    ----------
+    P : numpy.ndarray, shape (W, 2, n_p)
+        Chain parameters of each (walker, stance), stance 0 = left, 1 = right: the
+        swing-phase chain's packed parameters followed by ``[L_stance, L_swing, sin γ,
+        cos γ]`` (leg lengths in m), as :attr:`passym.walkers.gait.Phase.p`.
+    parts : numpy.ndarray, shape (W, 2, n_parts, 4)
+        Swing-chain particles of each (walker, stance), rows ``(link, along, across,
+        mass)`` (m, kg), padded with zero-mass rows to the largest count.
+    legs : numpy.ndarray, shape (W, 2)
+        Leg lengths (m), left and right.
+    phases : tuple of dict of str to passym.walkers.gait.Phase
+        Per walker, the :class:`~passym.walkers.gait.Phase` of each stance (``"left"``,
+        ``"right"``) the arrays were packed from.
+    """
+
+    P: NDArray[np.float64]
+    parts: NDArray[np.float64]
+    legs: NDArray[np.float64]
     phases: tuple[dict[str, Phase], ...]
 
     @cached_property
-    def lane_table(self) -> np.ndarray:
-        """(W, 2, 8) coefficients for the lanes kernel (:func:`passym.walkers.lanes.lane_table`)."""
+    def lane_table(self) -> NDArray[np.float64]:
+        """(W, 2, 8) coefficients for the lanes kernel (:func:`passym.walkers.lanes.lane_table`).
+
+        Returns
+        -------
+        numpy.ndarray, shape (W, 2, 8)
+            :func:`passym.chains.two_link.lane_coefficients` of each (walker, stance),
+            computed once per pack.
+        """
         from .lanes import lane_table
 
         return lane_table(self.P)
 
 
-def pack_walkers(walkers) -> Packed:
-    """Pack a walker or a sequence of walkers (see the module docstring for the layout)."""
+def pack_walkers(walkers: Walker | Sequence[Walker]) -> Packed:
+    """Pack a walker or a sequence of walkers (see the module docstring for the layout).
+
+    Parameters
+    ----------
+    walkers : passym.walkers.model.Walker or sequence of Walker
+        The walkers; their chains must have parameter arrays of one size.
+
+    Returns
+    -------
+    Packed
+        The walkers' arrays, walker ``i`` at index ``i`` of the first axis.
+
+    Raises
+    ------
+    ValueError
+        If the walkers' chain parameters differ in size.
+    """
     if isinstance(walkers, Walker):
         walkers = [walkers]
     phs = [{LEFT: phase(w, LEFT), RIGHT: phase(w, RIGHT)} for w in walkers]
@@ -314,50 +471,106 @@ class BatchResult:
     """Outcome of :func:`run_batch`; arrays as returned by :func:`batch_walk`.
 
     ``stance`` (N, K) is the stance of each step (0 left, 1 right, -1 not taken).
+
+    Attributes
+    ----------
+    code : numpy.ndarray of int64, shape (N, K)
+        Step outcome codes: :data:`OK`, a fall code (:data:`FALL_CODES`), :data:`REACHED`,
+        or -1 after the end of a walk.
+    time : numpy.ndarray, shape (N, K)
+        Step times (s; for a fall, the time the step ended).
+    length : numpy.ndarray, shape (N, K)
+        Step lengths (m) along the slope, NaN for a fall.
+    y_next : numpy.ndarray, shape (N, K, 4)
+        Post-impact chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the next stance after each step
+        (rad, rad/s; NaN for a fall).
+    n_done : numpy.ndarray of int64, shape (N,)
+        Completed steps per walk.
+    stance : numpy.ndarray of int64, shape (N, K)
+        Stance of each step (0 left, 1 right, -1 not taken).
+    t_max : float
+        Longest step the walks allowed (s), for the fall reasons.
     """
 
-    code: np.ndarray
-    time: np.ndarray
-    length: np.ndarray
-    y_next: np.ndarray
-    n_done: np.ndarray
-    stance: np.ndarray
+    code: NDArray[np.int64]
+    time: NDArray[np.float64]
+    length: NDArray[np.float64]
+    y_next: NDArray[np.float64]
+    n_done: NDArray[np.int64]
+    stance: NDArray[np.int64]
     t_max: float
 
     @property
-    def fell(self) -> np.ndarray:
-        """(N,) True where the walk ended in a fall."""
+    def fell(self) -> NDArray[np.bool_]:
+        """(N,) True where the walk ended in a fall.
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (N,)
+            True where the last step taken has a fall code.
+        """
         last = self.code[
             np.arange(self.code.shape[0]), np.minimum(self.n_done, self.code.shape[1] - 1)
         ]
-        return (self.n_done < self.code.shape[1]) & np.isin(last, FALL_CODES)
+        return (self.n_done < self.code.shape[1]) & np.isin(last, FALL_CODES)  # type: ignore[no-any-return]  # numpy types & of arrays as Any
 
     @property
-    def fall_code(self) -> np.ndarray:
-        """(N,) fall code of the last step (0 when the walk did not fall)."""
+    def fall_code(self) -> NDArray[np.int64]:
+        """(N,) fall code of the last step (0 when the walk did not fall).
+
+        Returns
+        -------
+        numpy.ndarray of int64, shape (N,)
+            A code of :data:`FALL_CODES` where the walk fell, else 0.
+        """
         last = self.code[
             np.arange(self.code.shape[0]), np.minimum(self.n_done, self.code.shape[1] - 1)
         ]
         return np.where(self.fell, last, 0)
 
     @property
-    def reached(self) -> np.ndarray:
-        """(N,) True where the walk stopped on a target."""
-        return np.any(self.code == REACHED, axis=1)
+    def reached(self) -> NDArray[np.bool_]:
+        """(N,) True where the walk stopped on a target.
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (N,)
+            True where a step is marked :data:`REACHED`.
+        """
+        return np.any(self.code == REACHED, axis=1)  # type: ignore[no-any-return]  # numpy types == of arrays as Any
 
     def fall_reason(self, i: int) -> str:
+        """Why walk ``i`` fell, in words.
+
+        Parameters
+        ----------
+        i : int
+            Index of the start (row of the arrays).
+
+        Returns
+        -------
+        str
+            The :data:`FALL_REASONS` text of its fall code, or ``""`` if it did not fall.
+        """
         c = int(self.fall_code[i])
         return FALL_REASONS[c].format(t_max=self.t_max) if c else ""
 
-    def final_state(self) -> np.ndarray:
-        """(N, 4) last post-impact state reached (NaN where no step completed)."""
+    def final_state(self) -> NDArray[np.float64]:
+        """(N, 4) last post-impact state reached (NaN where no step completed).
+
+        Returns
+        -------
+        numpy.ndarray, shape (N, 4)
+            Chain state ``[θ1, θ2, θ̇1, θ̇2]`` (rad, rad/s) after each walk's last completed
+            step, of the chain of the stance that step started.
+        """
         idx = np.maximum(self.n_done - 1, 0)
         out = self.y_next[np.arange(self.code.shape[0]), idx].copy()
         out[self.n_done == 0] = np.nan
         return out
 
 
-def _side_code(s) -> int:
+def _side_code(s: str | int | np.integer[Any]) -> int:
     if s in (0, 1):
         return int(s)
     if s == LEFT:
@@ -368,15 +581,15 @@ def _side_code(s) -> int:
 
 
 def run_batch(
-    walkers,
-    y0,
+    walkers: Walker | Sequence[Walker] | Packed,
+    y0: ArrayLike,
     *,
-    stance=LEFT,
-    walker_index=None,
+    stance: str | int | Sequence[str | int] = LEFT,
+    walker_index: ArrayLike | None = None,
     steps: int = 10,
     t_max: float = 5.0,
     rtol: float = RTOL,
-    targets=None,
+    targets: ArrayLike | None = None,
     target_tol: float = 0.0,
     parallel: bool | None = None,
     kernel: str = "auto",
@@ -393,6 +606,46 @@ def run_batch(
     default :data:`~passym.walkers.lanes.DEFAULT_LANES`) or ``"auto"`` (lanes for four or
     more starts of passive two-link walkers, else scalar). Both give the same walks to
     rounding. ``parallel`` (default: 16 or more starts) uses every numba thread.
+
+    Parameters
+    ----------
+    walkers : passym.walkers.model.Walker, sequence of Walker, or Packed
+        The walkers (packed here unless already a :class:`Packed`).
+    y0 : array_like, shape (N, 4) or (4,)
+        Post-impact chain states ``[θ1, θ2, θ̇1, θ̇2]`` (rad, rad/s) of the first stance's
+        chain, one row per start.
+    stance : str, int or sequence of str or int, default ``"left"``
+        First stance: one for all starts or one per start (``"left"``/``"right"`` or 0/1).
+    walker_index : array_like of int, shape (N,), optional
+        Each start's walker (index into ``walkers``); default 0 for all.
+    steps : int, default 10
+        Steps per walk at most (``K``).
+    t_max : float, default 5.0
+        Longest step (s); a step without a heel strike by then is a fall.
+    rtol : float, default :data:`passym.walkers.gait.RTOL`
+        Relative tolerance of the integrator (``atol = rtol·1e-2``).
+    targets : array_like, shape (W, T, 5), optional
+        Early-stop rows ``(stance 0/1, θ1, θ2, θ̇1, θ̇2)`` per walker (rad, rad/s).
+    target_tol : float, default 0.0
+        Max-norm distance to a target row that stops a walk (0: no early stop).
+    parallel : bool, optional
+        Use every numba thread (default: for 16 or more starts).
+    kernel : {"auto", "scalar", "lanes"}, default "auto"
+        Which compiled kernel walks.
+    lanes : int, optional
+        Walkers side by side for the lanes kernel (default
+        :data:`~passym.walkers.lanes.DEFAULT_LANES`).
+
+    Returns
+    -------
+    BatchResult
+        Codes, times, lengths and states of every step of every start.
+
+    Raises
+    ------
+    ValueError
+        For arrays of the wrong shape, an unknown stance or kernel, a walker index out of
+        range, ``lanes`` below 1, or ``kernel="lanes"`` for walkers it cannot walk.
     """
     pk = walkers if isinstance(walkers, Packed) else pack_walkers(walkers)
     y0 = np.ascontiguousarray(np.atleast_2d(np.asarray(y0, dtype=np.float64)))
@@ -471,7 +724,16 @@ def run_batch(
     return _result(code, time, length, y_next, n_done, st, t_max)
 
 
-def _result(code, time, length, y_next, n_done, st, t_max) -> BatchResult:
+def _result(
+    code: NDArray[np.int64],
+    time: NDArray[np.float64],
+    length: NDArray[np.float64],
+    y_next: NDArray[np.float64],
+    n_done: NDArray[np.int64],
+    st: NDArray[np.int64],
+    t_max: float,
+) -> BatchResult:
+    """:class:`BatchResult` of a kernel's outputs, with the stance of every step."""
     k = np.arange(code.shape[1])
     stance_arr = np.where(code == NOT_RUN, -1, (st[:, None] + k[None, :]) % 2)
     stance_arr = np.where(code == REACHED, -1, stance_arr)

@@ -23,6 +23,8 @@ Layout and outputs as :func:`passym.walkers.batch.batch_walk`; use
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import numpy.typing as npt
 from numba import njit, prange, types
@@ -142,20 +144,56 @@ def _guard(ph: int, t: float, y: npt.NDArray[np.float64], p: npt.NDArray[np.floa
 
 
 @njit(cache=True)
-def _guard_interp(ph, t, F, y_old, t_old, h, p, y_buf):
+def _guard_interp(
+    ph: int,
+    t: float,
+    F: npt.NDArray[np.float64],
+    y_old: npt.NDArray[np.float64],
+    t_old: float,
+    h: float,
+    p: npt.NDArray[np.float64],
+    y_buf: npt.NDArray[np.float64],
+) -> float:
+    """The guard of phase ``ph`` at ``t`` on the step's interpolant (``y_buf``: scratch)."""
     _dense_eval(F, y_old, t_old, h, t, y_buf)
     return _guard(ph, t, y_buf, p)
 
 
 @njit(cache=True)
-def _brent(g_mid, g_heel, g_emerge, ph, ta, ga, tb, gb, F, y_old, t_old, h, p, y_buf):
+def _brent(
+    g_mid: Any,
+    g_heel: Any,
+    g_emerge: Any,
+    ph: int,
+    ta: float,
+    ga: float,
+    tb: float,
+    gb: float,
+    F: npt.NDArray[np.float64],
+    y_old: npt.NDArray[np.float64],
+    t_old: float,
+    h: float,
+    p: npt.NDArray[np.float64],
+    y_buf: npt.NDArray[np.float64],
+) -> float:
     """The event time on the interpolant, for the guard of phase ``ph``."""
     guard = g_mid if ph == _MID else (g_emerge if ph == _EMERGE else g_heel)
     return _brent_on_interp(guard, ta, ga, tb, gb, T_TOL, F, y_old, t_old, h, p, y_buf)
 
 
 @njit(cache=True, error_model="numpy")
-def _rk_step_lanes(Y, HS, CL, KS, YS, YN, ACC, ERR, rtol, atol):
+def _rk_step_lanes(
+    Y: npt.NDArray[np.float64],
+    HS: npt.NDArray[np.float64],
+    CL: npt.NDArray[np.float64],
+    KS: npt.NDArray[np.float64],
+    YS: npt.NDArray[np.float64],
+    YN: npt.NDArray[np.float64],
+    ACC: npt.NDArray[np.float64],
+    ERR: npt.NDArray[np.float64],
+    rtol: float,
+    atol: float,
+) -> None:
     """One DOP853 step of size ``HS[l]`` for every lane; ``KS[0]`` holds f(t, y) on entry.
 
     Arithmetic in the order of :func:`passym.numerics.dop853._rk_step` and
@@ -211,31 +249,31 @@ def _rk_step_lanes(Y, HS, CL, KS, YS, YN, ACC, ERR, rtol, atol):
 
 @njit(cache=True)
 def _lanes_chunk(
-    rhs,
-    g_mid,
-    g_heel,
-    g_emerge,
-    P,
-    CT,
-    parts,
-    legs,
-    walker,
-    stance,
-    y0,
-    first,
-    last,
-    n_steps,
-    t_max,
-    rtol,
-    targets,
-    target_tol,
-    code,
-    time,
-    length,
-    y_next,
-    n_done,
-    W,
-):
+    rhs: Any,
+    g_mid: Any,
+    g_heel: Any,
+    g_emerge: Any,
+    P: npt.NDArray[np.float64],
+    CT: npt.NDArray[np.float64],
+    parts: npt.NDArray[np.float64],
+    legs: npt.NDArray[np.float64],
+    walker: npt.NDArray[np.int64],
+    stance: npt.NDArray[np.int64],
+    y0: npt.NDArray[np.float64],
+    first: int,
+    last: int,
+    n_steps: int,
+    t_max: float,
+    rtol: float,
+    targets: npt.NDArray[np.float64],
+    target_tol: float,
+    code: npt.NDArray[np.int64],
+    time: npt.NDArray[np.float64],
+    length: npt.NDArray[np.float64],
+    y_next: npt.NDArray[np.float64],
+    n_done: npt.NDArray[np.int64],
+    W: int,
+) -> None:
     """Walk starts ``first .. last-1`` on ``W`` lanes, writing their rows of the outputs."""
     atol = rtol * 1e-2
     # vector state (structure of arrays: lanes last)
@@ -543,7 +581,9 @@ _I2 = types.int64[:, ::1]
 
 #: (two_link_rhs, mid-stance, heel-strike and emerge guards, P, lane table, parts, legs, walker, stance, y0, n_steps, t_max, rtol, targets,
 #:  target_tol, lanes, chunks) -> (code, time, length, y_next, n_done)
-_LANES_SIG = types.Tuple((_I2, _A2, _A2, _A3, _I1))(
+_LANES_SIG = types.Tuple(  # type: ignore[no-untyped-call]  # numba's types are partly untyped
+    (_I2, _A2, _A2, _A3, _I1)
+)(
     RHS_TYPE,
     GUARD_TYPE,
     GUARD_TYPE,
@@ -567,25 +607,31 @@ _LANES_SIG = types.Tuple((_I2, _A2, _A2, _A3, _I1))(
 
 @njit(_LANES_SIG, cache=True, parallel=True)
 def lanes_walk(
-    rhs,
-    g_mid,
-    g_heel,
-    g_emerge,
-    P,
-    CT,
-    parts,
-    legs,
-    walker,
-    stance,
-    y0,
-    n_steps,
-    t_max,
-    rtol,
-    targets,
-    target_tol,
-    lanes,
-    chunks,
-):
+    rhs: Any,
+    g_mid: Any,
+    g_heel: Any,
+    g_emerge: Any,
+    P: npt.NDArray[np.float64],
+    CT: npt.NDArray[np.float64],
+    parts: npt.NDArray[np.float64],
+    legs: npt.NDArray[np.float64],
+    walker: npt.NDArray[np.int64],
+    stance: npt.NDArray[np.int64],
+    y0: npt.NDArray[np.float64],
+    n_steps: int,
+    t_max: float,
+    rtol: float,
+    targets: npt.NDArray[np.float64],
+    target_tol: float,
+    lanes: int,
+    chunks: int,
+) -> tuple[
+    npt.NDArray[np.int64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.int64],
+]:
     """Walk every start for up to ``n_steps`` steps on ``lanes`` lanes per chunk.
 
     Parameters
@@ -625,8 +671,16 @@ def lanes_walk(
 
     Returns
     -------
-    tuple
-        ``(code, time, length, y_next, n_done)`` as :func:`passym.walkers.batch.batch_walk`.
+    code : numpy.ndarray of int64, shape (N, n_steps)
+        Step outcome codes, as :func:`passym.walkers.batch.batch_walk`.
+    time : numpy.ndarray, shape (N, n_steps)
+        Step times (s; for a fall, the time the step ended).
+    length : numpy.ndarray, shape (N, n_steps)
+        Step lengths (m) along the slope, NaN for a fall.
+    y_next : numpy.ndarray, shape (N, n_steps, 4)
+        Post-impact chain state of the next stance after each step (rad, rad/s).
+    n_done : numpy.ndarray of int64, shape (N,)
+        Completed steps.
     """
     N = y0.shape[0]
     code = np.full((N, n_steps), -1, dtype=np.int64)

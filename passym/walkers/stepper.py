@@ -18,8 +18,11 @@ Both :func:`passym.walkers.gait.take_step` and the batch kernels call this one f
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numba import njit, types
+from numpy.typing import NDArray
 
 from ..numerics import GUARD_TYPE, RHS_TYPE, STATUS_EVENT, integrate_to_event
 from .contact import foot_ahead, foot_height, hip_height, midstance_margin
@@ -47,27 +50,103 @@ MAX_STEPS = 1_000_000  # integrator steps per phase
 
 
 @njit(cache=True)
-def foot_height_rate(y: np.ndarray, p: np.ndarray) -> float:
-    """d/dt of the swing foot's height above the slope (m/s)."""
+def foot_height_rate(y: NDArray[np.float64], p: NDArray[np.float64]) -> float:
+    """d/dt of the swing foot's height above the slope (m/s).
+
+    Parameters
+    ----------
+    y : numpy.ndarray, shape (4,)
+        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the swing-phase chain (rad, rad/s; absolute
+        angles from the downward vertical).
+    p : numpy.ndarray, shape (k,)
+        The chain's packed parameters followed by ``[L_stance, L_swing, sin γ, cos γ]``
+        (leg lengths in m; see :mod:`passym.walkers.contact`).
+
+    Returns
+    -------
+    float
+        Rate of change of :func:`~passym.walkers.contact.foot_height` (m/s); positive while
+        the swing foot rises away from the slope.
+    """
     k = p.shape[0]
     L1, L2, sg, cg = p[k - 4], p[k - 3], p[k - 2], p[k - 1]
     vx = L1 * np.cos(y[0]) * y[2] + L2 * np.cos(y[1]) * y[3]
     vy = L1 * np.sin(y[0]) * y[2] + L2 * np.sin(y[1]) * y[3]
-    return vx * sg + vy * cg
+    return vx * sg + vy * cg  # type: ignore[no-any-return]  # numpy types array elements as Any
 
 
 @njit(cache=True)
-def guard_emerge(t: float, y: np.ndarray, p: np.ndarray) -> float:
-    """Falls through zero when a swing foot below the slope comes up to it, or the hip lands."""
+def guard_emerge(t: float, y: NDArray[np.float64], p: NDArray[np.float64]) -> float:
+    """Falls through zero when a swing foot below the slope comes up to it, or the hip lands.
+
+    Parameters
+    ----------
+    t : float
+        Time (s); unused (the event-guard signature of :mod:`passym.numerics`).
+    y : numpy.ndarray, shape (4,)
+        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the swing-phase chain (rad, rad/s; absolute
+        angles from the downward vertical); only the angles are used.
+    p : numpy.ndarray, shape (k,)
+        The chain's packed parameters followed by ``[L_stance, L_swing, sin γ, cos γ]``
+        (leg lengths in m; see :mod:`passym.walkers.contact`).
+
+    Returns
+    -------
+    float
+        ``min(−foot_height, hip_height)`` (m): positive while the swing foot is below the
+        slope and the hip above it.
+    """
     return min(-foot_height(t, y, p), hip_height(y, p))
 
 
 @njit(cache=True)
-def step_to_heelstrike(rhs, g_mid, g_heel, g_emerge, p, y0, t_max, rtol):
+def step_to_heelstrike(
+    rhs: Any,
+    g_mid: Any,
+    g_heel: Any,
+    g_emerge: Any,
+    p: NDArray[np.float64],
+    y0: NDArray[np.float64],
+    t_max: float,
+    rtol: float,
+) -> tuple[int, float, NDArray[np.float64]]:
     """(code, t, y) at the end of the step from post-impact state ``y0`` (see module doc).
 
     ``rhs``/guards are passed in (first-class functions; see :mod:`passym.numerics`):
     ``chain_rhs``, ``guard_midstance``, ``guard_heelstrike``, :func:`guard_emerge`.
+
+    Parameters
+    ----------
+    rhs : :data:`~passym.numerics.RHS_TYPE`
+        Swing-phase right-hand side ``rhs(t, y, p, out)``, e.g.
+        :func:`passym.chains.simulate.chain_rhs` or
+        :func:`passym.chains.two_link.two_link_rhs`.
+    g_mid, g_heel, g_emerge : :data:`~passym.numerics.GUARD_TYPE`
+        Guards ``guard(t, y, p) -> float`` of the three phases: mid-stance
+        (:func:`~passym.walkers.contact.guard_midstance`), heel strike
+        (:func:`~passym.walkers.contact.guard_heelstrike`) and a scuffing foot coming up
+        (:func:`guard_emerge`); each event is a falling zero crossing.
+    p : numpy.ndarray, shape (k,)
+        The swing-phase chain's packed parameters followed by
+        ``[L_stance, L_swing, sin γ, cos γ]`` (leg lengths in m; see
+        :mod:`passym.walkers.contact`).
+    y0 : numpy.ndarray, shape (4,)
+        Post-impact chain state ``[θ1, θ2, θ̇1, θ̇2]`` at the start of the step (rad,
+        rad/s).
+    t_max : float
+        Longest step (s): without a heel strike by then the walk counts as a fall.
+    rtol : float
+        Relative tolerance of the integrator (``atol = rtol·1e-2``).
+
+    Returns
+    -------
+    code : int
+        :data:`OK` for a heel strike past mid-stance, else the fall code
+        (:data:`FALL_CODES`, worded in :data:`FALL_REASONS`).
+    t : float
+        Time the step ended (s from its start): the heel strike, or where it failed.
+    y : numpy.ndarray, shape (4,)
+        Chain state at ``t`` (rad, rad/s): the pre-impact state for :data:`OK`.
     """
     atol = rtol * 1e-2
     t = 0.0
@@ -103,12 +182,55 @@ def step_to_heelstrike(rhs, g_mid, g_heel, g_emerge, p, y0, t_max, rtol):
 
 
 _A1 = types.float64[::1]
-_STEP_SIG = types.Tuple((types.int64, types.float64, _A1))(
-    RHS_TYPE, GUARD_TYPE, GUARD_TYPE, GUARD_TYPE, _A1, _A1, types.float64, types.float64
-)
+_STEP_SIG = types.Tuple(  # type: ignore[no-untyped-call]  # numba's types are partly untyped
+    (types.int64, types.float64, _A1)
+)(RHS_TYPE, GUARD_TYPE, GUARD_TYPE, GUARD_TYPE, _A1, _A1, types.float64, types.float64)
 
 
 @njit(_STEP_SIG, cache=True)
-def heel_strike_step(rhs, g_mid, g_heel, g_emerge, p, y0, t_max, rtol):
-    """:func:`step_to_heelstrike` with an explicit signature: the cached entry for Python."""
+def heel_strike_step(
+    rhs: Any,
+    g_mid: Any,
+    g_heel: Any,
+    g_emerge: Any,
+    p: NDArray[np.float64],
+    y0: NDArray[np.float64],
+    t_max: float,
+    rtol: float,
+) -> tuple[int, float, NDArray[np.float64]]:
+    """:func:`step_to_heelstrike` with an explicit signature: the cached entry for Python.
+
+    Parameters
+    ----------
+    rhs : :data:`~passym.numerics.RHS_TYPE`
+        Swing-phase right-hand side ``rhs(t, y, p, out)``, e.g.
+        :func:`passym.chains.simulate.chain_rhs` or
+        :func:`passym.chains.two_link.two_link_rhs`.
+    g_mid, g_heel, g_emerge : :data:`~passym.numerics.GUARD_TYPE`
+        Guards ``guard(t, y, p) -> float`` of the three phases: mid-stance
+        (:func:`~passym.walkers.contact.guard_midstance`), heel strike
+        (:func:`~passym.walkers.contact.guard_heelstrike`) and a scuffing foot coming up
+        (:func:`guard_emerge`); each event is a falling zero crossing.
+    p : numpy.ndarray, shape (k,)
+        The swing-phase chain's packed parameters followed by
+        ``[L_stance, L_swing, sin γ, cos γ]`` (leg lengths in m; see
+        :mod:`passym.walkers.contact`).
+    y0 : numpy.ndarray, shape (4,)
+        Post-impact chain state ``[θ1, θ2, θ̇1, θ̇2]`` at the start of the step (rad,
+        rad/s).
+    t_max : float
+        Longest step (s): without a heel strike by then the walk counts as a fall.
+    rtol : float
+        Relative tolerance of the integrator (``atol = rtol·1e-2``).
+
+    Returns
+    -------
+    code : int
+        :data:`OK` for a heel strike past mid-stance, else the fall code
+        (:data:`FALL_CODES`, worded in :data:`FALL_REASONS`).
+    t : float
+        Time the step ended (s from its start): the heel strike, or where it failed.
+    y : numpy.ndarray, shape (4,)
+        Chain state at ``t`` (rad, rad/s): the pre-impact state for :data:`OK`.
+    """
     return step_to_heelstrike(rhs, g_mid, g_heel, g_emerge, p, y0, t_max, rtol)
