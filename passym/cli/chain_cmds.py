@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import typer
@@ -26,6 +27,11 @@ from .parse import (
     split_list,
     torque_model,
 )
+
+if TYPE_CHECKING:
+    from ..chains.design import Addition
+    from ..chains.model import Chain
+    from ..chains.simulate import Trajectory
 
 _UNIT = {"M": "kg*m^2", "G": "kg*m"}
 
@@ -52,7 +58,7 @@ def kmc(
     cnt = counts(chain.n, chain.has_off_axis)
     rank = rank_check(chain.n, chain.has_off_axis)
     expr = {k: str(v) for k, v in symbolic_kmc(chain).items()} if symbolic else None
-    data = {
+    data: dict[str, Any] = {
         "file": str(file),
         "name": chain.name,
         "links": chain.n,
@@ -79,7 +85,7 @@ def kmc(
         table.add_column("expression")
     for k, v in values.items():
         row = [k, f"{v:.6g}", _UNIT[k[0]]]
-        if symbolic:
+        if expr is not None:  # --symbolic
             row.append(expr[k])
         table.add_row(*row)
     console.print(table)
@@ -142,10 +148,10 @@ def _parse_round(text: str | None) -> tuple[float, float] | None:
     return (to_si(parts[0], "mass", source="--round"), to_si(parts[1], "length", source="--round"))
 
 
-def _parse_additions(items: list[str], n: int) -> list:
+def _parse_additions(items: list[str], n: int) -> list[Addition]:
     from ..chains.design import Addition
 
-    out = []
+    out: list[Addition] = []
     for item in items:
         link, sep, rng = item.partition(":")
         if not sep or not link.strip().isdigit() or not 1 <= int(link) <= n:
@@ -234,7 +240,7 @@ def design(
         max_last_length=last,
         round_to=_parse_round(round_to),
     )
-    files = []
+    files: list[str] = []
     for i, d in enumerate(result.designs, start=1):
         path = save_chain(
             d.chain,
@@ -248,7 +254,7 @@ def design(
                 out / f"design_{i:02d}_rounded.toml",
                 comment=f"Rounded; max KMC residual {d.rounded_max_residual:.2e}",
             )
-    data = {
+    data: dict[str, Any] = {
         "target": str(target),
         "status": result.status,
         "message": result.message,
@@ -264,7 +270,7 @@ def design(
                 "rounded_max_residual": d.rounded_max_residual,
                 "masses": _masses(d.chain),
             }
-            for f, d in zip(files, result.designs, strict=False)
+            for f, d in zip(files, result.designs, strict=True)
         ],
     }
     if result.closest is not None:
@@ -277,7 +283,7 @@ def design(
         print_json(data)
     else:
         console.print(f"{result.status}: {result.message}", highlight=False)
-        for f, d in zip(files, result.designs, strict=False):
+        for f, d in zip(files, result.designs, strict=True):
             extra = f", rounded: {d.rounded_max_residual:.2e}" if d.rounded is not None else ""
             console.print(f"  {f}: max KMC residual {d.max_residual:.2e}{extra}", highlight=False)
         if result.closest is not None:
@@ -290,14 +296,23 @@ def design(
         raise typer.Exit(1)
 
 
-def _masses(chain) -> list[list[dict]]:
+def _masses(chain: Chain) -> list[list[dict[str, float]]]:
     return [
         [{"mass_kg": p.mass, "along_m": p.along, "across_m": p.across} for p in link.masses]
         for link in chain.links
     ]
 
 
-def _design_device(tgt, target, add_to, add, max_added, up_to_scale, out, json_out) -> None:
+def _design_device(
+    tgt: Chain,
+    target: Path,
+    add_to: Path,
+    add: list[str],
+    max_added: str | None,
+    up_to_scale: bool,
+    out: Path,
+    json_out: bool,
+) -> None:
     from ..chains.design import design_additions
     from ..chains.io import load_chain, save_chain
 
@@ -312,7 +327,7 @@ def _design_device(tgt, target, add_to, add, max_added, up_to_scale, out, json_o
         out / "device.toml",
         comment=f"{add_to} plus added masses to match {target} ({r.status})",
     )
-    data = {
+    data: dict[str, Any] = {
         "target": str(target),
         "existing": str(add_to),
         "status": r.status,
@@ -321,7 +336,7 @@ def _design_device(tgt, target, add_to, add, max_added, up_to_scale, out, json_o
         "scale": r.scale,
         "added": [
             None if a is None else {"link": ad.link + 1, "mass_kg": a.mass, "along_m": a.along}
-            for ad, a in zip(additions, r.added, strict=False)
+            for ad, a in zip(additions, r.added, strict=True)
         ],
         "residuals": r.residuals,
         "file": str(path),
@@ -383,7 +398,7 @@ def simulate(
 
     chains = [load_chain(f) for f in files]
     n = chains[0].n
-    for f, c in zip(files, chains, strict=False):
+    for f, c in zip(files, chains, strict=True):
         if c.n != n:
             raise InputError(str(f), "links", f"has {c.n} links, {files[0]} has {n}")
     th0 = quantity_list(theta0, "angle", "--theta0")
@@ -405,10 +420,10 @@ def simulate(
         run_simulation(
             c, th0, om0, duration=dur, rate=hz, torque=tm, rtol=rtol, name=c.name or f.stem
         )
-        for f, c in zip(files, chains, strict=False)
+        for f, c in zip(files, chains, strict=True)
     ]
     results = []
-    for f, c, tr in zip(files, chains, trajs, strict=False):
+    for f, c, tr in zip(files, chains, trajs, strict=True):
         entry = {
             "file": str(f),
             "name": tr.name,
@@ -471,7 +486,7 @@ def simulate(
     console.print(table)
 
 
-def _write_csv(path: Path, tr) -> None:
+def _write_csv(path: Path, tr: Trajectory) -> None:
     n = tr.theta.shape[1]
     header = ",".join(
         ["t"] + [f"theta{i + 1}" for i in range(n)] + [f"omega{i + 1}" for i in range(n)]

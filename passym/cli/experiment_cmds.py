@@ -8,6 +8,7 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING, cast
 
 import typer
 from rich.table import Table
@@ -17,6 +18,9 @@ from ..core.files import write_atomic
 from ..core.units import to_si
 from .main import app, console, handle_errors, print_json
 from .parse import quantity_list, split_list, torque_model
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 experiment_app = typer.Typer(
     name="experiment",
@@ -41,7 +45,7 @@ def _numbers(text: str, count: int, option: str, what: str) -> list[float]:
     return vals
 
 
-def _png(fig) -> bytes:
+def _png(fig: Figure) -> bytes:
     from ..plots.chains import to_png
 
     return to_png(fig, dpi=110)
@@ -202,7 +206,11 @@ def render(
         fps=fps,
         size=(w, h),
         scale=scale,
-        pivot=tuple(_numbers(pivot, 2, "--pivot", "X,Y in px")) if pivot else None,
+        pivot=(
+            cast(tuple[float, float], tuple(_numbers(pivot, 2, "--pivot", "X,Y in px")))
+            if pivot
+            else None
+        ),  # _numbers checks the count
         colours=tuple(split_list(colours)),
         noise=noise,
         exposure=blur,
@@ -211,9 +219,14 @@ def render(
         clutter=clutter,
         codec=codec,
         seed=seed,
-        occluder=tuple(_numbers(occluder, 4, "--occluder", "x0,y0,x1,y1 in px"))
-        if occluder
-        else None,
+        occluder=(
+            cast(
+                tuple[float, float, float, float],
+                tuple(_numbers(occluder, 4, "--occluder", "x0,y0,x1,y1 in px")),
+            )
+            if occluder
+            else None
+        ),  # _numbers checks the count
     )
     res = render_video(
         chain, th0, out, duration=dur, omega0=om0, settings=st, torque=torque_model(torque, n)
@@ -326,7 +339,7 @@ def analyse_cmd(
     console.print(table)
     if an.friction is not None:
         f = an.friction
-        for nm, v, lo, hi in zip(f.names, f.values, f.ci_low, f.ci_high, strict=False):
+        for nm, v, lo, hi in zip(f.names, f.values, f.ci_low, f.ci_high, strict=True):
             console.print(
                 f"  {nm} = {v:.4g}  ({f.confidence:.0%} CI {lo:.4g} .. {hi:.4g})", highlight=False
             )

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import typer
 from rich.table import Table
@@ -64,6 +65,7 @@ def trial_cmd(
     if plot is not None:
         from ..plots.gait import figure_bytes, trial_figure
 
+        assert fmt is not None  # set from the suffix with --plot above
         write_atomic(plot, figure_bytes(trial_figure(res), fmt))
     rep = res.report
     if json_out:
@@ -72,11 +74,11 @@ def trial_cmd(
     _print(rep, plot)
 
 
-def _fmt(v, digits: int = 3) -> str:
+def _fmt(v: float | None, digits: int = 3) -> str:
     return "-" if v is None else f"{v:.{digits}g}" if abs(v) >= 1000 else f"{v:.{digits}f}"
 
 
-def _print(rep: dict, plot: Path | None) -> None:
+def _print(rep: dict[str, Any], plot: Path | None) -> None:
     w = rep["window"]
     console.print(
         f"[bold]{rep['file']}[/bold]  {rep['environment']} ({rep['environment_basis']}); "

@@ -8,6 +8,8 @@ from ..core.errors import InputError
 from ..core.units import to_si
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
+
     from ..chains.torques import TorqueModel
 
 
@@ -78,7 +80,7 @@ def torque_model(items: list[str], n: int, option: str = "--torque") -> TorqueMo
             )
         head, value = (s.strip() for s in item.split("=", 1))
         kind, _, joint = head.partition(":")
-        joints = range(n)
+        joints: Sequence[int] = range(n)
         if joint:
             if not joint.isdigit() or not 1 <= int(joint) <= n:
                 raise InputError(option, item, f"joint must be 1..{n}")
@@ -105,4 +107,12 @@ def torque_model(items: list[str], n: int, option: str = "--torque") -> TorqueMo
             raise InputError(option, item, f"{kind} coefficient must not be negative")
         for j in joints:
             fields[name][j] = v
-    return TorqueModel(**{k: tuple(v) for k, v in fields.items()})
+    return TorqueModel(
+        viscous=tuple(fields["viscous"]),
+        coulomb=tuple(fields["coulomb"]),
+        drag=tuple(fields["drag"]),
+        constant=tuple(fields["constant"]),
+        amplitude=tuple(fields["amplitude"]),
+        frequency=tuple(fields["frequency"]),
+        phase=tuple(fields["phase"]),
+    )

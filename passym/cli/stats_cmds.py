@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Literal, cast
 
 import typer
 from rich.table import Table
@@ -159,8 +159,8 @@ def anova_cmd(
         frame,
         response,
         names,
-        model=model,
-        sstype=sstype,  # type: ignore[arg-type]
+        model=cast(Literal["linear", "interaction"], model),  # checked above
+        sstype=cast(Literal[1, 2, 3], sstype),  # checked above
         source=str(data),
     )
     groups = [

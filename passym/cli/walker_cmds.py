@@ -55,6 +55,7 @@ def parse_start(text: str) -> tuple[float, float | None, float, float]:
     """``"φ_st,φ̇_st,φ̇_sw"`` or ``"φ_st,φ_sw,φ̇_st,φ̇_sw"`` with units -> (φ_st, φ_sw or None,
     φ̇_st, φ̇_sw) in rad and rad/s."""
     parts = split_list(text)
+    names: tuple[tuple[str, str], ...]
     if len(parts) == 3:
         names = (
             ("phi_st", "angle"),
@@ -78,7 +79,7 @@ def parse_start(text: str) -> tuple[float, float | None, float, float]:
         )
     v = {
         name: to_si(p, kind, source="--start", field=name)
-        for p, (name, kind) in zip(parts, names, strict=False)
+        for p, (name, kind) in zip(parts, names, strict=True)
     }
     if abs(v["phi_st"]) >= math.pi / 2:
         raise InputError(
@@ -166,6 +167,7 @@ def walk_report(walker: Walker, w: Walk) -> dict[str, Any]:
     for k, s in enumerate(w.steps, start=1):
         if s.fell:
             continue
+        assert s.y_next is not None  # only a fall has no next state
         steps.append(
             {
                 "step": k,

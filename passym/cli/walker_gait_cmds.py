@@ -14,6 +14,7 @@ import csv
 import io
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import typer
@@ -26,6 +27,12 @@ from ..core.files import write_atomic
 from ..core.units import to_si
 from .main import console, handle_errors, print_json
 from .walker_app import walker_app
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from ..walkers.cycle import Cycle
+    from ..walkers.model import Walker
 
 
 # =========================================================================================
@@ -81,13 +88,13 @@ def _range(text: str | None, kind: str, option: str) -> tuple[float, float] | No
     return lo, hi
 
 
-def _load(file: Path):
+def _load(file: Path) -> Walker:
     from ..walkers.io import load_walker
 
     return load_walker(file)
 
 
-def _check_period(walker, period: int | None) -> None:
+def _check_period(walker: Walker, period: int | None) -> None:
     if period is None:
         return
     if period < 1:
@@ -100,7 +107,7 @@ def _check_period(walker, period: int | None) -> None:
         )
 
 
-def _csv(rows: list[dict]) -> str:
+def _csv(rows: list[dict[str, Any]]) -> str:
     buf = io.StringIO()
     if rows:
         w = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
@@ -110,7 +117,7 @@ def _csv(rows: list[dict]) -> str:
     return buf.getvalue()
 
 
-def _png(fig) -> bytes:
+def _png(fig: Figure) -> bytes:
     from ..plots.chains import to_png
 
     return to_png(fig, dpi=110)
@@ -119,7 +126,7 @@ def _png(fig) -> bytes:
 # =========================================================================================
 # cycle
 # =========================================================================================
-def cycle_json(c) -> dict:
+def cycle_json(c: Cycle) -> dict[str, Any]:
     """JSON-ready description of a :class:`~passym.walkers.cycle.Cycle`."""
     a = c.walker_angles
     return {
@@ -220,7 +227,7 @@ def cycle(
 # =========================================================================================
 # sweep
 # =========================================================================================
-def _progress(json_out: bool):
+def _progress(json_out: bool) -> Progress:
     return Progress(
         TextColumn("{task.description}"),
         BarColumn(),
@@ -262,6 +269,7 @@ def sweep(
             n_record=record,
             progress=lambda k, n: prog.update(task, completed=k, total=n),
         )
+    assert res.diagram is not None  # sweep computes the diagram by default
     stem = file.stem
     out.mkdir(parents=True, exist_ok=True)
     p_cycle = write_atomic(out / f"{stem}_sweep_cycle.csv", _csv(res.continuation.rows()))

@@ -16,7 +16,9 @@ from __future__ import annotations
 import json
 import math
 import time
+from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 import typer
@@ -27,6 +29,8 @@ from rich.progress import (
     MofNCompleteColumn,
     Progress,
     ProgressColumn,
+    Task,
+    TaskID,
     TextColumn,
     TimeElapsedColumn,
     TimeRemainingColumn,
@@ -41,6 +45,14 @@ from ..walkers.model import LEFT, RIGHT
 from .main import console, handle_errors, print_json
 from .walker_app import walker_app
 
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from ..walkers.gait import Walk
+    from ..walkers.model import Walker
+    from ..walkers.search import Chunk, Reference, Runner
+    from ..walkers.space import Space
+
 err_console = Console(stderr=True)
 
 
@@ -50,17 +62,17 @@ err_console = Console(stderr=True)
 class _RateColumn(ProgressColumn):
     """Candidates per second computed in this session."""
 
-    def render(self, task) -> Text:
+    def render(self, task: Task) -> Text:
         rate = task.fields.get("rate")
         return Text("" if not rate else f"{rate:.1f} cand/s", style="progress.data.speed")
 
 
-def _stored_config(out: Path) -> dict:
+def _stored_config(out: Path) -> dict[str, Any]:
     p = out / "search.json"
     if not p.exists():
         return {}
     try:
-        return json.loads(p.read_text(encoding="utf-8")).get("config", {})
+        return cast(dict[str, Any], json.loads(p.read_text(encoding="utf-8")).get("config", {}))
     except (OSError, json.JSONDecodeError):
         return {}
 
@@ -146,6 +158,7 @@ def search_cmd(
         if budget is None and st.get("budget") is not None:
             budget = int(st["budget"])
     cfg = S.resolve_config(sp, method=method, budget=budget, chunk_size=chunk_size, seed=seed)
+    runner: Runner
     if workers == 0:
         runner = S.SerialRunner()
     else:
@@ -169,17 +182,18 @@ def search_cmd(
         console=err_console,
         transient=False,
     )
-    state = {"task": None, "t0": 0.0, "new": 0}
+    state = _ProgressState()
 
     def on_start(done: int, total: int) -> None:
         progress.start()
-        state["task"] = progress.add_task("search", total=total, completed=done, rate=None)
-        state["t0"] = time.perf_counter()
+        state.task = progress.add_task("search", total=total, completed=done, rate=None)
+        state.t0 = time.perf_counter()
 
-    def on_chunk(chunk, rows: int) -> None:
-        state["new"] += rows
-        dt = time.perf_counter() - state["t0"]
-        progress.update(state["task"], advance=rows, rate=state["new"] / dt if dt > 0 else None)
+    def on_chunk(chunk: Chunk, rows: int) -> None:
+        state.new += rows
+        dt = time.perf_counter() - state.t0
+        if state.task is not None:  # on_start comes first
+            progress.update(state.task, advance=rows, rate=state.new / dt if dt > 0 else None)
 
     try:
         summary = S.run_search(
@@ -195,7 +209,7 @@ def search_cmd(
             on_chunk=on_chunk,
         )
     finally:
-        if state["task"] is not None:
+        if state.task is not None:
             progress.stop()
         runner.close()
     data = {"runner": getattr(runner, "description", ""), **summary.as_dict()}
@@ -205,7 +219,16 @@ def search_cmd(
     _print_summary(data)
 
 
-def _print_summary(d: dict) -> None:
+@dataclass
+class _ProgressState:
+    """The search's progress bar task, its start time (s) and candidates computed since."""
+
+    task: TaskID | None = None
+    t0: float = 0.0
+    new: int = 0
+
+
+def _print_summary(d: dict[str, Any]) -> None:
     c = d["config"]
     console.print(
         f"search {d['run_id']} ({c['method']}, seed {c['seed']}, {d['total']} "
@@ -239,19 +262,19 @@ def _print_summary(d: dict) -> None:
     )
 
 
-def _p(v) -> str:
+def _p(v: float | None) -> str:
     return "-" if v is None or not math.isfinite(v) else f"{100 * v:.3g} %"
 
 
 # =========================================================================================
 # search-report
 # =========================================================================================
-def _ten_steps(base, cand, ref):
+def _ten_steps(base: Walker, cand: Walker, ref: Reference) -> dict[str, Walk]:
     """Walk BASE and the candidate ten steps from BASE's gait state (left stance)."""
     from ..walkers import cycle as cyc
     from ..walkers.gait import RTOL, walk
 
-    out = {}
+    out: dict[str, Walk] = {}
     for key, w in (("base", base), ("match", cand)):
         sec = cyc.section(w, period=2)
         y0 = sec.to_state(np.asarray(ref.x)[None])[0]
@@ -259,7 +282,7 @@ def _ten_steps(base, cand, ref):
     return out
 
 
-def _rel29(a: float, b: float) -> float | None:
+def _rel29(a: float | None, b: float | None) -> float | None:
     if a is None or b is None or not (math.isfinite(a) and math.isfinite(b)):
         return None
     return (a - b) / (0.5 * (a + b))
@@ -389,7 +412,7 @@ def search_report_cmd(
     )
     figs["match_walker"] = str(wpath)
 
-    def rec(r) -> dict:
+    def rec(r: pd.Series) -> dict[str, Any]:
         d = S._row_summary(r, space)
         d["match"] = bool(r.name in matched.index)
         d["objectives"] = {k: float(v) for k, v in obj.loc[r.name].items()}
@@ -422,7 +445,7 @@ def search_report_cmd(
     _print_report(data, space)
 
 
-def _print_report(d: dict, space) -> None:
+def _print_report(d: dict[str, Any], space: Space) -> None:
     c = d["counts"]
     console.print(
         f"search {d['run_id']}: {d['finished']} of {d['planned']} candidates "
@@ -496,7 +519,7 @@ def _print_report(d: dict, space) -> None:
         console.print(f"written {v}", highlight=False)
 
 
-def _f(v) -> str:
+def _f(v: float | None) -> str:
     return "-" if v is None else f"{v:.5f}"
 
 
