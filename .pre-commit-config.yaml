@@ -2,8 +2,9 @@
 # (install them with `make install-dev`, then `.venv/bin/pre-commit install` once).
 #   ruff check   lint (rules and settings from [tool.ruff] in pyproject.toml)
 #   ruff format  formatting (rewrites the staged files; re-stage and commit again)
-#   mypy         strict type check of passym/core and numerics (MYPY_STRICT in the Makefile), run on the
-#                whole packages (not just the staged files) so the result matches `make check`
+#   mypy         strict type check of the whole package, run on all of it (not just the staged
+#                files) so the result matches `make check`
+#   numpydoc     docstring completeness of the library modules ([tool.numpydoc_validation])
 repos:
   - repo: local
     hooks:
@@ -20,9 +21,16 @@ repos:
         types_or: [python, pyi]
         require_serial: true
       - id: mypy-strict
-        name: mypy --strict (core, numerics)
-        entry: .venv/bin/mypy --strict passym/core passym/numerics
+        name: mypy --strict (passym)
+        entry: .venv/bin/mypy --strict passym
         language: system
-        files: ^passym/(core|numerics)/.*\.pyi?$
+        files: ^passym/.*\.pyi?$
         pass_filenames: false
+        require_serial: true
+      - id: numpydoc
+        name: numpydoc lint (library modules)
+        entry: .venv/bin/python -W ignore -m numpydoc lint
+        language: system
+        files: ^passym/.*\.py$
+        exclude: ^passym/cli/
         require_serial: true

@@ -44,14 +44,16 @@ test-browser: $(TSTAMP)
 	bash tests/browser/install_chromium.sh
 	$(BIN)/python -m pytest -m browser -s tests/browser
 
-# Lint, formatting and strict types: the same checks as .pre-commit-config.yaml.
-# The packages that pass `mypy --strict` (passym/chains and passym/walkers do not yet).
-MYPY_STRICT := passym/core passym/numerics
+# Lint, formatting, strict types and docstrings: the same checks as .pre-commit-config.yaml.
+# mypy --strict covers the whole package; numpydoc checks the library modules (the CLI's
+# docstrings are typer help texts) against [tool.numpydoc_validation] in pyproject.toml.
+NUMPYDOC_FILES = $(shell git ls-files 'passym/*.py' | grep -v '^passym/cli/')
 check: $(DSTAMP)
 	@status=0; \
 	$(BIN)/ruff check . || status=1; \
 	$(BIN)/ruff format --check . || status=1; \
-	$(BIN)/mypy --strict $(MYPY_STRICT) || status=1; \
+	$(BIN)/mypy --strict passym || status=1; \
+	$(BIN)/python -W ignore -m numpydoc lint $(NUMPYDOC_FILES) || status=1; \
 	exit $$status
 
 bench: $(STAMP)
