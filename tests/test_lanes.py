@@ -162,3 +162,25 @@ def test_kernel_choice_is_validated() -> None:
         batch.run_batch(w, y, kernel="gpu")
     with pytest.raises(ValueError, match="lanes"):
         batch.run_batch(w, y, kernel="lanes", lanes=0)
+
+
+def test_functions_passed_by_address_give_the_dispatchers_results() -> None:
+    """A kernel called with CompiledFunction arguments computes what it computes with the
+    numba dispatchers themselves (the address is that of the same machine code)."""
+    from passym.chains.simulate import chain_rhs
+    from passym.numerics import RHS_SIG, solve_to_event
+    from passym.numerics.first_class import CompiledFunction
+    from passym.walkers.contact import guard_heelstrike
+
+    w = _random_walkers(np.random.default_rng(3), 1)[0]
+    ph = gait.phase(w, "left")
+    y0 = gait.start_state(w, "left", 0.3, -1.1, -0.4)
+    by_address = CompiledFunction(chain_rhs, RHS_SIG)
+    assert by_address.signature() == RHS_SIG and by_address.__wrapper_address__() > 0
+    out_a, out_b = np.empty(4), np.empty(4)
+    by_address(0.0, y0, ph.p, out_a)
+    chain_rhs(0.0, y0, ph.p, out_b)
+    np.testing.assert_array_equal(out_a, out_b)
+    a = solve_to_event(by_address, guard_heelstrike, 0.0, y0, 2.0, ph.p, rtol=1e-9)
+    b = solve_to_event(chain_rhs, guard_heelstrike, 0.0, y0, 2.0, ph.p, rtol=1e-9)
+    assert a[0] == b[0] and np.array_equal(a[1], b[1])

@@ -30,7 +30,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cache, cached_property
 from typing import Any
 
 import numba
@@ -40,7 +40,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..chains.simulate import chain_rhs
 from ..chains.two_link import two_link_rhs
-from ..numerics import GUARD_TYPE, RHS_TYPE
+from ..numerics import GUARD_SIG, GUARD_TYPE, RHS_SIG, RHS_TYPE
+from ..numerics.first_class import CompiledFunction
 from .contact import foot_ahead, guard_heelstrike, guard_midstance, impact
 from .gait import RTOL, Phase, phase
 from .model import LEFT, RIGHT, Walker
@@ -426,6 +427,20 @@ class Packed:
 
         return lane_table(self.P)
 
+    @cached_property
+    def passive_two_link(self) -> bool:
+        """Whether every packed chain is a passive two-link chain (computed once per pack).
+
+        Returns
+        -------
+        bool
+            True when the lanes kernel and the specialised two-link RHS apply
+            (:func:`passym.walkers.lanes.lanes_supported`).
+        """
+        from .lanes import lanes_supported
+
+        return lanes_supported(self.P)
+
 
 def pack_walkers(walkers: Walker | Sequence[Walker]) -> Packed:
     """Pack a walker or a sequence of walkers (see the module docstring for the layout).
@@ -603,7 +618,7 @@ def run_batch(
 
     ``kernel``: ``"scalar"`` (:func:`batch_walk`, one walker per thread at a time),
     ``"lanes"`` (:func:`passym.walkers.lanes.lanes_walk`, ``lanes`` walkers side by side,
-    default :data:`~passym.walkers.lanes.DEFAULT_LANES`) or ``"auto"`` (lanes for four or
+    default :data:`~passym.walkers.lanes.DEFAULT_LANES`) or ``"auto"`` (lanes for eight or
     more starts of passive two-link walkers, else scalar). Both give the same walks to
     rounding. ``parallel`` (default: 16 or more starts) uses every numba thread.
 
@@ -663,7 +678,7 @@ def run_batch(
     )
     if st.shape != (N,) or wi.shape != (N,):
         raise ValueError("stance and walker_index need one entry per start")
-    from .lanes import DEFAULT_LANES, lanes_supported, lanes_walk
+    from .lanes import DEFAULT_LANES, lanes_walk, lanes_walk_serial
 
     W = pk.P.shape[0]
     if N and (wi.min() < 0 or wi.max() >= W):
@@ -673,20 +688,21 @@ def run_batch(
         raise ValueError("targets must have shape (W, T, 5)")
     if kernel not in ("auto", "scalar", "lanes"):
         raise ValueError(f"kernel must be 'auto', 'scalar' or 'lanes', got {kernel!r}")
-    passive2 = lanes_supported(pk.P)
+    passive2 = pk.passive_two_link
     if kernel == "lanes" and not passive2:
         raise ValueError("the lanes kernel needs passive two-link walkers")
     par = parallel if parallel is not None else N >= 16
-    rhs = two_link_rhs if passive2 else chain_rhs
-    if kernel == "lanes" or (kernel == "auto" and passive2 and N >= 4):
+    rhs, g_mid, g_heel, g_emerge = _kernel_functions(passive2)
+    if kernel == "lanes" or (kernel == "auto" and passive2 and N >= 8):
         n_lanes = DEFAULT_LANES if lanes is None else int(lanes)
         if n_lanes < 1:
             raise ValueError("lanes must be at least 1")
-        code, time, length, y_next, n_done = lanes_walk(
+        lanes_kernel = lanes_walk if par else lanes_walk_serial
+        code, time, length, y_next, n_done = lanes_kernel(
             rhs,
-            guard_midstance,
-            guard_heelstrike,
-            guard_emerge,
+            g_mid,
+            g_heel,
+            g_emerge,
             pk.P,
             pk.lane_table,
             pk.parts,
@@ -706,9 +722,9 @@ def run_batch(
     kern = batch_walk if par else batch_walk_serial
     code, time, length, y_next, n_done = kern(
         rhs,
-        guard_midstance,
-        guard_heelstrike,
-        guard_emerge,
+        g_mid,
+        g_heel,
+        g_emerge,
         pk.P,
         pk.parts,
         pk.legs,
@@ -722,6 +738,31 @@ def run_batch(
         float(target_tol),
     )
     return _result(code, time, length, y_next, n_done, st, t_max)
+
+
+@cache
+def _kernel_functions(
+    two_link: bool,
+) -> tuple[CompiledFunction, CompiledFunction, CompiledFunction, CompiledFunction]:
+    """The RHS and the three guards, by address (see :mod:`passym.numerics.first_class`).
+
+    Parameters
+    ----------
+    two_link : bool
+        Use :func:`passym.chains.two_link.two_link_rhs` (passive two-link walkers) rather
+        than the general :func:`passym.chains.simulate.chain_rhs`.
+
+    Returns
+    -------
+    tuple of CompiledFunction
+        ``(rhs, guard_midstance, guard_heelstrike, guard_emerge)``.
+    """
+    return (
+        CompiledFunction(two_link_rhs if two_link else chain_rhs, RHS_SIG),
+        CompiledFunction(guard_midstance, GUARD_SIG),
+        CompiledFunction(guard_heelstrike, GUARD_SIG),
+        CompiledFunction(guard_emerge, GUARD_SIG),
+    )
 
 
 def _result(

@@ -78,7 +78,7 @@ from .stepper import (
     guard_emerge,
 )
 
-__all__ = ["DEFAULT_LANES", "lanes_supported", "lanes_walk"]
+__all__ = ["DEFAULT_LANES", "lane_table", "lanes_supported", "lanes_walk", "lanes_walk_serial"]
 
 #: lanes per thread: enough independent work to hide the latency of the vectorised RHS
 #: (measured on the classic compass gait: 8 lanes 51 k, 16 lanes 85 k, 32 lanes 85 k steps/s)
@@ -276,6 +276,7 @@ def _lanes_chunk(
 ) -> None:
     """Walk starts ``first .. last-1`` on ``W`` lanes, writing their rows of the outputs."""
     atol = rtol * 1e-2
+    W = max(1, min(W, last - first))  # no idle lanes for a short queue
     # vector state (structure of arrays: lanes last)
     Y = np.zeros((4, W))
     YN = np.zeros((4, W))
@@ -718,4 +719,61 @@ def lanes_walk(
             n_done,
             lanes,
         )
+    return code, time, length, y_next, n_done
+
+
+@njit(_LANES_SIG, cache=True)
+def lanes_walk_serial(
+    rhs: Any,
+    g_mid: Any,
+    g_heel: Any,
+    g_emerge: Any,
+    P: npt.NDArray[np.float64],
+    CT: npt.NDArray[np.float64],
+    parts: npt.NDArray[np.float64],
+    legs: npt.NDArray[np.float64],
+    walker: npt.NDArray[np.int64],
+    stance: npt.NDArray[np.int64],
+    y0: npt.NDArray[np.float64],
+    n_steps: int,
+    t_max: float,
+    rtol: float,
+    targets: npt.NDArray[np.float64],
+    target_tol: float,
+    lanes: int,
+    chunks: int,
+) -> tuple[
+    npt.NDArray[np.int64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.int64],
+]:
+    """:func:`lanes_walk` on the calling thread (no thread-pool start: for small batches and
+    for Dask workers, which run one task per core).
+
+    Parameters
+    ----------
+    rhs, g_mid, g_heel, g_emerge, P, CT, parts, legs, walker, stance, y0 : see lanes_walk
+        As for :func:`lanes_walk`.
+    n_steps, t_max, rtol, targets, target_tol, lanes : see lanes_walk
+        As for :func:`lanes_walk`.
+    chunks : int
+        Ignored (one chunk); kept so that both kernels share a signature.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(code, time, length, y_next, n_done)`` as :func:`lanes_walk`.
+    """
+    N = y0.shape[0]
+    code = np.full((N, n_steps), -1, dtype=np.int64)
+    time = np.full((N, n_steps), np.nan)
+    length = np.full((N, n_steps), np.nan)
+    y_next = np.full((N, n_steps, 4), np.nan)
+    n_done = np.zeros(N, dtype=np.int64)
+    _lanes_chunk(
+        rhs, g_mid, g_heel, g_emerge, P, CT, parts, legs, walker, stance, y0, 0, N, n_steps,
+        t_max, rtol, targets, target_tol, code, time, length, y_next, n_done, lanes,
+    )  # fmt: skip
     return code, time, length, y_next, n_done
