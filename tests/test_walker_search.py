@@ -98,6 +98,36 @@ def test_same_seed_same_parquet_on_1_and_2_workers(tmp_path):
     assert not np.allclose(other[sp.names].to_numpy(), got[1][sp.names].to_numpy()[:4])
 
 
+def test_a_worker_killed_mid_task_costs_only_its_tasks(tmp_path):
+    """SIGKILL one Dask worker while it holds a chunk: the scheduler reruns that chunk
+    elsewhere (the nanny restarts the worker) and the dataset is the serial run's."""
+    from passym.walkers.distributed import DaskRunner
+
+    space = write(tmp_path / "space.toml", SMALL_SPACE)
+    base = load_walker(BASE)
+    sp = load_space(space, base)
+    cfg = S.resolve_config(sp, method="sobol", budget=64, chunk_size=8, seed=11)
+    killed: list[int] = []
+    with DaskRunner(workers=2) as r:
+        pids = r.client.run(os.getpid)  # worker address -> process id
+
+        def kill_a_busy_worker(chunk, rows):
+            if killed:
+                return
+            busy = [a for a, keys in r.client.processing().items() if keys and a in pids]
+            if busy:
+                os.kill(pids[busy[0]], signal.SIGKILL)
+                killed.append(pids[busy[0]])
+
+        summ = S.run_search(base, sp, tmp_path / "dask", cfg, runner=r, on_chunk=kill_a_busy_worker)
+    assert killed, "no worker held a task when the first chunk came back"
+    with pytest.raises(ProcessLookupError):
+        os.kill(killed[0], 0)  # it is gone
+    assert summ.computed == 64
+    S.run_search(base, sp, tmp_path / "serial", cfg, runner=S.SerialRunner())
+    pd.testing.assert_frame_equal(dataset(tmp_path / "dask"), dataset(tmp_path / "serial"))
+
+
 def test_kill9_then_resume_equals_uninterrupted_run(tmp_path):
     space = write(tmp_path / "space.toml", SMALL_SPACE)
     out = tmp_path / "killed"
