@@ -7,8 +7,9 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 TSTAMP := $(VENV)/.installed-test
 DSTAMP := $(VENV)/.installed-dev
+DOCSTAMP := $(VENV)/.installed-docs
 
-.PHONY: install install-dev demo test test-slow test-browser bench check clean clean-cache
+.PHONY: install install-dev demo test test-slow test-browser bench check docs clean clean-cache
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -26,6 +27,10 @@ $(DSTAMP): pyproject.toml $(STAMP)
 	$(BIN)/python -m pip install --quiet -e '.[test,dev]'
 	touch $@
 
+$(DOCSTAMP): pyproject.toml $(STAMP)
+	$(BIN)/python -m pip install --quiet -e '.[test,docs]'
+	touch $@
+
 install: $(STAMP)
 
 install-dev: $(DSTAMP)
@@ -36,8 +41,13 @@ demo: $(STAMP)
 test: $(TSTAMP)
 	$(BIN)/python -m pytest -n 2
 
-test-slow: $(TSTAMP)
+# The long cases, including `mkdocs build --strict` (hence the docs extra).
+test-slow: $(TSTAMP) $(DOCSTAMP)
 	$(BIN)/python -m pytest -n 2 -m slow
+
+# The documentation site (mkdocs-material + mkdocstrings) into site/ (not committed).
+docs: $(DOCSTAMP)
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict --site-dir site
 
 # The reproduce report in headless Chromium (Debian's chromium, installed when missing).
 test-browser: $(TSTAMP)
@@ -59,6 +69,7 @@ check: $(DSTAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_chain.py --out benchmarks/results/chain.json
 	$(BIN)/python benchmarks/bench_walker.py --out benchmarks/results/walker.json
+	$(BIN)/python benchmarks/bench_search.py --out benchmarks/results/search.json
 
 clean:
 	rm -rf $(VENV) results .pytest_cache

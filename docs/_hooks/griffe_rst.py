@@ -47,6 +47,8 @@ NUMPY_SECTIONS = {
     "type aliases",
     "type parameters",
 }
+#: numpydoc sections whose content is prose (rewritten like the docstring's body)
+PROSE_SECTIONS = {"notes", "references"}
 EXTERNAL = {
     "os",
     "sys",
@@ -146,6 +148,8 @@ def restructure(text: str, module: str = "") -> str:
             if title.lower() in NUMPY_SECTIONS:
                 in_numpy = True
                 emit([line, nxt])
+                # free-text sections: griffe takes the heading, their prose is rewritten
+                in_numpy = title.lower() not in PROSE_SECTIONS
             else:
                 in_numpy = False
                 emit([f"**{title}**", ""])
