@@ -1,9 +1,10 @@
 """Walker benchmark: the compiled batch kernel against ``scipy.integrate.solve_ivp``.
 
 Both routes step the classic compass gait (``passym/examples/walkers/classic.toml``) from its
-period-one gait with the same heel-strike rule, DOP853 at rtol 1e-9 (atol 1e-11), events
-located on the dense output; the naive route uses Python event functions and a NumPy
-right-hand side. Used by ``passym bench walker`` and ``benchmarks/bench_walker.py``.
+period-one gait, DOP853 at rtol 1e-9 (atol 1e-11), events located on the dense output; the
+naive route uses Python event functions and a NumPy right-hand side. Its heel-strike rule is
+the compiled one's for a gait (mid-stance, then touch-down past it) without the branch for
+a foot scuffing below the slope, which the classic gait never takes. Used by ``passym bench walker`` and ``benchmarks/bench_walker.py``.
 """
 
 from __future__ import annotations

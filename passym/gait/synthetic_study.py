@@ -58,7 +58,7 @@ from .study import MEASURES
 from .synthetic import SyntheticTruth, TrialTruth, write_synthetic_trial
 
 G0 = 9.80665
-#: The part of each synthetic trial meant to be analysed (the trials last 10 s).
+#: The part of each synthetic trial meant to be analysed (the trials last DEFAULT_DURATION s).
 DEFAULT_WINDOW = "last 6 s"
 DEFAULT_DURATION = 8.0
 #: Factors of the study, as the ANOVA names them, and the measures in order.

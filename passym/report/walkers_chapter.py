@@ -1370,6 +1370,7 @@ def difference_figure(
         dy = [
             max(float(np.max(np.abs(_y_next(sa) - _y_next(sb)))), DIFF_FLOOR)
             for sa, sb in zip(walk_a.steps, walk_b.steps, strict=False)  # steps both have
+            if not (sa.fell or sb.fell)  # a fall has no post-impact state
         ]
         ax.plot(
             ti[: len(dy)],

@@ -103,7 +103,6 @@ __all__ = [
     "SearchConfig",
     "SerialRunner",
     "batch_cycles",
-    "candidate_values",
     "evaluate_chunk",
     "evaluate_points",
     "load_results",
@@ -414,28 +413,6 @@ def candidate_unit(
             pts = eng.random(b - a)
         return np.asarray(pts, dtype=float)[idx - a]
     raise ValueError(f"candidates of method {method!r} are not a function of the index alone")
-
-
-def candidate_values(space: Space, cfg: SearchConfig, chunk: Chunk) -> FloatArray:
-    """Parameter values (SI) of a grid/random/sobol chunk.
-
-    Parameters
-    ----------
-    space : Space
-        The search space.
-    cfg : SearchConfig
-        The run's settings (method, seed, grid levels).
-    chunk : Chunk
-        The chunk.
-
-    Returns
-    -------
-    numpy.ndarray, shape (chunk.size, d)
-        The candidates' parameter values (SI), in :attr:`Space.names` order.
-    """
-    return space.from_unit(
-        candidate_unit(cfg.method, space.dim, cfg.seed, chunk.indices, cfg.grid_levels)
-    )
 
 
 def cma_optimizer(space_dim: int, population: int, sigma: float, seed: int) -> Any:
@@ -2163,22 +2140,6 @@ def load_results(out: str | os.PathLike[str]) -> tuple[dict[str, Any], Walker, S
                 frames.append(df)
     df = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=cols)
     return man, base, space, df
-
-
-def iter_chunks(cfg: SearchConfig) -> Iterable[Chunk]:
-    """The run's chunks, in id order, as an iterator.
-
-    Parameters
-    ----------
-    cfg : SearchConfig
-        The run's settings.
-
-    Returns
-    -------
-    iterator of Chunk
-        The chunks of :func:`plan`.
-    """
-    return iter(plan(cfg))
 
 
 def pareto_front(x: FloatArray, y: FloatArray) -> NDArray[np.int_]:
