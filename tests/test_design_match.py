@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from passym.chains.coefficients import coefficients
 from passym.chains.compare import compare_chains
@@ -162,3 +164,22 @@ def test_compare_scale_for_passive_systems() -> None:
     assert not compare_chains(a, b, tol=1e-12, passive=False).matched
     ka, kb = coefficients(a).kmc(), coefficients(b).kmc()
     assert kb["G1"] == pytest.approx(2 * ka["G1"])
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.floats(0.1, 10.0), min_size=1, max_size=8), st.floats(0.2, 5.0), st.data())
+def test_best_common_scale_is_the_least_squares_factor(values, factor, data) -> None:
+    """The scale minimises Σ(1 − s·b/a)², checked by scipy's scalar minimiser."""
+    from scipy.optimize import minimize_scalar
+
+    from passym.chains.compare import best_common_scale
+
+    a = {f"k{i}": v for i, v in enumerate(values)}
+    b = {k: v * factor * data.draw(st.floats(0.8, 1.25)) for k, v in a.items()}
+    s = best_common_scale(a, b, list(a))
+    res = minimize_scalar(
+        lambda t: sum((1 - t * b[k] / a[k]) ** 2 for k in a),
+        bracket=(0.01, 100.0),
+        tol=1e-12,
+    )
+    assert abs(s - res.x) <= 1e-6 * abs(res.x)

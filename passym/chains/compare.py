@@ -106,7 +106,26 @@ def _partner_of(name: str) -> str | None:
     return name[:-1] if name.endswith(("s", "c")) else None
 
 
-def _best_scale(a: dict[str, float], b: dict[str, float], names: list[str]) -> float:
+def best_common_scale(a: dict[str, float], b: dict[str, float], names: list[str]) -> float:
+    """The factor ``s`` that makes ``s·b`` closest to ``a`` in relative terms.
+
+    Passive motion depends on the coefficients' ratios only, so two systems whose
+    coefficients differ by one common factor move alike; comparisons divide that factor
+    out first. ``s`` minimises ``Σ (1 − s·b_k/a_k)²`` over the named coefficients (both
+    non-zero), i.e. ``s = Σ r_k / Σ r_k²`` with ``r_k = b_k/a_k``.
+
+    Parameters
+    ----------
+    a, b : dict of str to float
+        Coefficients by name (SI, same units per name).
+    names : list of str
+        The coefficients to fit.
+
+    Returns
+    -------
+    float
+        The scale (1.0 when no coefficient pair is usable).
+    """
     ratios = [b[k] / a[k] for k in names if a[k] != 0 and b[k] != 0]
     if not ratios:
         return 1.0
@@ -171,7 +190,7 @@ def compare_chains(a: Chain, b: Chain, *, tol: float = 0.01, passive: bool = Tru
                 kb_eff[k] *= b.gravity / a.gravity
         notes.append(f"gravity differs (A {a.gravity:g}, B {b.gravity:g} m/s^2): G compared as g*G")
     names = list(ka)
-    scale = _best_scale(ka, kb_eff, names) if passive else 1.0
+    scale = best_common_scale(ka, kb_eff, names) if passive else 1.0
     if passive:
         notes.append("passive systems: B's KMCs scaled by the best common factor before matching")
     indep = set(independent_names(a.n, off))

@@ -20,21 +20,17 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import tomli_w
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
 from ..core.errors import InputError
-from ..core.files import read_toml, validate, write_atomic
+from ..core.files import StrictModel, read_toml, validate, write_atomic
 from ..core.units import to_si, to_unit
 from .model import STANDARD_GRAVITY, Chain, Link, PointMass, Rod
 
 QuantityStr = Annotated[str, Field(description="a quantity with units, e.g. '35 g'")]
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", strict=True)
-
-
-class MassSpec(_Strict):
+class MassSpec(StrictModel):
     """One ``masses`` entry of a system file.
 
     Attributes
@@ -50,7 +46,7 @@ class MassSpec(_Strict):
     at: QuantityStr | list[QuantityStr]
 
 
-class RodSpec(_Strict):
+class RodSpec(StrictModel):
     """The optional ``rod`` table of a link: a uniform thin rod from the pivot.
 
     Attributes
@@ -65,7 +61,7 @@ class RodSpec(_Strict):
     length: QuantityStr
 
 
-class LinkSpec(_Strict):
+class LinkSpec(StrictModel):
     """One ``[[links]]`` table of a system file.
 
     Attributes
@@ -83,7 +79,7 @@ class LinkSpec(_Strict):
     rod: RodSpec | None = None
 
 
-class ChainSpec(_Strict):
+class ChainSpec(StrictModel):
     """A whole system file (see the module docstring for the schema).
 
     Attributes

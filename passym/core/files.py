@@ -12,9 +12,20 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
-from pydantic import BaseModel, ValidationError
+from pydantic import BaseModel, ConfigDict, ValidationError
 
 from .errors import InputError
+
+
+class StrictModel(BaseModel):
+    """Base of passym's input-file schemas: unknown keys and loose types are errors.
+
+    ``extra="forbid"`` (a misspelt key is reported, not ignored) and ``strict=True`` (``"3"``
+    is not a number); :func:`validate` turns the first violation into a one-line
+    :class:`~passym.core.errors.InputError` naming the file and the field.
+    """
+
+    model_config = ConfigDict(extra="forbid", strict=True)
 
 
 def read_toml(path: str | os.PathLike[str]) -> dict[str, Any]:

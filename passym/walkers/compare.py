@@ -18,7 +18,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..chains.compare import _best_scale, rel_diff
+from ..chains.compare import best_common_scale, rel_diff
 from .kmc import has_off_axis, independent_names, kmc_values, relation_residuals
 from .model import Walker
 
@@ -170,7 +170,7 @@ def compare_walkers(
                 kb_eff[k] *= b.gravity / a.gravity
         notes.append(f"gravity differs (A {a.gravity:g}, B {b.gravity:g} m/s^2): G compared as g*G")
     names = list(ka)
-    scale = _best_scale(ka, kb_eff, names) if passive else 1.0
+    scale = best_common_scale(ka, kb_eff, names) if passive else 1.0
     if passive:
         notes.append(
             "passive walkers: B's coefficients scaled by the best common factor before matching"

@@ -24,15 +24,15 @@ from typing import Any
 import tomli_w
 from pydantic import Field
 
-from ..chains.io import MassSpec, QuantityStr, _Strict
+from ..chains.io import MassSpec, QuantityStr
 from ..chains.model import STANDARD_GRAVITY, PointMass
 from ..core.errors import InputError
-from ..core.files import read_toml, validate, write_atomic
+from ..core.files import StrictModel, read_toml, validate, write_atomic
 from ..core.units import to_si, to_unit
 from .model import LEFT, RIGHT, Leg, Walker
 
 
-class HipSpec(_Strict):
+class HipSpec(StrictModel):
     """The ``[hip]`` table of a walker file.
 
     Attributes
@@ -44,7 +44,7 @@ class HipSpec(_Strict):
     mass: QuantityStr
 
 
-class LegSpec(_Strict):
+class LegSpec(StrictModel):
     """One ``[legs.left]`` / ``[legs.right]`` table of a walker file.
 
     Attributes
@@ -60,7 +60,7 @@ class LegSpec(_Strict):
     masses: list[MassSpec] = []
 
 
-class LegsSpec(_Strict):
+class LegsSpec(StrictModel):
     """The ``[legs]`` table of a walker file.
 
     Attributes
@@ -73,7 +73,7 @@ class LegsSpec(_Strict):
     right: LegSpec
 
 
-class WalkerSpec(_Strict):
+class WalkerSpec(StrictModel):
     """A whole walker file (see the module docstring for the schema).
 
     Attributes
