@@ -24,6 +24,7 @@ from passym.bench.walker import numpy_rhs_factory
 from passym.chains.coefficients import coefficients
 from passym.chains.io import load_chain
 from passym.chains.simulate import chain_rhs, pack, simulate
+from passym.chains.two_link import two_link_rhs
 from passym.core.files import write_atomic
 
 
@@ -35,6 +36,18 @@ def _loop_rhs(p, y0, count):
     for k in range(count):
         y[0] = y0[0] + 1e-9 * k
         chain_rhs(0.0, y, p, out)
+        acc += out[-1]
+    return acc
+
+
+@njit(cache=True)
+def _loop_two_link(p, y0, count):
+    out = np.empty_like(y0)
+    y = y0.copy()
+    acc = 0.0
+    for k in range(count):
+        y[0] = y0[0] + 1e-9 * k
+        two_link_rhs(0.0, y, p, out)
         acc += out[-1]
     return acc
 
@@ -69,10 +82,13 @@ def main() -> None:
     count = 200_000
     _loop_rhs(p, y0, 10)
     t_loop, _ = timed(lambda: _loop_rhs(p, y0, count), args.seconds)
+    _loop_two_link(p, y0, 10)
+    t_two, _ = timed(lambda: _loop_two_link(p, y0, count), args.seconds)
     t_call, _ = timed(lambda: [chain_rhs(0.0, y0, p, out) for _ in range(2000)], args.seconds)
     t_py, _ = timed(lambda: [py_rhs(0.0, y0) for _ in range(2000)], args.seconds)
     rhs = {
         "compiled_in_loop_per_s": count / t_loop,
+        "two_link_specialised_in_loop_per_s": count / t_two,  # what simulate() uses here
         "compiled_called_from_python_per_s": 2000 / t_call,
         "python_numpy_lambda_per_s": 2000 / t_py,
         "ratio_compiled_vs_python": (count / t_loop) / (2000 / t_py),

@@ -184,3 +184,20 @@ def test_functions_passed_by_address_give_the_dispatchers_results() -> None:
     a = solve_to_event(by_address, guard_heelstrike, 0.0, y0, 2.0, ph.p, rtol=1e-9)
     b = solve_to_event(chain_rhs, guard_heelstrike, 0.0, y0, 2.0, ph.p, rtol=1e-9)
     assert a[0] == b[0] and np.array_equal(a[1], b[1])
+
+
+def test_simulate_takes_the_two_link_rhs_only_where_it_is_the_same_motion() -> None:
+    """A passive double pendulum simulated (specialised RHS) equals the general kernel's
+    run; with friction the general kernel is used and the run differs."""
+    from passym.chains.simulate import chain_rhs, simulate
+    from passym.numerics import solve_dense
+
+    ch = Chain((Link((PointMass(0.3, 0.2),), 0.25), Link((PointMass(0.2, 0.15),), None)))
+    c = coefficients(ch)
+    run = simulate(ch, [1.2, -0.4], duration=3.0, rate=100)
+    y0 = np.array([1.2, -0.4, 0.0, 0.0])
+    y, status, _, _ = solve_dense(chain_rhs, 0.0, y0, run.t, pack(c), 1e-10, 1e-12, 10**6)
+    assert status == 0
+    assert np.max(np.abs(run.theta - y[:, :2])) < 1e-9
+    damped = simulate(ch, [1.2, -0.4], duration=3.0, rate=100, torque=TorqueModel(viscous=(1e-3,)))
+    assert np.max(np.abs(damped.theta - run.theta)) > 1e-4

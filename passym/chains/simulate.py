@@ -17,6 +17,7 @@ from .coefficients import ChainCoefficients, coefficients
 from .dynamics import energy
 from .model import Chain
 from .torques import PASSIVE, TorqueModel
+from .two_link import is_passive_two_link, two_link_rhs
 
 FloatArray = NDArray[np.float64]
 
@@ -277,8 +278,10 @@ def simulate(
     count = int(round(duration * rate)) + 1
     t = np.arange(count) / rate
     p = pack(c, torque)
+    # the same equations, specialised (about 3x faster) for the passive double pendulum
+    rhs = two_link_rhs if is_passive_two_link(p) else chain_rhs
     y, status, n_steps, n_rhs = solve_dense(
-        chain_rhs, 0.0, y0, t, p, rtol, rtol * 1e-2 if atol is None else atol, max_steps
+        rhs, 0.0, y0, t, p, rtol, rtol * 1e-2 if atol is None else atol, max_steps
     )
     messages = {0: "ok", -1: "maximum number of steps exceeded", -2: "step size underflow"}
     th, om = y[:, :n], y[:, n:]
