@@ -36,6 +36,8 @@ if TYPE_CHECKING:
 
 #: ``rhs(t, y) -> dy/dt`` as ``solve_ivp`` takes it
 NumpyRhs = Callable[[float, NDArray[np.float64]], NDArray[np.float64]]
+#: any ``rhs(t, y)`` that ``solve_ivp`` accepts (an array or a list of floats)
+PyRhs = Callable[[float, NDArray[np.float64]], NDArray[np.float64] | list[float]]
 #: one step of the solve_ivp route: (step time s, step length m, next post-impact state)
 PyStep = tuple[float, float, NDArray[np.float64]]
 
@@ -90,8 +92,60 @@ def numpy_rhs_factory(c: ChainCoefficients) -> NumpyRhs:
     return rhs
 
 
+def scalar_rhs_factory(c: ChainCoefficients) -> PyRhs:
+    """dy/dt of a passive two-link chain in scalar Python (``math``, Cramer's rule).
+
+    The leanest pure-Python right-hand side of the compass gait: the strongest naive
+    baseline (several times faster than :func:`numpy_rhs_factory` under ``solve_ivp``).
+
+    Parameters
+    ----------
+    c : passym.chains.coefficients.ChainCoefficients
+        Coefficients of a two-link chain (kg·m², kg·m, m/s²).
+
+    Returns
+    -------
+    callable
+        ``rhs(t, y)`` for ``solve_ivp``: ``y`` = ``[θ1, θ2, θ̇1, θ̇2]`` (rad, rad/s) to
+        ``[θ̇1, θ̇2, θ̈1, θ̈2]`` (rad/s, rad/s²), a list of four floats.
+    """
+    m11, m12c, m12s, m22 = (float(c.Mc[0, 0]), float(c.Mc[0, 1]), float(c.Ms[0, 1]),
+                            float(c.Mc[1, 1]))  # fmt: skip
+    g = float(c.gravity)
+    g1s, g2s, g1c, g2c = (g * float(c.Gs[0]), g * float(c.Gs[1]), g * float(c.Gc[0]),
+                          g * float(c.Gc[1]))  # fmt: skip
+    sin, cos = math.sin, math.cos
+
+    def rhs(t: float, y: NDArray[np.float64]) -> list[float]:
+        """Chain state derivative.
+
+        Parameters
+        ----------
+        t : float
+            Time (s); unused (autonomous).
+        y : numpy.ndarray, shape (4,)
+            Angles and rates (rad, rad/s).
+
+        Returns
+        -------
+        list of float
+            Rates and angular accelerations (rad/s, rad/s²).
+        """
+        th1, th2, w1, w2 = y
+        d = th1 - th2
+        sd, cd = sin(d), cos(d)
+        m12 = m12c * cd + m12s * sd
+        n12 = m12c * sd - m12s * cd
+        b1 = -(g1s * sin(th1) + g1c * cos(th1)) - n12 * w2 * w2
+        b2 = -(g2s * sin(th2) + g2c * cos(th2)) + n12 * w1 * w1
+        det = m11 * m22 - m12 * m12
+        return [w1, w2, (m22 * b1 - m12 * b2) / det, (m11 * b2 - m12 * b1) / det]
+
+    return rhs
+
+
 def python_stepper(
-    walker: Walker,
+    walker: Walker, rhs_factory: Callable[[ChainCoefficients], PyRhs] | None = None
 ) -> Callable[[NDArray[np.float64], int], list[PyStep]]:
     """take_step's rule (phases A and B until a heel strike past mid-stance) on solve_ivp.
 
@@ -99,6 +153,9 @@ def python_stepper(
     ----------
     walker : passym.walkers.model.Walker
         The walker; both stance sides are prepared.
+    rhs_factory : callable or None, default None
+        Builds each stance chain's Python right-hand side (default
+        :func:`numpy_rhs_factory`; :func:`scalar_rhs_factory` for the lean one).
 
     Returns
     -------
@@ -109,7 +166,10 @@ def python_stepper(
         stopping at the first fall.
     """
     ph = gait.phases(walker)
-    rhs = {s: numpy_rhs_factory(ph[s].coeffs) for s in ph}
+    make: Callable[[ChainCoefficients], PyRhs] = (
+        numpy_rhs_factory if rhs_factory is None else rhs_factory
+    )
+    rhs = {s: make(ph[s].coeffs) for s in ph}
     sg, cg = math.sin(walker.slope), math.cos(walker.slope)
 
     def _geometry(
@@ -254,7 +314,9 @@ def run(*, seconds: float = 2.0, starts: int = 128, steps: int = 20) -> dict[str
     Routes, all on one core unless stated, all DOP853 at rtol 1e-9 with the same step rule:
     the lanes kernel (the default of :func:`passym.walkers.batch.run_batch`; also on two
     threads), the scalar kernel with the specialised two-link RHS, the scalar kernel with the
-    general chain RHS (what every chain uses), and ``solve_ivp`` with Python events.
+    general chain RHS (what every chain uses), and ``solve_ivp`` with Python events, once with
+    the leanest Python RHS (:func:`scalar_rhs_factory`, the baseline of ``ratio``) and once
+    with the general NumPy chain RHS (:func:`numpy_rhs_factory`).
 
     Parameters
     ----------
@@ -310,10 +372,14 @@ def run(*, seconds: float = 2.0, starts: int = 128, steps: int = 20) -> dict[str
     finally:
         numba.set_num_threads(threads)
 
-    walk_py = python_stepper(w)
+    walk_py = python_stepper(w, scalar_rhs_factory)  # the strongest naive route
     ref = walk_py(y0, K)
     assert len(ref) == K
     t_py, _ = timed(lambda: walk_py(y0, K), seconds)
+    walk_np = python_stepper(w)  # the general NumPy chain RHS under solve_ivp
+    ref_np = walk_np(y0, K)
+    assert len(ref_np) == K
+    t_np, _ = timed(lambda: walk_np(y0, K), seconds)
 
     d_time = max(abs(ref[k][0] - r.time[0, k]) for k in range(K))
     d_len = max(abs(ref[k][1] - r.length[0, k]) for k in range(K))
@@ -338,6 +404,8 @@ def run(*, seconds: float = 2.0, starts: int = 128, steps: int = 20) -> dict[str
         "scalar_kernel_steps_per_s": N * K / t_scalar,
         "scalar_general_rhs_steps_per_s": N * K / t_general,
         "solve_ivp_steps_per_s": py_rate,
+        "solve_ivp_route": "scipy solve_ivp DOP853 + Python events, scalar-math Python RHS",
+        "solve_ivp_numpy_rhs_steps_per_s": K / t_np,
         "ratio": kernel_rate / py_rate,
         "ratio_scalar": N * K / t_scalar / py_rate,
         "lanes_over_scalar": t_scalar / t_lanes,

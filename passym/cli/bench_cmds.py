@@ -33,6 +33,7 @@ def walker(
         "scalar_kernel_steps_per_s",
         "scalar_general_rhs_steps_per_s",
         "solve_ivp_steps_per_s",
+        "solve_ivp_numpy_rhs_steps_per_s",
         "ratio",
         "rtol",
         "max_error_vs_reference",
