@@ -98,6 +98,21 @@ def test_same_seed_same_parquet_on_1_and_2_workers(tmp_path):
     assert not np.allclose(other[sp.names].to_numpy(), got[1][sp.names].to_numpy()[:4])
 
 
+def test_two_local_clusters_at_once_do_not_fight_over_a_port():
+    """The scheduler's HTTP server takes a free port (no dashboard): a second cluster
+    started beside a first (parallel tests, two searches) gives no port warning."""
+    import warnings
+
+    from passym.walkers.distributed import DaskRunner
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        with DaskRunner(workers=1) as a, DaskRunner(workers=1) as b:
+            ports = [r.client.scheduler_info()["services"].get("dashboard") for r in (a, b)]
+    assert 8787 not in ports
+    assert not [w for w in caught if "already in use" in str(w.message)]
+
+
 def test_a_worker_killed_mid_task_costs_only_its_tasks(tmp_path):
     """SIGKILL one Dask worker while it holds a chunk: the scheduler reruns that chunk
     elsewhere (the nanny restarts the worker) and the dataset is the serial run's."""

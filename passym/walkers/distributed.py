@@ -69,6 +69,9 @@ class DaskRunner:
                 threads_per_worker=1,
                 processes=True,
                 dashboard_address=None,
+                # the scheduler's HTTP server starts even without a dashboard, on 8787 by
+                # default: a free port instead, so concurrent clusters do not collide
+                scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
                 silence_logs=logging.ERROR,
             )
             self.client = Client(self.cluster)  # type: ignore[no-untyped-call]
