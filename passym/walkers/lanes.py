@@ -580,8 +580,9 @@ _A4 = types.float64[:, :, :, ::1]
 _I1 = types.int64[::1]
 _I2 = types.int64[:, ::1]
 
-#: (two_link_rhs, mid-stance, heel-strike and emerge guards, P, lane table, parts, legs, walker, stance, y0, n_steps, t_max, rtol, targets,
-#:  target_tol, lanes, chunks) -> (code, time, length, y_next, n_done)
+#: (rhs, mid-stance, heel-strike and emerge guards, P, lane table, parts, legs, walker,
+#:  stance, y0, n_steps, t_max, rtol, targets, target_tol, lanes, chunks)
+#:  -> (code, time, length, y_next, n_done)
 _LANES_SIG = types.Tuple(  # type: ignore[no-untyped-call]  # numba's types are partly untyped
     (_I2, _A2, _A2, _A3, _I1)
 )(
