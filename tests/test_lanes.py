@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 from test_walker_batch import _random_starts, _random_walkers
 
 from passym.chains.coefficients import coefficients
-from passym.chains.dynamics import accelerations
+from passym.chains.dynamics import accelerations, mass_matrix
 from passym.chains.model import Chain, Link, PointMass
 from passym.chains.simulate import pack, rhs_value
 from passym.chains.torques import TorqueModel
@@ -84,9 +84,8 @@ def test_two_link_rhs_equals_the_general_chain_kernel(data) -> None:
     two_link_rhs(0.0, y, p, got)
     general = rhs_value(c, y)
     readable = accelerations(c.Mc, c.Ms, c.Gs, c.Gc, c.gravity, y[:2], y[2:], np.zeros(2))
-    scale = np.max(np.abs(general)) + 1.0
-    np.testing.assert_allclose(got, general, rtol=0, atol=1e-12 * scale)
-    np.testing.assert_allclose(got[2:], readable, rtol=0, atol=1e-12 * scale)
+    np.testing.assert_allclose(got, general, rtol=0, atol=_tol_rhs(c, y, general))
+    np.testing.assert_allclose(got[2:], readable, rtol=0, atol=_tol_rhs(c, y, general))
     # the lanes variant: three copies of the chain side by side, each state different
     Y = np.stack([y, y + 0.3, -y], axis=1)
     C = np.repeat(lane_coefficients(p)[:, None], 3, axis=1)
@@ -94,7 +93,31 @@ def test_two_link_rhs_equals_the_general_chain_kernel(data) -> None:
     two_link_rhs_lanes(np.ascontiguousarray(Y), np.ascontiguousarray(C), out)
     for lane in range(3):
         ref = rhs_value(c, Y[:, lane])
-        np.testing.assert_allclose(out[:, lane], ref, rtol=0, atol=1e-12 * (np.abs(ref).max() + 1))
+        np.testing.assert_allclose(out[:, lane], ref, rtol=0, atol=_tol_rhs(c, Y[:, lane], ref))
+
+
+def _tol_rhs(c, y, ref) -> float:
+    """Two solution orders of one 2×2 system (Cramer, Cholesky) agree to rounding times the
+    mass matrix's condition number (near-singular chains: light masses near a joint)."""
+    cond = np.linalg.cond(mass_matrix(c.Mc, c.Ms, y[:2]))
+    return float(1e-14 * cond * (np.max(np.abs(ref)) + 1.0))
+
+
+def test_two_link_rhs_on_a_near_singular_chain() -> None:
+    """A light mass next to the first joint and a heavy one far out (cond M ≈ 2e5), the case
+    hypothesis found: Cramer's rule and the general kernel's Cholesky solve differ by
+    rounding times cond M, not more."""
+    ch = Chain((Link((PointMass(0.09375, 0.015625),), 1.0), Link((PointMass(1.0, 1.0),), None)))
+    c = coefficients(ch)
+    y = np.full(4, 0.3)
+    ref = rhs_value(c, y)
+    got = np.empty(4)
+    two_link_rhs(0.0, y, pack(c), got)
+    out = np.empty((4, 1))
+    two_link_rhs_lanes(y[:, None].copy(), lane_coefficients(pack(c))[:, None].copy(), out)
+    for a in (got, out[:, 0]):
+        assert np.max(np.abs(a - ref)) <= _tol_rhs(c, y, ref)
+    assert np.max(np.abs(out[:, 0] - ref)) / np.max(np.abs(ref)) < 1e-10
 
 
 def test_two_link_kernel_refuses_torques_and_other_chains() -> None:
