@@ -55,7 +55,7 @@ from ..numerics.dop853 import (
     _select_initial_step,
     _sign,
 )
-from .batch import REACHED, _near_target
+from .batch import REACHED, _near_target, _outputs
 from .contact import (
     foot_ahead,
     foot_height,
@@ -685,11 +685,7 @@ def lanes_walk(
         Completed steps.
     """
     N = y0.shape[0]
-    code = np.full((N, n_steps), -1, dtype=np.int64)
-    time = np.full((N, n_steps), np.nan)
-    length = np.full((N, n_steps), np.nan)
-    y_next = np.full((N, n_steps, 4), np.nan)
-    n_done = np.zeros(N, dtype=np.int64)
+    code, time, length, y_next, n_done = _outputs(N, n_steps)
     n_chunks = max(1, min(chunks, N))
     for c in prange(n_chunks):
         first = c * N // n_chunks
@@ -768,11 +764,7 @@ def lanes_walk_serial(
         ``(code, time, length, y_next, n_done)`` as :func:`lanes_walk`.
     """
     N = y0.shape[0]
-    code = np.full((N, n_steps), -1, dtype=np.int64)
-    time = np.full((N, n_steps), np.nan)
-    length = np.full((N, n_steps), np.nan)
-    y_next = np.full((N, n_steps, 4), np.nan)
-    n_done = np.zeros(N, dtype=np.int64)
+    code, time, length, y_next, n_done = _outputs(N, n_steps)
     _lanes_chunk(
         rhs, g_mid, g_heel, g_emerge, P, CT, parts, legs, walker, stance, y0, 0, N, n_steps,
         t_max, rtol, targets, target_tol, code, time, length, y_next, n_done, lanes,
