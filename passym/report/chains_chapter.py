@@ -12,20 +12,17 @@ Entry point: :func:`build` (a :class:`~passym.report.html.Chapter`).
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 import re
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field, replace
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
 from importlib.resources import files
 from itertools import combinations
 from pathlib import Path
-from typing import Any, cast
+from typing import Any, ClassVar, cast
 
 import numpy as np
 import sympy as sp
-from matplotlib.figure import Figure
 from scipy.optimize import least_squares
 from scipy.special import ellipk
 
@@ -39,10 +36,11 @@ from ..chains.model import Chain
 from ..chains.simulate import Trajectory, simulate
 from ..chains.symbolic import substitutions, symbolic_kmc
 from ..chains.torques import PASSIVE, TorqueModel
-from ..core.files import read_toml, write_atomic
+from ..core.files import read_toml
 from ..core.units import ureg
 from ..plots import chains as plots
-from .html import Cell, Chapter, Markup, Section, bullet_list, code, escape, figure, para, table
+from .files import ChapterFiles, Progress
+from .html import Cell, Chapter, Markup, Section, bullet_list, code, escape, para, table
 from .html import units as units_line
 
 # -- settings (SI unless named otherwise) ---------------------------------------------------
@@ -61,8 +59,6 @@ TABLE_3_1 = {1: 2, 2: 5, 3: 9}  # printed; n = 4 follows the printed recursion
 G_CM2, G_CM = 1e7, 1e5  # kg·m² -> g·cm², kg·m -> g·cm
 # the package is installed as files, so this Traversable is a pathlib.Path
 EXAMPLES = cast(Path, files("passym") / "examples" / "chains")
-
-Progress = Callable[[str], None]
 
 
 def _thesis_unit(name: str) -> tuple[float, str]:
@@ -133,83 +129,10 @@ def load_printed() -> list[PrintedTable]:
 
 
 # -- output helpers -------------------------------------------------------------------------
-@dataclass
-class Out:
-    """Where the chapter writes its files (``root/chains``) and which files it wrote.
+class Out(ChapterFiles):
+    """The chains chapter's files, under ``root/chains``."""
 
-    Attributes
-    ----------
-    root : pathlib.Path
-        The report folder.
-    progress : callable
-        ``progress(message)`` called at each stage.
-    written : list of str
-        Files written so far, relative to ``root``.
-    """
-
-    root: Path
-    progress: Progress
-    written: list[str] = field(default_factory=list)
-
-    @property
-    def dir(self) -> Path:
-        """The chapter's folder, ``root/chains``.
-
-        Returns
-        -------
-        pathlib.Path
-            The folder.
-        """
-        return self.root / "chains"
-
-    def _record(self, path: Path) -> str:
-        rel = path.relative_to(self.root).as_posix()
-        self.written.append(rel)
-        return rel
-
-    def csv(self, name: str, header: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
-        """Write a CSV table into the chapter's folder.
-
-        Parameters
-        ----------
-        name : str
-            File name, relative to :attr:`dir`.
-        header : sequence of str
-            Column headings (with their units).
-        rows : sequence of sequence of object
-            The rows; floats are written with 12 significant figures.
-
-        Returns
-        -------
-        str
-            The file's path relative to ``root``.
-        """
-        buf = io.StringIO()
-        w = csv.writer(buf, lineterminator="\n")
-        w.writerow(header)
-        w.writerows([_csv_value(v) for v in row] for row in rows)
-        return self._record(write_atomic(self.dir / name, buf.getvalue()))
-
-    def figure(self, name: str, fig: Figure, caption: str) -> Markup:
-        """Write ``fig`` as PNG into the chapter's folder and embed it.
-
-        Parameters
-        ----------
-        name : str
-            PNG file name, relative to :attr:`dir`.
-        fig : matplotlib.figure.Figure
-            The figure.
-        caption : str
-            Figure caption (the file's path is appended).
-
-        Returns
-        -------
-        Markup
-            The embedded figure.
-        """
-        png = plots.to_png(fig)
-        rel = self._record(write_atomic(self.dir / name, png))
-        return figure(png, f"{caption} [{rel}]")
+    FOLDER: ClassVar[str] = "chains"
 
     def chain(self, chain: Chain, name: str, comment: str) -> str:
         """Save a system file into the chapter's folder.
@@ -228,7 +151,7 @@ class Out:
         str
             The file's path relative to ``root``.
         """
-        return self._record(save_chain(chain, self.dir / name, comment=comment))
+        return self.record(save_chain(chain, self.dir / name, comment=comment))
 
     def csv_note(self, *names: str) -> Markup:
         """A note naming the data files behind a section.
@@ -244,12 +167,6 @@ class Out:
             A "Data: chains/…" paragraph.
         """
         return para(f"Data: {', '.join('chains/' + n for n in names)}", class_="note")
-
-
-def _csv_value(v: object) -> object:
-    if isinstance(v, float):
-        return f"{v:.12g}"
-    return v
 
 
 def _pct(x: float) -> str:

@@ -14,32 +14,27 @@ Entry point: :func:`build` (a :class:`~passym.report.html.Chapter`).
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 import tempfile
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
 from importlib.resources import files
 from pathlib import Path
-from typing import Any, cast
+from typing import Any, ClassVar, cast
 
 import numpy as np
-from matplotlib.figure import Figure
 from scipy.special import ellipk
 
 from ..chains.coefficients import coefficients
 from ..chains.frequencies import small_angle_frequencies
 from ..chains.io import load_chain
 from ..chains.torques import TorqueModel
-from ..core.files import write_atomic
 from ..experiments.analyse import analyse, trial_from_track
 from ..experiments.friction import FrictionFit, same_bearing_runs
 from ..experiments.render import RenderSettings, render_video
 from ..experiments.track import track_video, write_overlay
 from ..plots import experiments as figs
-from ..plots.chains import overlay_figure, to_png
-from .html import Cell, Chapter, Markup, Section, bullet_list, figure, para, table
+from ..plots.chains import overlay_figure
+from .files import ChapterFiles, Progress
+from .html import Cell, Chapter, Section, bullet_list, para, table
 from .html import units as units_line
 
 # -- settings (SI) ---------------------------------------------------------------------------
@@ -63,42 +58,44 @@ SYNTHETIC = "SYNTHETIC (rendered by passym from the model, not a measurement)"
 
 # the package is installed as files, so this Traversable is a pathlib.Path
 EXAMPLES = cast(Path, files("passym") / "examples" / "chains")
-Progress = Callable[[str], None]
 
 
-@dataclass
-class _Out:
-    root: Path
-    progress: Progress
-    written: list[str] = field(default_factory=list)
+class _Out(ChapterFiles):
+    """The experiments chapter's files (``root/experiments``); every figure is synthetic."""
 
-    @property
-    def dir(self) -> Path:
-        return self.root / "experiments"
+    FOLDER: ClassVar[str] = "experiments"
 
-    def record(self, path: Path) -> str:
-        rel = Path(path).relative_to(self.root).as_posix()
-        self.written.append(rel)
-        return rel
+    def csv_value(self, v: object) -> object:
+        """Floats with 10 significant figures.
 
-    def text(self, name: str, text: str) -> str:
-        return self.record(write_atomic(self.dir / name, text))
+        Parameters
+        ----------
+        v : object
+            A header or row value.
 
-    def csv(self, name: str, header: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
-        buf = io.StringIO()
-        w = csv.writer(buf, lineterminator="\n")
-        w.writerow(header)
-        w.writerows([f"{v:.10g}" if isinstance(v, float) else v for v in r] for r in rows)
-        return self.text(name, buf.getvalue())
+        Returns
+        -------
+        object
+            What :mod:`csv` should write.
+        """
+        return f"{v:.10g}" if isinstance(v, float) else v
 
-    def figure(self, name: str, fig: Figure, caption: str) -> Markup:
-        png = to_png(fig)
-        rel = self.record(write_atomic(self.dir / name, png))
-        return figure(png, f"{SYNTHETIC}. {caption} [{rel}]")
+    def caption(self, caption: str, rel: str) -> str:
+        """The caption, labelled synthetic, with the file's path.
 
-    def png(self, name: str, data: bytes, caption: str) -> Markup:
-        rel = self.record(write_atomic(self.dir / name, data))
-        return figure(data, f"{SYNTHETIC}. {caption} [{rel}]")
+        Parameters
+        ----------
+        caption : str
+            The caption.
+        rel : str
+            The image file, relative to ``root``.
+
+        Returns
+        -------
+        str
+            ``"SYNTHETIC .... caption [rel]"``.
+        """
+        return f"{SYNTHETIC}. {caption} [{rel}]"
 
 
 def _deg(x: float) -> str:

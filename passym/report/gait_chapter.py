@@ -19,16 +19,12 @@ Entry point: :func:`build` (a :class:`~passym.report.html.Chapter`).
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 import os
 import tempfile
 import time
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -42,7 +38,8 @@ from ..gait.synthetic_study import (
     SyntheticStudy,
     write_synthetic_study,
 )
-from .html import Cell, Chapter, Markup, Section, bullet_list, code, figure, para, table
+from .files import ChapterFiles, Progress
+from .html import Cell, Chapter, Markup, Section, bullet_list, code, para, table
 from .html import units as units_line
 
 # -- settings ---------------------------------------------------------------------------------
@@ -95,38 +92,47 @@ PRINTED_APPENDIX_C: dict[str, dict[str, tuple[float, float]]] = {
     },
 }
 
-Progress = Callable[[str], None]
 
+class _Out(ChapterFiles):
+    """The gait chapter's files (``root/gait``)."""
 
-@dataclass
-class _Out:
-    root: Path
-    progress: Progress
-    written: list[str] = field(default_factory=list)
+    FOLDER: ClassVar[str] = "gait"
 
-    @property
-    def dir(self) -> Path:
-        return self.root / "gait"
+    def csv_value(self, v: object) -> object:
+        """Floats with 10 significant figures.
 
-    def record(self, path: Path) -> str:
-        rel = Path(path).relative_to(self.root).as_posix()
-        if rel not in self.written:
-            self.written.append(rel)
-        return rel
+        Parameters
+        ----------
+        v : object
+            A header or row value.
 
-    def text(self, name: str, text: str | bytes) -> str:
-        return self.record(write_atomic(self.dir / name, text))
-
-    def csv(self, name: str, header: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
-        buf = io.StringIO()
-        w = csv.writer(buf, lineterminator="\n")
-        w.writerow(header)
-        w.writerows([f"{v:.10g}" if isinstance(v, float) else v for v in r] for r in rows)
-        return self.text(name, buf.getvalue())
+        Returns
+        -------
+        object
+            What :mod:`csv` should write.
+        """
+        return f"{v:.10g}" if isinstance(v, float) else v
 
     def png(self, name: str, data: bytes, caption: str, label: str = SYNTHETIC) -> Markup:
-        rel = self.text(name, data)
-        return figure(data, f"{label + '. ' if label else ''}{caption} [{rel}]")
+        """PNG bytes written and embedded, the caption labelled (synthetic by default).
+
+        Parameters
+        ----------
+        name : str
+            PNG file name, relative to :attr:`dir`.
+        data : bytes
+            The image.
+        caption : str
+            Figure caption.
+        label : str, optional
+            Put before the caption ("" for real data).
+
+        Returns
+        -------
+        Markup
+            The embedded figure.
+        """
+        return super().png(name, data, f"{label}. {caption}" if label else caption)
 
 
 def _p(p: float | None) -> str:

@@ -29,9 +29,9 @@ import passym
 
 from ..core.files import write_atomic
 from . import chains_chapter, experiments_chapter, gait_chapter, search_chapter, walkers_chapter
+from .files import Progress
 from .html import Chapter, document
 
-Progress = Callable[[str], None]
 ChapterBuilder = Callable[[Path, Progress], Chapter]
 
 #: The report's chapters, in order.

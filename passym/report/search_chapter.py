@@ -27,30 +27,23 @@ Entry point: :func:`build` (a :class:`~passym.report.html.Chapter`).
 
 from __future__ import annotations
 
-import csv
-import io
 import math
-import re
 import shutil
 import time
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from importlib.resources import files
 from pathlib import Path
-from typing import Any, cast
+from typing import Any, ClassVar, cast
 
 import numpy as np
-from matplotlib.figure import Figure
 
 from ..chains.model import PointMass
-from ..core.files import write_atomic
-from ..plots.chains import to_png
-from ..walkers.io import load_walker, save_walker
+from ..walkers.io import load_walker
 from ..walkers.model import LEFT, RIGHT, Leg, Walker
-from .html import Cell, Chapter, Markup, Section, bullet_list, code, figure, para, table
+from .files import Progress, WalkerChapterFiles, finite_or_empty
+from .html import Cell, Chapter, Markup, Section, bullet_list, code, para
 from .html import units as units_line
 
-Progress = Callable[[str], None]
 # the package is installed as files, so this Traversable is a pathlib.Path
 EXAMPLES = cast(Path, files("passym") / "examples" / "walkers")
 
@@ -81,168 +74,27 @@ SEARCH_CLI = (
 )
 SYM_CLI = 'passym walker symmetrize prosthetic.toml --add "right:0.1 m..0.9 m" --out sym/'
 
-_TAG = re.compile(r"<[^>]+>")
-
 
 # -- output helpers -------------------------------------------------------------------------
-def _plain(v: object) -> object:
-    if isinstance(v, Cell):
-        v = v.value
-    if isinstance(v, Markup):
-        v = _TAG.sub("", str(v))
-    if isinstance(v, (bool, np.bool_)):
-        return "yes" if v else "no"
-    if isinstance(v, (float, np.floating)):
-        return "" if not math.isfinite(float(v)) else f"{float(v):.12g}"
-    return v
+class Out(WalkerChapterFiles):
+    """The search chapter's files (``root/search``); non-finite numbers as empty CSV cells."""
 
+    FOLDER: ClassVar[str] = "search"
 
-@dataclass
-class Out:
-    """Where the chapter writes (``root/search``) and what it wrote.
-
-    Attributes
-    ----------
-    root : pathlib.Path
-        The report folder.
-    progress : callable
-        ``progress(message)`` called at each stage.
-    written : list of str
-        Files written so far, relative to ``root``.
-    """
-
-    root: Path
-    progress: Progress
-    written: list[str] = field(default_factory=list)
-
-    @property
-    def dir(self) -> Path:
-        """The chapter's folder, ``root/search``.
-
-        Returns
-        -------
-        pathlib.Path
-            The folder.
-        """
-        return self.root / "search"
-
-    def record(self, path: Path) -> str:
-        """Note a written file.
+    def csv_value(self, v: object) -> object:
+        """See :func:`passym.report.files.finite_or_empty`.
 
         Parameters
         ----------
-        path : pathlib.Path
-            A file under ``root``.
+        v : object
+            A header or row value.
 
         Returns
         -------
-        str
-            Its path relative to ``root`` (POSIX), as appended to :attr:`written`.
+        object
+            What :mod:`csv` should write.
         """
-        rel = Path(path).relative_to(self.root).as_posix()
-        self.written.append(rel)
-        return rel
-
-    def csv(self, name: str, header: Sequence[object], rows: Sequence[Sequence[object]]) -> str:
-        """Write a CSV table into the chapter's folder.
-
-        Parameters
-        ----------
-        name : str
-            File name, relative to :attr:`dir`.
-        header : sequence of object
-            Column headings.
-        rows : sequence of sequence of object
-            The rows; cells and markup are written as plain text, booleans as yes/no,
-            floats with 12 significant figures (non-finite ones empty).
-
-        Returns
-        -------
-        str
-            The file's path relative to ``root``.
-        """
-        buf = io.StringIO()
-        w = csv.writer(buf, lineterminator="\n")
-        w.writerow([_plain(h) for h in header])
-        w.writerows([_plain(v) for v in row] for row in rows)
-        return self.record(write_atomic(self.dir / name, buf.getvalue()))
-
-    def table(
-        self,
-        name: str,
-        header: Sequence[object],
-        rows: Sequence[Sequence[object]],
-        *,
-        caption: str,
-        digits: int = 6,
-    ) -> Markup:
-        """An HTML table, also written as CSV, with a note naming the file.
-
-        Parameters
-        ----------
-        name : str
-            CSV file name, relative to :attr:`dir`.
-        header : sequence of object
-            Column headings.
-        rows : sequence of sequence of object
-            The rows (see :func:`passym.report.html.table`).
-        caption : str
-            Table caption.
-        digits : int, optional
-            Significant figures of real numbers in the HTML table.
-
-        Returns
-        -------
-        Markup
-            The table and the data note.
-        """
-        rel = self.csv(name, header, rows)
-        return Markup(
-            table(header, rows, caption=caption, digits=digits)
-            + para(f"Data: {rel}", class_="note")
-        )
-
-    def figure(self, name: str, fig: Figure, caption: str, dpi: int = 100) -> Markup:
-        """Write ``fig`` as PNG into the chapter's folder and embed it.
-
-        Parameters
-        ----------
-        name : str
-            PNG file name, relative to :attr:`dir`.
-        fig : matplotlib.figure.Figure
-            The figure.
-        caption : str
-            Figure caption (the file's path is appended).
-        dpi : int, optional
-            Resolution (dots per inch).
-
-        Returns
-        -------
-        Markup
-            The embedded figure.
-        """
-        png = to_png(fig, dpi=dpi)
-        rel = self.record(write_atomic(self.dir / name, png))
-        return figure(png, f"{caption} [{rel}]")
-
-    def walker(self, w: Walker, name: str, comment: str) -> str:
-        """Save a walker file into the chapter's folder.
-
-        Parameters
-        ----------
-        w : passym.walkers.model.Walker
-            The walker.
-        name : str
-            TOML file name, relative to :attr:`dir`.
-        comment : str
-            Comment written at the top of the file.
-
-        Returns
-        -------
-        str
-            The file's path relative to ``root``.
-        """
-        return self.record(save_walker(w, self.dir / name, comment=comment))
+        return finite_or_empty(v)
 
 
 def _c(v: object) -> Cell:

@@ -28,24 +28,20 @@ Entry point: :func:`build` (a :class:`~passym.report.html.Chapter`).
 from __future__ import annotations
 
 import base64
-import csv
-import io
 import math
-import re
 import time
-from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass, field, replace
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import replace
 from importlib.resources import files
 from pathlib import Path
-from typing import Any, cast
+from typing import Any, ClassVar, cast
 
 import numpy as np
 from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
 from ..chains.model import PointMass
-from ..core.files import write_atomic
-from ..plots.chains import new_figure, to_png
+from ..plots.chains import new_figure
 from ..plots.walker_maps import basin_figure, sweep_figure
 from ..plots.walkers import (
     animate_walk,
@@ -60,13 +56,13 @@ from ..walkers import kmc as wkmc
 from ..walkers import sweep as wsweep
 from ..walkers.compare import compare_walkers
 from ..walkers.gait import Step, StepTrajectory, Walk, sample_walk, walk, walker_angles
-from ..walkers.io import load_walker, save_walker
+from ..walkers.io import load_walker
 from ..walkers.match import matching_analysis
 from ..walkers.model import LEFT, RIGHT, Leg, Walker
-from .html import Cell, Chapter, Markup, Section, bullet_list, code, escape, figure, para, table
+from .files import Progress, WalkerChapterFiles, plain_value
+from .html import Cell, Chapter, Markup, Section, bullet_list, code, escape, para
 from .html import units as units_line
 
-Progress = Callable[[str], None]
 # the package is installed as files, so this Traversable is a pathlib.Path
 EXAMPLES = cast(Path, files("passym") / "examples" / "walkers")
 
@@ -151,81 +147,27 @@ SOURCES = {"G98": GOSWAMI, "Ga98": GARCIA}
 
 
 # -- output helpers -------------------------------------------------------------------------
-_TAG = re.compile(r"<[^>]+>")
+class Out(WalkerChapterFiles):
+    """The walkers chapter's files (``root/walkers``); Floquet multipliers (complex) as text."""
 
+    FOLDER: ClassVar[str] = "walkers"
 
-def _plain(v: object) -> object:
-    """A table value as a CSV value: Cell unwrapped, HTML tags dropped, floats at 12 digits."""
-    if isinstance(v, Cell):
-        v = v.value
-    if isinstance(v, Markup):
-        v = _TAG.sub("", str(v))
-    if isinstance(v, (bool, np.bool_)):
-        return "yes" if v else "no"
-    if isinstance(v, (float, np.floating)):
-        return f"{float(v):.12g}"
-    if isinstance(v, complex):
-        return _cfmt(v, 12)
-    return v
-
-
-@dataclass
-class Out:
-    """Where the chapter writes its files (``root/walkers``) and which files it wrote.
-
-    Attributes
-    ----------
-    root : pathlib.Path
-        The report folder.
-    progress : callable
-        ``progress(message)`` called at each stage.
-    written : list of str
-        Files written so far, relative to ``root``.
-    """
-
-    root: Path
-    progress: Progress
-    written: list[str] = field(default_factory=list)
-
-    @property
-    def dir(self) -> Path:
-        """The chapter's folder, ``root/walkers``.
-
-        Returns
-        -------
-        pathlib.Path
-            The folder.
-        """
-        return self.root / "walkers"
-
-    def _record(self, path: Path) -> str:
-        rel = path.relative_to(self.root).as_posix()
-        self.written.append(rel)
-        return rel
-
-    def csv(self, name: str, header: Sequence[object], rows: Sequence[Sequence[object]]) -> str:
-        """Write a CSV table into the chapter's folder.
+    def csv_value(self, v: object) -> object:
+        """See :func:`passym.report.files.plain_value`; complex numbers as ``a ± bi``.
 
         Parameters
         ----------
-        name : str
-            File name, relative to :attr:`dir`.
-        header : sequence of object
-            Column headings.
-        rows : sequence of sequence of object
-            The rows; cells and markup are written as plain text, booleans as yes/no,
-            floats and complex numbers with 12 significant figures.
+        v : object
+            A header or row value.
 
         Returns
         -------
-        str
-            The file's path relative to ``root``.
+        object
+            What :mod:`csv` should write.
         """
-        buf = io.StringIO()
-        w = csv.writer(buf, lineterminator="\n")
-        w.writerow([_plain(h) for h in header])
-        w.writerows([_plain(v) for v in row] for row in rows)
-        return self._record(write_atomic(self.dir / name, buf.getvalue()))
+        if isinstance(v, Cell):
+            v = v.value
+        return _cfmt(v, 12) if isinstance(v, complex) else plain_value(v)
 
     def dict_csv(self, name: str, rows: Sequence[Mapping[str, object]]) -> str:
         """Write records as a CSV table, one column per key of the first record.
@@ -244,98 +186,6 @@ class Out:
         """
         header = list(rows[0]) if rows else []
         return self.csv(name, header, [[r[k] for k in header] for r in rows])
-
-    def table(
-        self,
-        name: str,
-        header: Sequence[object],
-        rows: Sequence[Sequence[object]],
-        *,
-        caption: str,
-        digits: int = 6,
-    ) -> Markup:
-        """An HTML table and the same table as ``walkers/<name>``, noted under the table.
-
-        Parameters
-        ----------
-        name : str
-            CSV file name, relative to :attr:`dir`.
-        header : sequence of object
-            Column headings.
-        rows : sequence of sequence of object
-            The rows (see :func:`passym.report.html.table`).
-        caption : str
-            Table caption.
-        digits : int, optional
-            Significant figures of real numbers in the HTML table.
-
-        Returns
-        -------
-        Markup
-            The table and the data note.
-        """
-        rel = self.csv(name, header, rows)
-        return Markup(
-            table(header, rows, caption=caption, digits=digits)
-            + para(f"Data: {rel}", class_="note")
-        )
-
-    def figure(self, name: str, fig: Figure, caption: str, dpi: int = 100) -> Markup:
-        """Write ``fig`` as PNG into the chapter's folder and embed it.
-
-        Parameters
-        ----------
-        name : str
-            PNG file name, relative to :attr:`dir`.
-        fig : matplotlib.figure.Figure
-            The figure.
-        caption : str
-            Figure caption (the file's path is appended).
-        dpi : int, optional
-            Resolution (dots per inch).
-
-        Returns
-        -------
-        Markup
-            The embedded figure.
-        """
-        png = to_png(fig, dpi=dpi)
-        rel = self._record(write_atomic(self.dir / name, png))
-        return figure(png, f"{caption} [{rel}]")
-
-    def walker(self, w: Walker, name: str, comment: str) -> str:
-        """Save a walker file into the chapter's folder.
-
-        Parameters
-        ----------
-        w : passym.walkers.model.Walker
-            The walker.
-        name : str
-            TOML file name, relative to :attr:`dir`.
-        comment : str
-            Comment written at the top of the file.
-
-        Returns
-        -------
-        str
-            The file's path relative to ``root``.
-        """
-        return self._record(save_walker(w, self.dir / name, comment=comment))
-
-    def gif(self, path: Path) -> str:
-        """Note an animation written under the chapter's folder.
-
-        Parameters
-        ----------
-        path : pathlib.Path
-            The GIF file, under ``root``.
-
-        Returns
-        -------
-        str
-            Its path relative to ``root``.
-        """
-        return self._record(path)
 
 
 def _cfmt(z: complex, digits: int = 4) -> str:
@@ -1984,7 +1834,7 @@ def section_animation(
     w = walk(base, gait.state, stance=gait.stance, steps=steps)
     trajs = sample_walk(base, w, rate=SAMPLE_RATE)
     path = animate_walk(base, trajs, out.dir / "base_walk.gif", fps=fps, dpi=ANIM_DPI)
-    rel = out.gif(path)
+    rel = out.record(path)
     gif = path.read_bytes()
     if len(gif) > MAX_GIF_BYTES:
         raise RuntimeError(f"the animation is {len(gif)} bytes, above {MAX_GIF_BYTES}")
