@@ -52,6 +52,7 @@ from ..numerics.dop853 import (
     _brent_on_interp,
     _dense_coefficients,
     _dense_eval,
+    _guard_on_interp,
     _select_initial_step,
     _sign,
 )
@@ -59,8 +60,6 @@ from .batch import REACHED, _near_target, _outputs
 from .contact import (
     foot_ahead,
     foot_height,
-    guard_heelstrike,
-    guard_midstance,
     hip_height,
     impact,
     midstance_margin,
@@ -75,7 +74,6 @@ from .stepper import (
     OK,
     T_TOL,
     foot_height_rate,
-    guard_emerge,
 )
 
 __all__ = ["DEFAULT_LANES", "lane_table", "lanes_supported", "lanes_walk", "lanes_walk_serial"]
@@ -135,50 +133,25 @@ def lane_table(P: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
 
 
 @njit(cache=True)
-def _guard(ph: int, t: float, y: npt.NDArray[np.float64], p: npt.NDArray[np.float64]) -> float:
-    if ph == _MID:
-        return guard_midstance(t, y, p)
-    if ph == _EMERGE:
-        return guard_emerge(t, y, p)
-    return guard_heelstrike(t, y, p)
-
-
-@njit(cache=True)
-def _guard_interp(
-    ph: int,
+def _lane_dense(
+    rhs: Any,
+    KS: npt.NDArray[np.float64],
+    lane: int,
     t: float,
-    F: npt.NDArray[np.float64],
-    y_old: npt.NDArray[np.float64],
-    t_old: float,
     h: float,
-    p: npt.NDArray[np.float64],
-    y_buf: npt.NDArray[np.float64],
-) -> float:
-    """The guard of phase ``ph`` at ``t`` on the step's interpolant (``y_buf``: scratch)."""
-    _dense_eval(F, y_old, t_old, h, t, y_buf)
-    return _guard(ph, t, y_buf, p)
-
-
-@njit(cache=True)
-def _brent(
-    g_mid: Any,
-    g_heel: Any,
-    g_emerge: Any,
-    ph: int,
-    ta: float,
-    ga: float,
-    tb: float,
-    gb: float,
-    F: npt.NDArray[np.float64],
     y_old: npt.NDArray[np.float64],
-    t_old: float,
-    h: float,
+    y_new: npt.NDArray[np.float64],
     p: npt.NDArray[np.float64],
-    y_buf: npt.NDArray[np.float64],
-) -> float:
-    """The event time on the interpolant, for the guard of phase ``ph``."""
-    guard = g_mid if ph == _MID else (g_emerge if ph == _EMERGE else g_heel)
-    return _brent_on_interp(guard, ta, ga, tb, gb, T_TOL, F, y_old, t_old, h, p, y_buf)
+    K: npt.NDArray[np.float64],
+    F: npt.NDArray[np.float64],
+    y_stage: npt.NDArray[np.float64],
+) -> None:
+    """Dense-output coefficients ``F`` of lane ``lane``'s accepted step (its stages copied
+    from ``KS`` into the scalar buffer ``K``; see ``dop853._dense_coefficients``)."""
+    for s in range(_N_STAGES + 1):
+        for c in range(4):
+            K[s, c] = KS[s, c, lane]
+    _dense_coefficients(rhs, t, h, y_old, y_new, p, K, F, y_stage)
 
 
 @njit(cache=True, error_model="numpy")
@@ -388,7 +361,9 @@ def _lanes_chunk(
                     H[lane] = _select_initial_step(
                         rhs, t, yl, Kl[0], p, t_max, 1.0, rtol, atol, ys, f1
                     )
-                    g = _guard(PH[lane], t, yl, p)
+                    ph = PH[lane]
+                    guard = g_mid if ph == _MID else (g_emerge if ph == _EMERGE else g_heel)
+                    g = guard(t, yl, p)
                     GP[lane] = g
                     SIDE[lane] = _sign(g)
                     T0[lane] = t
@@ -498,16 +473,14 @@ def _lanes_chunk(
             h = t_new - t
             p = P[LW[lane], LSIDE[lane]]
             ph = PH[lane]
+            guard = g_mid if ph == _MID else (g_emerge if ph == _EMERGE else g_heel)
             for c in range(4):
                 yl[c] = Y[c, lane]
                 ynl[c] = YN[c, lane]
             probe = NST[lane] == 1 or GP[lane] == 0.0
             dense_ready = False
             if probe:
-                for s in range(_N_STAGES + 1):
-                    for c in range(4):
-                        Kl[s, c] = KS[s, c, lane]
-                _dense_coefficients(rhs, t, h, yl, ynl, p, Kl, Fl, ys)
+                _lane_dense(rhs, KS, lane, t, h, yl, ynl, p, Kl, Fl, ys)
                 dense_ready = True
             t_a = t
             g_a = GP[lane]
@@ -518,23 +491,20 @@ def _lanes_chunk(
             for si in range(1, n_samples + 1):
                 if si == n_samples:
                     t_c = t_new
-                    g_c = _guard(ph, t_new, ynl, p)
+                    g_c = guard(t_new, ynl, p)
                 else:
                     t_c = t + h * (si / n_samples)
-                    g_c = _guard_interp(ph, t_c, Fl, yl, t, h, p, yb)
+                    g_c = _guard_on_interp(guard, t_c, Fl, yl, t, h, p, yb)
                 s_c = _sign(g_c)
                 if side != 0 and s_c != side and side > 0:  # a falling crossing (direction -1)
                     if s_c == 0:
                         t_ev = t_c
                     else:
                         if not dense_ready:
-                            for s in range(_N_STAGES + 1):
-                                for c in range(4):
-                                    Kl[s, c] = KS[s, c, lane]
-                            _dense_coefficients(rhs, t, h, yl, ynl, p, Kl, Fl, ys)
+                            _lane_dense(rhs, KS, lane, t, h, yl, ynl, p, Kl, Fl, ys)
                             dense_ready = True
-                        t_ev = _brent(
-                            g_mid, g_heel, g_emerge, ph, t_a, g_a, t_c, g_c, Fl, yl, t, h, p, yb
+                        t_ev = _brent_on_interp(
+                            guard, t_a, g_a, t_c, g_c, T_TOL, Fl, yl, t, h, p, yb
                         )
                     if t_ev - T0[lane] > T_TOL:
                         found = True
