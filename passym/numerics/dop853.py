@@ -117,6 +117,8 @@ from numba import njit, types
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate._ivp import dop853_coefficients as _coef
 
+from .first_class import by_address
+
 __all__ = [
     "DENSE_SIG",
     "EVENT_SIG",
@@ -874,7 +876,7 @@ def solve_dense(
     """
     p_arr = np.zeros(0) if p is None else _as_f64(p, "p")
     return integrate_dense(
-        rhs,
+        by_address(rhs, RHS_SIG),
         float(t0),
         _as_f64(y0, "y0"),
         _as_f64(t_out, "t_out"),
@@ -943,8 +945,8 @@ def solve_to_event(
     """
     p_arr = np.zeros(0) if p is None else _as_f64(p, "p")
     return integrate_to_event(
-        rhs,
-        guard,
+        by_address(rhs, RHS_SIG),
+        by_address(guard, GUARD_SIG),
         float(t0),
         _as_f64(y0, "y0"),
         float(t_max),

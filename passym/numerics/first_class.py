@@ -7,16 +7,21 @@ of its compiled overload and of its machine-code address (about 60 µs per funct
 argument, 0.25 ms for a walker batch call): noticeable when a search makes thousands of
 small batch calls. :class:`CompiledFunction` does those lookups once and implements numba's
 wrapper-address protocol, so a call hands over a stored integer instead (measured: 0.25 ms
-→ 0.09 ms of fixed cost per batch call, the same throughput).
+→ 0.09 ms of fixed cost per batch call, the same throughput). :func:`by_address` makes one
+per (function, signature) and is applied by :func:`~passym.numerics.dop853.solve_dense`,
+:func:`~passym.numerics.dop853.solve_to_event`, the walker step and the batch kernels
+(a 20-step ``gait.walk``: 10.2 → 6.5 ms).
 """
 
 from __future__ import annotations
 
+from functools import cache
 from typing import Any
 
+from numba.core.registry import CPUDispatcher
 from numba.core.types import WrapperAddressProtocol
 
-__all__ = ["CompiledFunction"]
+__all__ = ["CompiledFunction", "by_address"]
 
 
 class CompiledFunction(WrapperAddressProtocol):
@@ -84,3 +89,25 @@ class CompiledFunction(WrapperAddressProtocol):
             What the function returns.
         """
         return self.dispatcher(*args)
+
+
+@cache
+def by_address(function: Any, sig: Any) -> Any:
+    """``function`` as a :class:`CompiledFunction` for ``sig``, made once per pair.
+
+    Parameters
+    ----------
+    function : numba dispatcher or any first-class function value
+        An ``@njit`` function; anything else (a :class:`CompiledFunction`, a ``cfunc``) is
+        returned unchanged.
+    sig : numba.core.typing.templates.Signature
+        The signature kernels expect.
+
+    Returns
+    -------
+    CompiledFunction or object
+        What to pass to a kernel.
+    """
+    if isinstance(function, CPUDispatcher):
+        return CompiledFunction(function, sig)
+    return function

@@ -30,7 +30,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import cache, cached_property
+from functools import cached_property
 from typing import Any
 
 import numba
@@ -41,7 +41,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..chains.simulate import chain_rhs
 from ..chains.two_link import two_link_rhs
 from ..numerics import GUARD_SIG, GUARD_TYPE, RHS_SIG, RHS_TYPE
-from ..numerics.first_class import CompiledFunction
+from ..numerics.first_class import by_address
 from .contact import foot_ahead, guard_heelstrike, guard_midstance, impact
 from .gait import RTOL, Phase, phase
 from .model import LEFT, RIGHT, Walker
@@ -740,10 +740,9 @@ def run_batch(
     return _result(code, time, length, y_next, n_done, st, t_max)
 
 
-@cache
 def _kernel_functions(
     two_link: bool,
-) -> tuple[CompiledFunction, CompiledFunction, CompiledFunction, CompiledFunction]:
+) -> tuple[Any, Any, Any, Any]:
     """The RHS and the three guards, by address (see :mod:`passym.numerics.first_class`).
 
     Parameters
@@ -758,10 +757,10 @@ def _kernel_functions(
         ``(rhs, guard_midstance, guard_heelstrike, guard_emerge)``.
     """
     return (
-        CompiledFunction(two_link_rhs if two_link else chain_rhs, RHS_SIG),
-        CompiledFunction(guard_midstance, GUARD_SIG),
-        CompiledFunction(guard_heelstrike, GUARD_SIG),
-        CompiledFunction(guard_emerge, GUARD_SIG),
+        by_address(two_link_rhs if two_link else chain_rhs, RHS_SIG),
+        by_address(guard_midstance, GUARD_SIG),
+        by_address(guard_heelstrike, GUARD_SIG),
+        by_address(guard_emerge, GUARD_SIG),
     )
 
 

@@ -27,7 +27,8 @@ from ..chains.coefficients import ChainCoefficients, coefficients
 from ..chains.dynamics import energy, mass_matrix
 from ..chains.simulate import chain_rhs
 from ..chains.simulate import pack as pack_chain
-from ..numerics import solve_dense
+from ..numerics import GUARD_SIG, RHS_SIG, solve_dense
+from ..numerics.first_class import by_address
 from .contact import foot_ahead, guard_heelstrike, guard_midstance, impact
 from .model import LEFT, Walker, other, to_chain_angles, to_walker_angles
 from .stepper import FALL_REASONS, OK, guard_emerge, heel_strike_step
@@ -230,10 +231,10 @@ def take_step(
     """
     y0 = np.ascontiguousarray(y0, dtype=float)
     code, t, y = heel_strike_step(
-        chain_rhs,
-        guard_midstance,
-        guard_heelstrike,
-        guard_emerge,
+        by_address(chain_rhs, RHS_SIG),
+        by_address(guard_midstance, GUARD_SIG),
+        by_address(guard_heelstrike, GUARD_SIG),
+        by_address(guard_emerge, GUARD_SIG),
         ph.p,
         y0,
         float(t_max),
