@@ -204,6 +204,10 @@ def test_functions_passed_by_address_give_the_dispatchers_results() -> None:
     by_address(0.0, y0, ph.p, out_a)
     chain_rhs(0.0, y0, ph.p, out_b)
     np.testing.assert_array_equal(out_a, out_b)
+    from passym.numerics.first_class import by_address as lookup
+
+    assert lookup(chain_rhs, RHS_SIG) is lookup(chain_rhs, RHS_SIG)  # made once per pair
+    assert lookup(by_address, RHS_SIG) is by_address  # non-dispatchers pass through
     a = solve_to_event(by_address, guard_heelstrike, 0.0, y0, 2.0, ph.p, rtol=1e-9)
     b = solve_to_event(chain_rhs, guard_heelstrike, 0.0, y0, 2.0, ph.p, rtol=1e-9)
     assert a[0] == b[0] and np.array_equal(a[1], b[1])
