@@ -309,53 +309,15 @@ def batch_walk_serial(
 
     Parameters
     ----------
-    rhs : :data:`~passym.numerics.RHS_TYPE`
-        Swing-phase right-hand side ``rhs(t, y, p, out)``:
-        :func:`passym.chains.simulate.chain_rhs` (any chain) or
-        :func:`passym.chains.two_link.two_link_rhs` (passive two-link chains).
-    g_mid, g_heel, g_emerge : :data:`~passym.numerics.GUARD_TYPE`
-        :func:`~passym.walkers.contact.guard_midstance`,
-        :func:`~passym.walkers.contact.guard_heelstrike` and
-        :func:`passym.walkers.stepper.guard_emerge`, passed as first-class functions so that
-        the kernel is cached (see :mod:`passym.numerics.dop853`).
-    P : numpy.ndarray, shape (W, 2, n_p)
-        Packed chain parameters of each (walker, stance), each followed by
-        ``[L_stance, L_swing, sin γ, cos γ]`` (m; see :func:`pack_walkers`).
-    parts : numpy.ndarray, shape (W, 2, n_parts, 4)
-        Swing-chain particles of each (walker, stance), rows ``(link, along, across,
-        mass)`` (m, kg), padded with zero-mass rows.
-    legs : numpy.ndarray, shape (W, 2)
-        Leg lengths (m), left and right.
-    walker : numpy.ndarray of int64, shape (N,)
-        Each start's walker (index into the first axis of ``P``).
-    stance : numpy.ndarray of int64, shape (N,)
-        Each start's first stance (0 left, 1 right).
-    y0 : numpy.ndarray, shape (N, 4)
-        Post-impact chain states ``[θ1, θ2, θ̇1, θ̇2]`` (rad, rad/s) of the chain of each
-        start's first stance.
-    n_steps : int
-        Steps per walk at most (``K``).
-    t_max : float
-        Longest step (s); a step without a heel strike by then is a fall.
-    rtol : float
-        Relative tolerance of the integrator (``atol = rtol·1e-2``).
-    targets : numpy.ndarray, shape (W, T, 5)
-        Early-stop rows ``(stance 0/1, θ1, θ2, θ̇1, θ̇2)`` per walker (rad, rad/s; T may be 0).
-    target_tol : float
-        Max-norm distance to a target row that stops a walk (0: no early stop).
+    rhs, g_mid, g_heel, g_emerge, P, parts, legs, walker, stance, y0 : see batch_walk
+        As for :func:`batch_walk`.
+    n_steps, t_max, rtol, targets, target_tol : see batch_walk
+        As for :func:`batch_walk`.
 
     Returns
     -------
-    code : numpy.ndarray of int64, shape (N, K)
-        Step outcome codes, as :func:`batch_walk`.
-    time : numpy.ndarray, shape (N, K)
-        Step times (s).
-    length : numpy.ndarray, shape (N, K)
-        Step lengths (m) along the slope, NaN for a fall.
-    y_next : numpy.ndarray, shape (N, K, 4)
-        Post-impact chain state of the next stance after each step (rad, rad/s).
-    n_done : numpy.ndarray of int64, shape (N,)
-        Completed steps.
+    tuple of numpy.ndarray
+        ``(code, time, length, y_next, n_done)`` as :func:`batch_walk`.
     """
     code, time, length, y_next, n_done = _outputs(y0.shape[0], n_steps)
     for i in range(y0.shape[0]):

@@ -202,35 +202,12 @@ def heel_strike_step(
 
     Parameters
     ----------
-    rhs : :data:`~passym.numerics.RHS_TYPE`
-        Swing-phase right-hand side ``rhs(t, y, p, out)``, e.g.
-        :func:`passym.chains.simulate.chain_rhs` or
-        :func:`passym.chains.two_link.two_link_rhs`.
-    g_mid, g_heel, g_emerge : :data:`~passym.numerics.GUARD_TYPE`
-        Guards ``guard(t, y, p) -> float`` of the three phases: mid-stance
-        (:func:`~passym.walkers.contact.guard_midstance`), heel strike
-        (:func:`~passym.walkers.contact.guard_heelstrike`) and a scuffing foot coming up
-        (:func:`guard_emerge`); each event is a falling zero crossing.
-    p : numpy.ndarray, shape (k,)
-        The swing-phase chain's packed parameters followed by
-        ``[L_stance, L_swing, sin γ, cos γ]`` (leg lengths in m; see
-        :mod:`passym.walkers.contact`).
-    y0 : numpy.ndarray, shape (4,)
-        Post-impact chain state ``[θ1, θ2, θ̇1, θ̇2]`` at the start of the step (rad,
-        rad/s).
-    t_max : float
-        Longest step (s): without a heel strike by then the walk counts as a fall.
-    rtol : float
-        Relative tolerance of the integrator (``atol = rtol·1e-2``).
+    rhs, g_mid, g_heel, g_emerge, p, y0, t_max, rtol : see step_to_heelstrike
+        As for :func:`step_to_heelstrike`.
 
     Returns
     -------
-    code : int
-        :data:`OK` for a heel strike past mid-stance, else the fall code
-        (:data:`FALL_CODES`, worded in :data:`FALL_REASONS`).
-    t : float
-        Time the step ended (s from its start): the heel strike, or where it failed.
-    y : numpy.ndarray, shape (4,)
-        Chain state at ``t`` (rad, rad/s): the pre-impact state for :data:`OK`.
+    tuple of (int, float, numpy.ndarray)
+        ``(code, t, y)`` as :func:`step_to_heelstrike`.
     """
     return step_to_heelstrike(rhs, g_mid, g_heel, g_emerge, p, y0, t_max, rtol)
