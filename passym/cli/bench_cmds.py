@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import typer
 
-from .main import app, console, handle_errors, print_json
+from .app import app, console, handle_errors, print_json
 
 bench_app = typer.Typer(
     name="bench", help="Benchmarks: compiled kernels against the naive route.", no_args_is_help=True

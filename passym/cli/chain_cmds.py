@@ -18,7 +18,7 @@ from ..chains.coefficients import coefficients
 from ..core.errors import InputError
 from ..core.files import write_atomic
 from ..core.units import to_si
-from .main import app, console, handle_errors, print_json
+from .app import app, console, handle_errors, print_json
 from .parse import (
     design_assignments,
     param_kind,

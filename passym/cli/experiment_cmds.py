@@ -16,7 +16,7 @@ from rich.table import Table
 from ..core.errors import InputError
 from ..core.files import write_atomic
 from ..core.units import to_si
-from .main import app, console, handle_errors, print_json
+from .app import app, console, handle_errors, print_json
 from .parse import quantity_list, split_list, torque_model
 
 if TYPE_CHECKING:

@@ -11,8 +11,7 @@ from rich.table import Table
 from ..core.errors import InputError
 from ..core.files import write_atomic
 from ..core.units import to_si
-from .gait_app import gait_app, stats_app  # noqa: F401
-from .main import console, handle_errors, print_json
+from .app import console, gait_app, handle_errors, print_json, stats_app  # noqa: F401
 
 _PLOT_FORMATS = {".png": "png", ".pdf": "pdf", ".svg": "svg"}
 

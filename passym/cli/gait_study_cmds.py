@@ -8,8 +8,7 @@ import typer
 from rich.table import Table
 
 from ..core.errors import InputError
-from .gait_app import gait_app
-from .main import console, handle_errors, print_json
+from .app import console, gait_app, handle_errors, print_json
 
 
 @gait_app.command("protocol")
@@ -124,7 +123,3 @@ def study_cmd(
         f"wrote {len(result.files)} files to {out} (full tables in {Path(out) / 'anova.txt'})",
         highlight=False,
     )
-
-
-# registers `passym gait synth ...` on gait_app (imported last: it imports this module's app)
-from . import gait_synth_cmds  # noqa: E402,F401

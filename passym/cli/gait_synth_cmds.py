@@ -8,8 +8,7 @@ import typer
 from rich.table import Table
 
 from ..core.errors import InputError
-from .gait_app import gait_app
-from .main import console, handle_errors, print_json
+from .app import console, gait_app, handle_errors, print_json
 
 #: passym.gait.synthetic_study's DEFAULT_DURATION and DEFAULT_WINDOW, restated so that the CLI
 #: starts without pandas (tests/test_cli_startup.py checks that they agree).

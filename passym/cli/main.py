@@ -1,96 +1,26 @@
 """``passym`` command line: a thin typed layer over the capabilities.
 
 Errors in the input print one line (``passym: error: FILE: FIELD: problem``) to stderr and
-exit with status 2; ``--debug`` shows the traceback instead.
+exit with status 2; ``--debug`` shows the traceback instead. The application objects live in
+:mod:`passym.cli.app`; this module imports every command module so that they register.
 """
 
 from __future__ import annotations
 
-import functools
-import json
-import sys
-from collections.abc import Callable
-from typing import Any
-
-import typer
-from rich.console import Console
-
-from .. import __version__
-from ..core.errors import InputError
-
-app = typer.Typer(
-    name="passym",
-    help="Passive symmetry: make physically different chains, walkers and people move alike.",
-    no_args_is_help=True,
-    add_completion=False,
-    pretty_exceptions_enable=False,
-)
-console = Console()
-_STATE = {"debug": False}
-
-
-def _version(value: bool) -> None:
-    if value:
-        typer.echo(f"passym {__version__}")
-        raise typer.Exit()
-
-
-@app.callback()
-def main(
-    version: bool = typer.Option(
-        False, "--version", callback=_version, is_eager=True, help="Print the version and exit."
-    ),
-    debug: bool = typer.Option(False, "--debug", help="Show full tracebacks on errors."),
-) -> None:
-    """Passive symmetry toolkit. Angles are absolute from the downward vertical, CCW positive;
-    inputs carry units ("35 g", "15 cm", "3 deg"); everything inside is SI."""
-    _STATE["debug"] = debug
-
-
-def handle_errors(fn: Callable[..., Any]) -> Callable[..., Any]:
-    """Turn input errors into one line on stderr and exit status 2."""
-
-    @functools.wraps(fn)
-    def wrapper(*args: Any, **kwargs: Any) -> Any:
-        try:
-            return fn(*args, **kwargs)
-        except (InputError, ValueError, FileNotFoundError) as exc:
-            if _STATE["debug"]:
-                raise
-            sys.stderr.write(f"passym: error: {' '.join(str(exc).split())}\n")
-            raise typer.Exit(2) from None
-        except (typer.Exit, typer.Abort, KeyboardInterrupt):
-            raise
-        except Exception as exc:  # a bug, not bad input: still one line unless --debug
-            if _STATE["debug"]:
-                raise
-            sys.stderr.write(
-                f"passym: internal error: {type(exc).__name__}: {exc} "
-                "(run with --debug for the traceback)\n"
-            )
-            raise typer.Exit(1) from None
-
-    return wrapper
-
-
-def print_json(data: Any) -> None:
-    """Machine-readable output on stdout."""
-    sys.stdout.write(json.dumps(data, indent=2, default=float) + "\n")
-
-
-# the command modules register themselves on `app` / `walker_app`
-from . import chain_cmds, reproduce_cmd  # noqa: E402,F401
-from .walker_app import walker_app  # noqa: E402
-
-app.add_typer(walker_app)
-from . import walker_cmds, walker_gait_cmds, walker_kmc_cmds  # noqa: E402,F401
-from .gait_app import gait_app, stats_app  # noqa: E402
-
-app.add_typer(gait_app)
-app.add_typer(stats_app)
-from . import (  # noqa: E402,F401
-    bench_cmds,  # noqa: E402,F401
-    experiment_cmds,  # noqa: E402,F401
+from . import (  # noqa: F401  (each registers its commands on the app or a group)
+    bench_cmds,
+    chain_cmds,
+    experiment_cmds,
     gait_cmds,
+    gait_study_cmds,
+    gait_synth_cmds,
+    reproduce_cmd,
     stats_cmds,
+    walker_cmds,
+    walker_gait_cmds,
+    walker_kmc_cmds,
+    walker_search_cmds,
 )
+from .app import app
+
+__all__ = ["app"]

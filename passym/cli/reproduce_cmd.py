@@ -7,7 +7,7 @@ from pathlib import Path
 import typer
 from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 
-from .main import app, console, handle_errors, print_json
+from .app import app, console, handle_errors, print_json
 
 
 @app.command()

@@ -14,8 +14,7 @@ import typer
 from rich.table import Table
 
 from ..core.errors import InputError
-from .gait_app import gait_app, stats_app  # noqa: F401
-from .main import console, handle_errors, print_json
+from .app import console, gait_app, handle_errors, print_json, stats_app  # noqa: F401
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -180,6 +179,3 @@ def anova_cmd(
     console.print(anova_table(result, f"Analysis of Variance: {response}"))
     for ph in comparisons:
         console.print(posthoc_table(ph))
-
-
-from . import gait_study_cmds  # noqa: E402,F401

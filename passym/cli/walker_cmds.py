@@ -21,9 +21,8 @@ from ..core.errors import InputError
 from ..core.files import write_atomic
 from ..core.units import to_si
 from ..walkers.model import LEFT, RIGHT, Walker
-from .main import console, handle_errors, print_json
+from .app import console, handle_errors, print_json, walker_app
 from .parse import split_list
-from .walker_app import walker_app
 
 if TYPE_CHECKING:
     from ..walkers.gait import Walk

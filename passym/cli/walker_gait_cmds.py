@@ -25,8 +25,7 @@ from rich.table import Table
 from ..core.errors import InputError
 from ..core.files import write_atomic
 from ..core.units import to_si
-from .main import console, handle_errors, print_json
-from .walker_app import walker_app
+from .app import console, handle_errors, print_json, walker_app
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure

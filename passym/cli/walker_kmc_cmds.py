@@ -9,8 +9,7 @@ import typer
 from rich.table import Table
 
 from ..core.errors import InputError
-from .main import console, handle_errors, print_json
-from .walker_app import walker_app
+from .app import console, handle_errors, print_json, walker_app
 
 _UNIT = {"M": "kg*m^2", "G": "kg*m"}
 
@@ -112,6 +111,3 @@ def compare(
             highlight=False,
         )
     raise typer.Exit(0 if result.matched else 1)
-
-
-from . import walker_search_cmds  # noqa: E402,F401  (search, search-report, symmetrize)

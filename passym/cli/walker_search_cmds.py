@@ -42,8 +42,7 @@ from ..core.errors import InputError
 from ..core.files import write_atomic
 from ..core.units import to_si
 from ..walkers.model import LEFT, RIGHT
-from .main import console, handle_errors, print_json
-from .walker_app import walker_app
+from .app import console, handle_errors, print_json, walker_app
 
 if TYPE_CHECKING:
     import pandas as pd
