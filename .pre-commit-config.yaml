@@ -27,9 +27,16 @@ repos:
         files: ^passym/.*\.pyi?$
         pass_filenames: false
         require_serial: true
+      - id: lint-imports
+        name: import contracts (layers, no cycles)
+        entry: .venv/bin/lint-imports
+        language: system
+        files: ^passym/.*\.py$
+        pass_filenames: false
+        require_serial: true
       - id: numpydoc
         name: numpydoc lint (library modules)
-        entry: .venv/bin/python -W ignore -m numpydoc lint
+        entry: .venv/bin/python -W ignore tools/lint_docstrings.py
         language: system
         files: ^passym/.*\.py$
         exclude: ^passym/cli/

@@ -8,27 +8,30 @@ STAMP  := $(VENV)/.installed
 TSTAMP := $(VENV)/.installed-test
 DSTAMP := $(VENV)/.installed-dev
 DOCSTAMP := $(VENV)/.installed-docs
+# Every install takes the exact versions of the lock file (`make lock` refreshes it).
+LOCK   := requirements-lock.txt
+PIP    := $(BIN)/python -m pip install --quiet -c $(LOCK)
 
-.PHONY: install install-dev demo test test-slow test-browser bench check docs clean clean-cache
+.PHONY: install install-dev demo test test-slow test-latest test-browser bench check docs lock clean clean-cache
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(PIP) --upgrade pip
 
-$(STAMP): pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e .
+$(STAMP): pyproject.toml $(LOCK) | $(BIN)/python
+	$(PIP) -e .
 	touch $@
 
-$(TSTAMP): pyproject.toml $(STAMP)
-	$(BIN)/python -m pip install --quiet -e '.[test]'
+$(TSTAMP): pyproject.toml $(LOCK) $(STAMP)
+	$(PIP) -e '.[test]'
 	touch $@
 
-$(DSTAMP): pyproject.toml $(STAMP)
-	$(BIN)/python -m pip install --quiet -e '.[test,dev]'
+$(DSTAMP): pyproject.toml $(LOCK) $(STAMP)
+	$(PIP) -e '.[test,dev]'
 	touch $@
 
-$(DOCSTAMP): pyproject.toml $(STAMP)
-	$(BIN)/python -m pip install --quiet -e '.[test,docs]'
+$(DOCSTAMP): pyproject.toml $(LOCK) $(STAMP)
+	$(PIP) -e '.[test,docs]'
 	touch $@
 
 install: $(STAMP)
@@ -40,6 +43,26 @@ demo: $(STAMP)
 
 test: $(TSTAMP)
 	$(BIN)/python -m pytest -n 2
+
+# The suite against the newest versions pyproject.toml allows (a separate .venv-latest/).
+test-latest:
+	rm -rf .venv-latest
+	$(PYTHON) -m venv .venv-latest
+	.venv-latest/bin/python -m pip install --quiet --upgrade pip
+	.venv-latest/bin/python -m pip install --quiet --upgrade -e '.[test]'
+	.venv-latest/bin/python -m pytest -n 2
+
+# Refresh the lock: resolve the newest allowed versions of everything (all extras) in a
+# scratch environment and record them. Run `make test` afterwards.
+lock:
+	rm -rf .venv-lock
+	$(PYTHON) -m venv .venv-lock
+	.venv-lock/bin/python -m pip install --quiet --upgrade pip
+	.venv-lock/bin/python -m pip install --quiet '.[test,dev,docs]'
+	{ sed -n '1,3p' $(LOCK); .venv-lock/bin/python -m pip freeze --all --exclude passym \
+	  | grep -vE '^(setuptools|wheel)=='; } > $(LOCK).new
+	mv $(LOCK).new $(LOCK)
+	rm -rf .venv-lock
 
 # The long cases, including `mkdocs build --strict` (hence the docs extra).
 test-slow: $(TSTAMP) $(DOCSTAMP)
@@ -55,15 +78,18 @@ test-browser: $(TSTAMP)
 	$(BIN)/python -m pytest -m browser -s tests/browser
 
 # Lint, formatting, strict types and docstrings: the same checks as .pre-commit-config.yaml.
-# mypy --strict covers the whole package; numpydoc checks the library modules (the CLI's
-# docstrings are typer help texts) against [tool.numpydoc_validation] in pyproject.toml.
+# mypy --strict covers the whole package; lint-imports the import contracts
+# ([tool.importlinter]); numpydoc checks the library modules (the CLI's docstrings are typer
+# help texts) against [tool.numpydoc_validation], exempting closures, one-line properties and
+# @override methods (tools/lint_docstrings.py).
 NUMPYDOC_FILES = $(shell git ls-files 'passym/*.py' | grep -v '^passym/cli/')
 check: $(DSTAMP)
 	@status=0; \
 	$(BIN)/ruff check . || status=1; \
 	$(BIN)/ruff format --check . || status=1; \
 	$(BIN)/mypy --strict passym || status=1; \
-	$(BIN)/python -W ignore -m numpydoc lint $(NUMPYDOC_FILES) || status=1; \
+	$(BIN)/lint-imports || status=1; \
+	$(BIN)/python -W ignore tools/lint_docstrings.py $(NUMPYDOC_FILES) || status=1; \
 	exit $$status
 
 bench: $(STAMP)
@@ -72,7 +98,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_search.py --out benchmarks/results/search.json
 
 clean:
-	rm -rf $(VENV) results .pytest_cache
+	rm -rf $(VENV) .venv-latest .venv-lock results .pytest_cache
 
 clean-cache:
 	find passym benchmarks -name '*.nbi' -delete -o -name '*.nbc' -delete

@@ -112,8 +112,56 @@ def validate(model: type[BaseModel], data: Any, source: str) -> Any:
         raise InputError(source, _loc_to_field(tuple(err["loc"])), problem) from None
 
 
+def temp_beside(path: str | os.PathLike[str], suffix: str = ".tmp") -> Path:
+    """A new empty temporary file next to ``path`` (same folder, so a rename is atomic).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The destination the temporary file will become; missing parent folders are created.
+    suffix : str
+        The temporary file's ending (writers that choose a format by extension need it).
+
+    Returns
+    -------
+    pathlib.Path
+        The temporary file (hidden, ``.NAME.*SUFFIX``); hand it to :func:`publish`.
+    """
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=suffix, dir=p.parent)
+    os.close(fd)
+    return Path(tmp)
+
+
+def publish(tmp: str | os.PathLike[str], path: str | os.PathLike[str]) -> Path:
+    """Give ``tmp`` the permissions a new file gets (``0o666`` less the umask), rename it to ``path``.
+
+    Temporary files are created private (0600); an output must not stay so.
+
+    Parameters
+    ----------
+    tmp : str or os.PathLike
+        A finished temporary file in ``path``'s folder (see :func:`temp_beside`).
+    path : str or os.PathLike
+        The destination, replaced atomically.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path`` as a :class:`~pathlib.Path`.
+    """
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)
+    os.replace(tmp, path)
+    return Path(path)
+
+
 def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> Path:
     """Write ``data`` to ``path`` atomically (temp file in the same folder, then rename).
+
+    The file gets the permissions the umask gives a new file, as ``open(path, "w")`` would.
 
     Parameters
     ----------
@@ -127,21 +175,13 @@ def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> Path:
     pathlib.Path
         ``path`` as a :class:`~pathlib.Path`.
     """
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
+    tmp = temp_beside(path)
     try:
         if isinstance(data, bytes):
-            with os.fdopen(fd, "wb") as fb:
-                fb.write(data)
+            tmp.write_bytes(data)
         else:
-            with os.fdopen(fd, "w", encoding="utf-8") as ft:
-                ft.write(data)
-        os.replace(tmp, p)
+            tmp.write_text(data, encoding="utf-8")
+        return publish(tmp, path)
     except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
+        tmp.unlink(missing_ok=True)
         raise
-    return p

@@ -43,6 +43,7 @@ from ..chains.model import Chain
 from ..chains.simulate import simulate
 from ..chains.torques import PASSIVE, TorqueModel
 from ..core.errors import InputError
+from ..core.files import publish
 
 #: Named link colours: hue (degrees, 0-360), saturation and value (0-255) as rendered.
 #: The tracker's default HSV windows are centred on these hues.
@@ -640,7 +641,7 @@ def render_video(
         raise
     writer.release()
     _check_readable(tmp, frames, out, fourcc)
-    os.replace(tmp, out)
+    publish(tmp, out)
     truth = theta_at(t)
     joint_px = tuple(lengths[i] * scale for i in range(n - 1))
     return RenderResult(

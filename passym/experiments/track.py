@@ -54,7 +54,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..core.errors import InputError
-from ..core.files import write_atomic
+from ..core.files import publish, write_atomic
 from .render import AUTO_CODEC, COLOURS
 
 HUE_HALF_WIDTH = 16.0  # deg, half-width of a named colour's hue window
@@ -1035,5 +1035,5 @@ def write_overlay(res: TrackResult, out: str | os.PathLike[str], *, sheet_frames
         raise
     writer.release()
     cap.release()
-    os.replace(tmp, out)
+    publish(tmp, out)
     return out

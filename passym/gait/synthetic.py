@@ -37,7 +37,6 @@ from __future__ import annotations
 
 import itertools
 import os
-import tempfile
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -45,6 +44,8 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from ..core.files import publish, temp_beside
 
 SIDES = ("left", "right")
 MARKERS = ("LHEE", "RHEE", "LTOE", "RTOE", "LASI", "RASI", "LPSI", "RPSI", "LKNE", "RKNE")
@@ -613,18 +614,12 @@ def write_synthetic_trial(
     c.add_parameter("SUBJECTS", "NAMES", [truth.subject])
     c["header"]["points"]["first_frame"] = int(truth.first_frame)
     p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.stem}.", suffix=".c3d", dir=p.parent)
-    os.close(fd)
+    tmp = temp_beside(p, ".c3d")
     try:
-        c.write(tmp)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, p)
+        c.write(str(tmp))
+        publish(tmp, p)
     except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+        tmp.unlink(missing_ok=True)
         raise
     return SyntheticTruth(
         spec=truth,

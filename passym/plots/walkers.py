@@ -28,6 +28,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
+from ..core.files import publish
 from ..walkers.model import LEFT, RIGHT, Walker, other
 from .chains import _figure_of, new_figure
 
@@ -496,10 +497,7 @@ def animate_walk(
                     f"t = {t_total:.2f} s (ticks every 0.5 m)"
                 )
                 writer.grab_frame()
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, p)
+        publish(tmp, p)
     except BaseException:
         try:
             os.unlink(tmp)
