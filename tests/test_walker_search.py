@@ -30,6 +30,7 @@ import pytest
 from typer.testing import CliRunner
 
 from passym.cli.main import app
+from passym.core.errors import InputError
 from passym.walkers import search as S
 from passym.walkers.io import load_walker
 from passym.walkers.space import load_space
@@ -260,7 +261,7 @@ def test_cmaes_resume_refuses_chunks_the_replay_does_not_give(tmp_path):
     table = table.set_column(table.schema.get_field_index(name), name, pa.array(col))
     pq.write_table(table, p)
     S.chunk_path(out, 1).unlink()
-    with pytest.raises(S.InputError, match="CMA-ES candidates"):
+    with pytest.raises(InputError, match="CMA-ES candidates"):
         serial_run(out, space, method="cmaes", budget=12, chunk_size=6, seed=3)
 
 

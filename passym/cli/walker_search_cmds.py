@@ -16,11 +16,10 @@ from __future__ import annotations
 import json
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, cast
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
 import typer
 from rich import box
 from rich.console import Console
@@ -40,16 +39,11 @@ from rich.text import Text
 
 from ..core.errors import InputError
 from ..core.files import write_atomic
-from ..core.units import to_si
 from ..walkers.model import LEFT, RIGHT
 from .app import console, handle_errors, print_json, walker_app
 
 if TYPE_CHECKING:
-    import pandas as pd
-
-    from ..walkers.gait import Walk
-    from ..walkers.model import Walker
-    from ..walkers.search import Chunk, Reference, Runner
+    from ..walkers.search import Chunk
     from ..walkers.space import Space
 
 err_console = Console(stderr=True)
@@ -64,16 +58,6 @@ class _RateColumn(ProgressColumn):
     def render(self, task: Task) -> Text:
         rate = task.fields.get("rate")
         return Text("" if not rate else f"{rate:.1f} cand/s", style="progress.data.speed")
-
-
-def _stored_config(out: Path) -> dict[str, Any]:
-    p = out / "search.json"
-    if not p.exists():
-        return {}
-    try:
-        return cast(dict[str, Any], json.loads(p.read_text(encoding="utf-8")).get("config", {}))
-    except (OSError, json.JSONDecodeError):
-        return {}
 
 
 @walker_app.command("search")
@@ -129,9 +113,7 @@ def search_cmd(
     RMS over a stride) and BASE's ten-step comparison (Table 3.5). Chunks are written
     atomically: kill the run at any moment and --resume it; the dataset is the same.
     """
-    from ..walkers import search as S
-    from ..walkers.io import load_walker
-    from ..walkers.space import load_space
+    from ..walkers.search import search_walkers
 
     for name, v, lo in (
         ("--budget", budget, 1),
@@ -147,29 +129,6 @@ def search_cmd(
             "",
             "give --scheduler or --workers, not both (the scheduler's workers are its own)",
         )
-    w = load_walker(base)
-    sp = load_space(space, w)
-    if resume:  # options not given again: as stored
-        st = _stored_config(out)
-        method = method if method is not None else st.get("method")
-        chunk_size = chunk_size if chunk_size is not None else st.get("chunk_size")
-        seed = seed if seed is not None else st.get("seed")
-        if budget is None and st.get("budget") is not None:
-            budget = int(st["budget"])
-    cfg = S.resolve_config(sp, method=method, budget=budget, chunk_size=chunk_size, seed=seed)
-    runner: Runner
-    if workers == 0:
-        runner = S.SerialRunner()
-    else:
-        from ..walkers.distributed import DaskRunner
-
-        err_console.print(
-            "starting "
-            + (f"Dask client of {scheduler}" if scheduler else "a local Dask cluster")
-            + " ...",
-            highlight=False,
-        )
-        runner = DaskRunner(scheduler=scheduler, workers=workers)
     progress = Progress(
         TextColumn("[bold]search[/]"),
         BarColumn(),
@@ -195,23 +154,25 @@ def search_cmd(
             progress.update(state.task, advance=rows, rate=state.new / dt if dt > 0 else None)
 
     try:
-        summary = S.run_search(
-            w,
-            sp,
+        run = search_walkers(
+            base,
+            space,
             out,
-            cfg,
-            runner=runner,
+            method=method,
+            budget=budget,
+            chunk_size=chunk_size,
+            seed=seed,
+            workers=workers,
+            scheduler=scheduler,
             resume=resume,
-            base_file=str(base),
-            space_file=str(space),
+            progress=lambda msg: err_console.print(msg, highlight=False),
             on_start=on_start,
             on_chunk=on_chunk,
         )
     finally:
         if state.task is not None:
             progress.stop()
-        runner.close()
-    data = {"runner": getattr(runner, "description", ""), **summary.as_dict()}
+    data = run.to_dict()
     if json_out:
         print_json(data)
         return
@@ -268,25 +229,6 @@ def _p(v: float | None) -> str:
 # =========================================================================================
 # search-report
 # =========================================================================================
-def _ten_steps(base: Walker, cand: Walker, ref: Reference) -> dict[str, Walk]:
-    """Walk BASE and the candidate ten steps from BASE's gait state (left stance)."""
-    from ..walkers import cycle as cyc
-    from ..walkers.gait import RTOL, walk
-
-    out: dict[str, Walk] = {}
-    for key, w in (("base", base), ("match", cand)):
-        sec = cyc.section(w, period=2)
-        y0 = sec.to_state(np.asarray(ref.x)[None])[0]
-        out[key] = walk(w, y0, stance=LEFT, steps=10, rtol=RTOL, t_max=ref.t_max)
-    return out
-
-
-def _rel29(a: float | None, b: float | None) -> float | None:
-    if a is None or b is None or not (math.isfinite(a) and math.isfinite(b)):
-        return None
-    return (a - b) / (0.5 * (a + b))
-
-
 @walker_app.command("search-report")
 @handle_errors
 def search_report_cmd(
@@ -309,139 +251,51 @@ def search_report_cmd(
     from ..plots.chains import to_png
     from ..plots.walker_maps import pareto_figure
     from ..plots.walkers import joint_angle_overlay
-    from ..walkers import search as S
     from ..walkers.gait import sample_walk
     from ..walkers.io import save_walker
-    from ..walkers.search import pareto_front
+    from ..walkers.search import pareto_rows, review_search
 
-    if top < 1:
-        raise InputError("--top", "", f"must be a positive whole number, got {top}")
-    man, base, space, df = S.load_results(results)
-    if not len(df):
-        raise InputError(str(results), "", "no finished chunks to report on")
+    review = review_search(results, top=top, index=index)
     out = out or (results / "report")
-    total = int(man["config"]["budget"])
-    ok = df[df["status"] == "ok"]
-    obj = S.objective_frame(df)
-    matched = S.matches(df, space)
-    ranked = df.assign(_match=df.index.isin(matched.index)).sort_values(
-        ["_match", "fitness", "index"], ascending=[False, True, True], kind="stable"
-    )
-    best_rows = ranked.head(top)
-    front_pos = (
-        pareto_front(ok["kmc_residual"].to_numpy(float), ok["gait_distance"].to_numpy(float))
-        if len(ok)
-        else np.zeros(0, int)
-    )
-    front_idx = [int(ok.iloc[k]["index"]) for k in front_pos]
-    # the chosen candidate
-    notes = []
-    if index is not None:
-        sel = df[df["index"] == index]
-        if not len(sel):
-            raise InputError("--index", "", f"no finished candidate {index} in {results}")
-        chosen = sel.index[0]
-    elif len(matched):
-        chosen = matched.index[0]
-    else:
-        stable = df[(df["status"] == "ok") & df["stable"]]
-        pool = stable if len(stable) else df
-        chosen = pool.sort_values(["fitness", "index"], kind="stable").index[0]
-        notes.append(
-            "no candidate is within the thresholds: the chosen one is the best "
-            + ("stable" if len(stable) else "")
-            + " candidate by fitness"
-        )
-    row = df.loc[chosen]
-    cand = space.walker(row[space.names].to_numpy(float), name=f"candidate {int(row['index'])}")
-    ref = S.reference_gait(base, space.t_max())
+    res, row, cand = review.results, review.row, review.candidate
     figs: dict[str, str] = {}
-    fig = pareto_figure(df, space, front_pos, chosen if row["status"] == "ok" else None)
+    fig = pareto_figure(
+        res.frame,
+        res.space,
+        pareto_rows(res.frame)[1],
+        review.chosen if row["status"] == "ok" else None,
+    )
     figs["pareto"] = str(write_atomic(out / "pareto.png", to_png(fig, dpi=110)))
-    table35 = None
-    if row["status"] != "invalid":
-        walks = _ten_steps(base, cand, ref)
-        rows35 = {}
-        for side in (LEFT, RIGHT):
-            a = walks["base"].lengths(side)
-            b = walks["match"].lengths(side)
-            ta, tb = walks["base"].times(side), walks["match"].times(side)
-            ma = float(np.mean(a)) if a else None
-            mb = float(np.mean(b)) if b else None
-            rows35[side] = {
-                "base_m": ma,
-                "match_m": mb,
-                "asymmetry": _rel29(ma, mb),
-                "base_time_s": float(np.mean(ta)) if ta else None,
-                "match_time_s": float(np.mean(tb)) if tb else None,
-                "time_asymmetry": _rel29(
-                    float(np.mean(ta)) if ta else None, float(np.mean(tb)) if tb else None
-                ),
-                "steps": len(b),
-            }
-        table35 = {
-            "formula": "(A - B)/(0.5 (A + B)), A = base, B = match, mean step of each "
-            "side over ten steps from the base gait (thesis eq. 3.29)",
-            "left": rows35[LEFT],
-            "right": rows35[RIGHT],
-            "thesis_percent": {"left": 2.5, "right": 9.5},
-            "match_fell": walks["match"].fell,
-            "match_fall_reason": walks["match"].fall_reason or None,
-        }
-        trajs_b = sample_walk(base, walks["base"])
-        trajs_m = sample_walk(cand, walks["match"])
+    if review.walks is not None:
         fig = joint_angle_overlay(
-            base,
-            trajs_b,
+            res.base,
+            sample_walk(res.base, review.walks.base),
             cand,
-            trajs_m,
+            sample_walk(cand, review.walks.match),
             title=f"Fig 3.9-like: base (solid) vs candidate "
             f"{int(row['index'])} (dashed), ten steps",
         )
         figs["overlay"] = str(write_atomic(out / "fig3_9_overlay.png", to_png(fig, dpi=110)))
+    man = res.manifest
     wpath = save_walker(
         cand,
         out / "match.toml",
         comment=(
             f"candidate {int(row['index'])} of passym walker search {man['run_id']} "
-            f"(base {man.get('base_file') or base.name}, space {man.get('space_file')})\n"
+            f"(base {man.get('base_file') or res.base.name}, space {man.get('space_file')})\n"
             f"KMC residual {row['kmc_residual']:.6g}, gait distance {row['gait_distance']:.6g}, "
             f"status {row['status']}, {'stable' if row['stable'] else 'not stable'}"
         ),
     )
     figs["match_walker"] = str(wpath)
-
-    def rec(r: pd.Series) -> dict[str, Any]:
-        d = S._row_summary(r, space)
-        d["match"] = bool(r.name in matched.index)
-        d["objectives"] = {k: float(v) for k, v in obj.loc[r.name].items()}
-        return d
-
-    data = {
-        "results": str(results),
-        "run_id": man["run_id"],
-        "config": man["config"],
-        "finished": len(df),
-        "planned": total,
-        "counts": {s: int((df["status"] == s).sum()) for s in S.STATUSES},
-        "stable": int(((df["status"] == "ok") & df["stable"]).sum()),
-        "matches": len(matched),
-        "thresholds": space.thresholds,
-        "objectives": space.objectives,
-        "best": [rec(r) for _, r in best_rows.iterrows()],
-        "pareto": front_idx,
-        "chosen": rec(row),
-        "table_3_5": table35,
-        "reference": ref.as_dict(),
-        "files": figs,
-        "notes": notes,
-    }
-    write_atomic(out / "report.json", json.dumps(data, indent=2, default=S._json_default) + "\n")
-    figs["report"] = str(out / "report.json")
+    review = replace(review, files=figs)
+    data = review.to_dict()
+    write_atomic(out / "report.json", json.dumps(data, indent=2, default=str) + "\n")
+    data["files"]["report"] = str(out / "report.json")
     if json_out:
         print_json(data)
         return
-    _print_report(data, space)
+    _print_report(data, res.space)
 
 
 def _print_report(d: dict[str, Any], space: Space) -> None:
@@ -556,45 +410,17 @@ def symmetrize_cmd(
     """Added point masses (least mass first) and optionally a shoe lift that make the left
     and right steps equal in length and time with a stable gait; with what the algebra says
     (equal L, S1, S2 per leg make a walker walk exactly symmetrically)."""
-    from ..walkers.io import load_walker, save_walker
-    from ..walkers.symmetrize import parse_add, parse_lift, symmetrize
+    from ..walkers.symmetrize import symmetrize_file
 
-    w = load_walker(walker_file)
-    adds = [parse_add(a) for a in add]
-    lifts = [parse_lift(x) for x in leg_length]
-    m = None
-    if max_added is not None:
-        m = to_si(max_added, "mass", source="--max-added", field="")
-        if not m > 0:
-            raise InputError("--max-added", "", f"must be a positive mass, got {max_added!r}")
-    res = symmetrize(w, adds, max_added=m, lifts=lifts)
-    files = []
-    for k, o in enumerate(res.options, start=1):
-        extra = (
-            ", ".join(f"{a.mass:.6g} kg at {a.at:.6g} m on the {a.side} leg" for a in o.added)
-            or "no mass"
-        )
-        if o.lift:
-            extra += "; " + ", ".join(f"{s} leg {v * 100:+.4g} cm" for s, v in o.lift.items())
-        p = save_walker(
-            o.walker,
-            out / f"option_{k}.toml",
-            comment=(
-                f"symmetrised {walker_file.name}, option {k} ({o.kind}): {extra}\n"
-                f"asymmetry after: step length {o.asym_length:+.3e}, step time {o.asym_time:+.3e}"
-                f" (fractions, eq. 3.29); {'stable' if o.stable else 'not stable'}"
-            ),
-        )
-        files.append(str(p))
-    data = {"file": str(walker_file), **res.as_dict(), "files": files}
-    write_atomic(out / "symmetrize.json", json.dumps(data, indent=2, default=float) + "\n")
-    data["files"].append(str(out / "symmetrize.json"))
+    run = symmetrize_file(walker_file, add, out, max_added=max_added, leg_length=leg_length)
+    res = run.result
+    data = run.to_dict()
     if json_out:
         print_json(data)
         return
     b = res.before
     console.print(
-        f"{w.name or walker_file}: asymmetry before {_p(b['asym_length'])} step "
+        f"{res.walker.name or walker_file}: asymmetry before {_p(b['asym_length'])} step "
         f"length, {_p(b['asym_time'])} step time "
         f"({'stable' if b['stable'] else 'unstable'} gait)",
         highlight=False,

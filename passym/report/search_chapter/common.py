@@ -1,0 +1,160 @@
+"""Settings, the chapter's files and cell helpers of the search chapter."""
+
+from __future__ import annotations
+
+import math
+from importlib.resources import files
+from pathlib import Path
+from typing import Any, ClassVar, cast
+
+from typing_extensions import override
+
+from ..files import WalkerChapterFiles, finite_or_empty
+from ..html import Cell
+
+__all__ = [
+    "BUDGET",
+    "CHUNK",
+    "EXAMPLES",
+    "METHOD",
+    "PROSTHESIS_FACTOR",
+    "SEED",
+    "SEARCH_CLI",
+    "STEPS",
+    "SYM_CLI",
+    "SYM_SCENARIOS",
+    "TOP",
+    "Out",
+    "as_float",
+    "computed",
+    "pct",
+    "printed",
+    "upct",
+]
+
+# the package is installed as files, so this Traversable is a pathlib.Path
+EXAMPLES = cast(Path, files("passym") / "examples" / "walkers")
+
+# -- settings -------------------------------------------------------------------------------
+#: Candidates of the report's search: about a minute on 2 cores with 2 Dask workers
+#: (about 150 candidates/s on an idle machine, plus ~13 s to start the cluster); the CLI's
+#: bigger runs are quoted in the text.
+BUDGET = 8192
+CHUNK = 64  #: candidates per chunk file / Dask task
+METHOD = "sobol"  #: brute force over a space-filling (scrambled Sobol) sequence
+SEED = 0
+STEPS = 10  #: the thesis compares after ten steps
+TOP = 10  #: best candidates listed
+PROSTHESIS_FACTOR = 0.6  #: the prosthetic right leg's masses, as a fraction of base.toml's
+#: Where the symmetry prescription may add masses: (label, --add ranges).
+SYM_SCENARIOS = (
+    (
+        "anywhere on the prosthesis, or on the thigh of the sound leg",
+        ("right:0.1 m..0.9 m", "left:0.05 m..0.5 m"),
+    ),
+    ("a thigh cuff on the prosthesis only", ("right:0.1 m..0.4 m",)),
+)
+
+SEARCH_CLI = (
+    "passym walker search base.toml space.toml --out results/ --method sobol "
+    "--budget 65536 --workers 2"
+)
+SYM_CLI = 'passym walker symmetrize prosthetic.toml --add "right:0.1 m..0.9 m" --out sym/'
+
+
+class Out(WalkerChapterFiles):
+    """The search chapter's files (``root/search``); non-finite numbers as empty CSV cells."""
+
+    FOLDER: ClassVar[str] = "search"
+
+    @override
+    def csv_value(self, v: object) -> object:
+        return finite_or_empty(v)
+
+
+def computed(v: object) -> Cell:
+    """A cell marked 'computed'.
+
+    Parameters
+    ----------
+    v : object
+        The value.
+
+    Returns
+    -------
+    passym.report.html.Cell
+        The cell.
+    """
+    return Cell(v, "computed")
+
+
+def printed(v: object) -> Cell:
+    """A cell marked 'printed' (the thesis's value).
+
+    Parameters
+    ----------
+    v : object
+        The value.
+
+    Returns
+    -------
+    passym.report.html.Cell
+        The cell.
+    """
+    return Cell(v, "printed")
+
+
+def pct(x: float | None, digits: int = 3) -> str:
+    """A signed fraction in % (asymmetries); "—" when missing.
+
+    Parameters
+    ----------
+    x : float or None
+        The fraction.
+    digits : int
+        Significant digits.
+
+    Returns
+    -------
+    str
+        The text.
+    """
+    return "—" if x is None or not math.isfinite(float(x)) else f"{100 * float(x):+.{digits}g} %"
+
+
+def upct(x: float | None, digits: int = 3) -> str:
+    """An unsigned fraction in % (residuals, distances); "—" when missing.
+
+    Parameters
+    ----------
+    x : float or None
+        The fraction.
+    digits : int
+        Significant digits.
+
+    Returns
+    -------
+    str
+        The text.
+    """
+    return "—" if x is None or not math.isfinite(float(x)) else f"{100 * float(x):.{digits}g} %"
+
+
+def as_float(x: Any) -> float:
+    """``x`` as a float, NaN when it is not a number.
+
+    Parameters
+    ----------
+    x : object
+        A value of a record.
+
+    Returns
+    -------
+    float
+        The value.
+    """
+    try:
+        v = float(x)
+    except (TypeError, ValueError):
+        return math.nan
+    return v

@@ -1,0 +1,147 @@
+"""The Dask layer of the walker search (:mod:`passym.walkers.search`): the only module of
+passym that imports ``dask``/``distributed``.
+
+:class:`DaskRunner` runs the search's chunk tasks on
+
+* a :class:`distributed.LocalCluster` by default: ``workers`` processes (default: the number
+  of CPUs), one thread each (the compiled kernels are called serially per task, so one
+  thread per process uses one core), no dashboard; or
+* an existing scheduler (``scheduler="tcp://host:8786"``), whose workers must be able to
+  import passym.
+
+Tasks are pure functions of their arguments (BASE, SPACE, the chunk, the settings and, for
+CMA-ES, the generation's points); each is submitted with a key naming the run and the chunk,
+``pure=True`` and ``retries=2``. A task that raises is retried twice; a worker that dies
+mid-task costs only the tasks it held, which the scheduler reruns elsewhere (up to
+``distributed.scheduler.allowed-failures`` worker deaths per task). Results come back to the
+client, which writes each chunk file as it arrives (:func:`passym.walkers.search.write_chunk`),
+so the workers need no shared file system.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+from collections.abc import Callable, Iterator
+from typing import Any, Self
+
+import pandas as pd
+from distributed import Client, Future, LocalCluster, as_completed
+
+from .config import Chunk
+from .runners import Call
+
+__all__ = ["DaskRunner"]
+
+
+class DaskRunner:
+    """Run search tasks on a Dask cluster (see the module docstring).
+
+    Parameters
+    ----------
+    scheduler : str or None
+        Address of an existing Dask scheduler (e.g. ``"tcp://host:8786"``); None starts a
+        :class:`distributed.LocalCluster`.
+    workers : int or None
+        Worker processes of the local cluster (one thread each; default: the number of
+        CPUs); ignored with ``scheduler``.
+
+    Attributes
+    ----------
+    client : distributed.Client
+        The client connected to the scheduler.
+    cluster : distributed.LocalCluster or None
+        The local cluster this runner started, None with ``scheduler``.
+    description : str
+        One line naming the cluster, for logs and reports.
+    workers : int
+        Number of workers the scheduler reported at start (at least 1).
+    """
+
+    def __init__(self, scheduler: str | None = None, workers: int | None = None) -> None:
+        self.cluster: LocalCluster | None = None
+        if scheduler:
+            self.client = Client(scheduler, timeout="30s")  # type: ignore[no-untyped-call]
+            self.description = f"Dask scheduler {scheduler}"
+        else:
+            n = int(workers or os.cpu_count() or 1)
+            self.cluster = LocalCluster(  # type: ignore[no-untyped-call]
+                n_workers=n,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+                # the scheduler's HTTP server starts even without a dashboard, on 8787 by
+                # default: a free port instead, so concurrent clusters do not collide
+                scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
+                silence_logs=logging.ERROR,
+            )
+            self.client = Client(self.cluster)  # type: ignore[no-untyped-call]
+            self.description = f"Dask LocalCluster, {n} worker process(es) x 1 thread"
+        info = self.client.scheduler_info()
+        self.workers = max(1, len(info.get("workers", {})))
+
+    def share(self, obj: Any) -> Any:
+        """Send ``obj`` to every worker once; tasks receive it by reference.
+
+        Parameters
+        ----------
+        obj : object
+            Any picklable object (e.g. the search's BASE walker or its SPACE).
+
+        Returns
+        -------
+        distributed.Future
+            A future holding ``obj`` on every worker; pass it as a task argument in its
+            place.
+        """
+        # a one-element list: scatter() would send a dict's values under its keys
+        return self.client.scatter(  # type: ignore[no-untyped-call]
+            [obj], broadcast=True, hash=False
+        )[0]
+
+    def run(
+        self, fn: Callable[..., pd.DataFrame], calls: list[Call]
+    ) -> Iterator[tuple[Chunk, pd.DataFrame]]:
+        """Submit ``fn(*args)`` for each ``(tag, args, key)`` and yield ``(tag, result)`` as
+        they finish (in any order). Unfinished tasks are cancelled when the caller stops.
+
+        Parameters
+        ----------
+        fn : callable
+            The task function; returns one chunk's result table.
+        calls : list of tuple of (Chunk, tuple, str)
+            Per task: its chunk (the tag handed back), the arguments of ``fn`` and the
+            task's key (unique per run and chunk).
+
+        Yields
+        ------
+        tuple of (Chunk, pandas.DataFrame)
+            Each task's chunk and ``fn``'s result, in order of completion.
+        """
+        futures: dict[Future[pd.DataFrame], Chunk] = {}
+        for tag, args, key in calls:
+            fut = self.client.submit(fn, *args, key=key, pure=True, retries=2)
+            futures[fut] = tag
+        try:
+            for fut in as_completed(list(futures)):  # type: ignore[no-untyped-call]
+                tag = futures.pop(fut)
+                result = fut.result()
+                fut.release()
+                yield tag, result
+        finally:
+            if futures:
+                self.client.cancel(list(futures))  # type: ignore[no-untyped-call]
+
+    def close(self) -> None:
+        """Close the client, then the local cluster if this runner started one."""
+        try:
+            self.client.close()  # type: ignore[no-untyped-call]
+        finally:
+            if self.cluster is not None:
+                self.cluster.close()
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()

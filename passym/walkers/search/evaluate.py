@@ -1,0 +1,393 @@
+"""The evaluation of candidates: KMC residual, ten steps, limit cycle, gait distance, fitness.
+
+See :mod:`passym.walkers.search` for what one candidate costs and yields.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from collections.abc import Iterable
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+import pandas as pd
+from numpy.typing import NDArray
+
+from ...core.symmetry import asymmetry
+from .. import cycle as cyc
+from ..compare import compare_walkers
+from ..model import LEFT, RIGHT, Walker
+from ..space import Space
+from ..stride_newton import batch_cycles, per_side_means, stride_angles
+from .candidates import candidate_unit
+from .reference import Reference, reference_gait
+
+__all__ = [
+    "CandidateStatus",
+    "columns",
+    "evaluate_chunk",
+    "evaluate_points",
+    "fitness",
+    "objective_values",
+]
+
+
+class CandidateStatus(enum.StrEnum):
+    """A candidate's ``status`` column: a gait found, or why not."""
+
+    OK = "ok"  #: a stride gait found
+    FELL = "fell"  #: no gait, and the ten steps from BASE's gait fall
+    NO_CYCLE = "no cycle"  #: no gait found although it walks ten steps
+    INVALID = "invalid"  #: the parameters make no walker (e.g. a mass beyond its leg)
+
+
+STATUSES = tuple(s.value for s in CandidateStatus)
+PENALTY = {"stable": 0.0, "unstable": 1.0, "no cycle": 10.0, "fell": 100.0, "invalid": 1000.0}
+
+
+FLOAT_COLUMNS = (
+    "kmc_residual",
+    "kmc_scale",
+    "max_multiplier",
+    "mult_1",
+    "mult_2",
+    "mult_3",
+    "cycle_phi",
+    "cycle_rate_st",
+    "cycle_rate_sw",
+    "cycle_residual",
+    "length_left",
+    "length_right",
+    "time_left",
+    "time_right",
+    "asym_length",
+    "asym_time",
+    "d_length_left",
+    "d_length_right",
+    "d_time_left",
+    "d_time_right",
+    "angle_rms",
+    "angle_rms_rel",
+    "gait_distance",
+    "walk_length_left",
+    "walk_length_right",
+    "walk_time_left",
+    "walk_time_right",
+    "walk_asym_length",
+    "walk_asym_time",
+    "walk_d_length_left",
+    "walk_d_length_right",
+    "walk_d_time_left",
+    "walk_d_time_right",
+    "param_distance",
+    "fitness",
+)
+INT_COLUMNS = ("newton_iterations", "walk_steps")
+BOOL_COLUMNS = ("stable", "walk_fell")
+STR_COLUMNS = ("status", "message", "kmc_worst")
+UNITS = {
+    "length": "m",
+    "time": "s",
+    "angle": "rad",
+    "rate": "rad/s",
+    "d_*, asym_*, kmc_residual, gait_distance, angle_rms_rel": "fraction",
+    "parameters": "SI (kg, m, rad, m/s^2)",
+}
+
+
+def columns(space: Space) -> list[str]:
+    """Column order of a chunk's records.
+
+    Parameters
+    ----------
+    space : Space
+        The search space (its parameter paths are columns).
+
+    Returns
+    -------
+    list of str
+        Bookkeeping columns, the parameters, then the string, bool, int and float columns.
+    """
+    return (
+        ["index", "chunk", "generation", "seed", "method"]
+        + space.names
+        + list(STR_COLUMNS)
+        + list(BOOL_COLUMNS)
+        + list(INT_COLUMNS)
+        + list(FLOAT_COLUMNS)
+    )
+
+
+def objective_values(rec: dict[str, Any]) -> dict[str, float]:
+    """The objectives of one record (a missing gait counts as 1).
+
+    Parameters
+    ----------
+    rec : dict
+        One candidate's record (column name to value).
+
+    Returns
+    -------
+    dict of str to float
+        ``kmc``, ``gait``, ``asymmetry`` (fractions; 1 where missing) and ``multiplier``
+        (2 where missing).
+    """
+
+    def fin(v: Any, dflt: float) -> float:
+        return float(v) if v is not None and math.isfinite(v) else dflt
+
+    asym = max(abs(fin(rec.get("asym_length"), 1.0)), abs(fin(rec.get("asym_time"), 1.0)))
+    return {
+        "kmc": fin(rec.get("kmc_residual"), 1.0),
+        "gait": fin(rec.get("gait_distance"), 1.0),
+        "asymmetry": asym,
+        "multiplier": fin(rec.get("max_multiplier"), 2.0),
+    }
+
+
+def fitness(rec: dict[str, Any], objectives: dict[str, float]) -> float:
+    """Weighted objectives plus the status penalty (see the module docstring).
+
+    Parameters
+    ----------
+    rec : dict
+        One candidate's record (needs ``status``, ``stable`` and the objectives' columns).
+    objectives : dict of str to float
+        Objective name to weight (:attr:`Space.objectives`).
+
+    Returns
+    -------
+    float
+        Σ weight × objective + the ``PENALTY`` of the status.
+    """
+    ov = objective_values(rec)
+    f = sum(w * ov[k] for k, w in objectives.items())
+    st = rec["status"]
+    pen = PENALTY[("stable" if rec["stable"] else "unstable") if st == CandidateStatus.OK else st]
+    return float(f + pen)
+
+
+def evaluate_points(
+    base: Walker,
+    space: Space,
+    indices: Iterable[int] | NDArray[np.integer[Any]],
+    values: npt.ArrayLike,
+    *,
+    seed: int,
+    method: str,
+    chunk: int = -1,
+    generation: int = -1,
+    reference: Reference | None = None,
+) -> pd.DataFrame:
+    """Evaluate candidates ``indices`` at parameter ``values`` (n, d; SI). Pure: the records
+    depend on nothing but the arguments.
+
+    Parameters
+    ----------
+    base : Walker
+        The BASE walker.
+    space : Space
+        The search space.
+    indices : iterable of int or numpy.ndarray of int, shape (n,)
+        The candidates' indices (recorded, not used to generate anything).
+    values : array_like, shape (n, d)
+        The candidates' parameter values (SI), in :attr:`Space.names` order.
+    seed : int
+        The run's seed (recorded).
+    method : str
+        The run's method (recorded).
+    chunk : int
+        Chunk id (recorded; −1 outside a run).
+    generation : int
+        CMA-ES generation (recorded; −1 otherwise).
+    reference : Reference or None
+        BASE's gait; None computes it (:func:`reference_gait`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per candidate, columns :func:`columns` (units in ``UNITS``; see the
+        module docstring).
+    """
+    idx = np.asarray(indices, dtype=np.int64)
+    vals = np.atleast_2d(np.asarray(values, dtype=float)).reshape(idx.size, space.dim)
+    ref = reference if reference is not None else reference_gait(base, space.t_max())
+    t_max = ref.t_max
+    n = idx.size
+    rec: dict[str, list[Any]] = {c: [None] * n for c in columns(space)}
+    for i in range(n):
+        rec["index"][i], rec["chunk"][i], rec["generation"][i] = int(idx[i]), chunk, generation
+        rec["seed"][i], rec["method"][i] = seed, method
+        for j, name in enumerate(space.names):
+            rec[name][i] = float(vals[i, j])
+        for c in FLOAT_COLUMNS:
+            rec[c][i] = math.nan
+        for c in INT_COLUMNS:
+            rec[c][i] = 0
+        for c in BOOL_COLUMNS:
+            rec[c][i] = False
+        rec["message"][i], rec["kmc_worst"][i] = "", ""
+    base_vals = space.base_values()
+    span = space.upper - space.lower
+    walkers: list[Walker] = []
+    valid: list[int] = []
+    for i in range(n):
+        rec["param_distance"][i] = float(np.max(np.abs(vals[i] - base_vals) / span))
+        try:
+            w = space.walker(vals[i], name=f"candidate {int(idx[i])}")
+        except ValueError as exc:
+            rec["status"][i], rec["message"][i] = CandidateStatus.INVALID.value, str(exc)
+            continue
+        cmp = compare_walkers(base, w)
+        rec["kmc_residual"][i], rec["kmc_worst"][i] = cmp.max_rel_diff, cmp.worst
+        rec["kmc_scale"][i] = cmp.scale
+        walkers.append(w)
+        valid.append(i)
+    if walkers:
+        _gaits(walkers, valid, ref, t_max, rec)
+    for i in range(n):
+        r = {k: rec[k][i] for k in rec}
+        rec["fitness"][i] = fitness(r, space.objectives)
+    df = pd.DataFrame(rec, columns=columns(space))
+    for c in ("index", "chunk", "generation", "seed") + INT_COLUMNS:
+        df[c] = df[c].astype("int64")
+    for c in BOOL_COLUMNS:
+        df[c] = df[c].astype(bool)
+    for c in FLOAT_COLUMNS + tuple(space.names):
+        df[c] = df[c].astype("float64")
+    for c in STR_COLUMNS + ("method",):
+        df[c] = df[c].astype(object)
+    return df
+
+
+def _gaits(
+    walkers: list[Walker], rows: list[int], ref: Reference, t_max: float, rec: dict[str, Any]
+) -> None:
+    bc = batch_cycles(walkers, ref.x, t_max)
+    pk, geo, wk, nr = bc.packed, bc.geometry, bc.walk, bc
+    W = len(walkers)
+    for w in range(W):
+        i = rows[w]
+        n_done = int(wk.n_done[w])
+        wl, wt = per_side_means(wk.length[w], wk.time[w], n_done)
+        rec["walk_steps"][i] = n_done
+        rec["walk_fell"][i] = bool(wk.fell[w])
+        rec["walk_length_left"][i], rec["walk_length_right"][i] = wl[LEFT], wl[RIGHT]
+        rec["walk_time_left"][i], rec["walk_time_right"][i] = wt[LEFT], wt[RIGHT]
+        rec["walk_asym_length"][i] = asymmetry(wl[LEFT], wl[RIGHT])
+        rec["walk_asym_time"][i] = asymmetry(wt[LEFT], wt[RIGHT])
+        for side in (LEFT, RIGHT):
+            rec[f"walk_d_length_{side}"][i] = asymmetry(ref.walk_length[side], wl[side])
+            rec[f"walk_d_time_{side}"][i] = asymmetry(ref.walk_time[side], wt[side])
+        rec["newton_iterations"][i] = int(nr.iterations[w])
+        if not nr.converged[w]:
+            why = nr.message[w]
+            if wk.fell[w]:
+                rec["status"][i] = CandidateStatus.FELL.value
+                rec["message"][i] = (
+                    f"ten steps from the base gait fall in step {n_done + 1} "
+                    f"({wk.fall_reason(w)}); no gait: {why}"
+                )
+            else:
+                rec["status"][i] = CandidateStatus.NO_CYCLE.value
+                rec["message"][i] = f"no gait found: {why}"
+            continue
+        mult = cyc.floquet(nr.jac[w])
+        am = np.abs(mult)
+        rec["status"][i] = CandidateStatus.OK.value
+        rec["message"][i] = (
+            ""
+            if not wk.fell[w]
+            else (f"gait found, but ten steps from the base gait fall ({wk.fall_reason(w)})")
+        )
+        rec["stable"][i] = bool(np.all(am < 1.0))
+        rec["max_multiplier"][i] = float(am[0])
+        rec["mult_1"][i], rec["mult_2"][i], rec["mult_3"][i] = (float(v) for v in am)
+        rec["cycle_phi"][i], rec["cycle_rate_st"][i], rec["cycle_rate_sw"][i] = (
+            float(v) for v in nr.x[w]
+        )
+        rec["cycle_residual"][i] = float(nr.residual[w])
+        L = {LEFT: float(nr.length[w, 1]), RIGHT: float(nr.length[w, 0])}
+        T = {LEFT: float(nr.time[w, 1]), RIGHT: float(nr.time[w, 0])}
+        rec["length_left"][i], rec["length_right"][i] = L[LEFT], L[RIGHT]
+        rec["time_left"][i], rec["time_right"][i] = T[LEFT], T[RIGHT]
+        rec["asym_length"][i] = asymmetry(L[LEFT], L[RIGHT])
+        rec["asym_time"][i] = asymmetry(T[LEFT], T[RIGHT])
+        ds = []
+        for side in (LEFT, RIGHT):
+            dl, dt = asymmetry(ref.length[side], L[side]), asymmetry(ref.time[side], T[side])
+            rec[f"d_length_{side}"][i], rec[f"d_time_{side}"][i] = dl, dt
+            ds += [abs(dl), abs(dt)]
+        ang = stride_angles(pk, geo, w, nr.x[w], nr.y_mid[w], nr.time[w])
+        rms = float(np.sqrt(np.mean((ang - ref.angles) ** 2)))
+        rec["angle_rms"][i] = rms
+        rec["angle_rms_rel"][i] = rms / ref.angle_scale
+        rec["gait_distance"][i] = float(max(ds + [rms / ref.angle_scale]))
+
+
+def evaluate_chunk(
+    base: Walker,
+    space: Space,
+    indices: Iterable[int] | NDArray[np.integer[Any]],
+    seed: int,
+    *,
+    method: str = "sobol",
+    grid_levels: tuple[int, ...] = (),
+    points: npt.ArrayLike | None = None,
+    chunk: int = -1,
+    generation: int = -1,
+    reference: Reference | None = None,
+) -> pd.DataFrame:
+    """Records of candidates ``indices`` of a run with ``seed`` (see the module docstring).
+
+    The candidates are generated from (method, seed, index) for grid/random/sobol; CMA-ES
+    passes its generation's ``points`` (SI values, one row per index). ``reference``
+    (BASE's gait) is computed once per process when not given.
+
+    Parameters
+    ----------
+    base : Walker
+        The BASE walker.
+    space : Space
+        The search space.
+    indices : iterable of int or numpy.ndarray of int, shape (n,)
+        The candidates' indices.
+    seed : int
+        The run's seed.
+    method : str
+        The run's method (``"grid"``, ``"random"``, ``"sobol"``, ``"cmaes"``).
+    grid_levels : tuple of int
+        Grid: values per parameter.
+    points : array_like, shape (n, d), or None
+        The candidates' parameter values (SI); required for CMA-ES, else None to generate
+        them from (method, seed, index).
+    chunk : int
+        Chunk id (recorded).
+    generation : int
+        CMA-ES generation (recorded; −1 otherwise).
+    reference : Reference or None
+        BASE's gait; None computes it.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per candidate (see :func:`evaluate_points`).
+    """
+    idx = np.asarray(indices, dtype=np.int64)
+    if points is None:
+        values = space.from_unit(candidate_unit(method, space.dim, seed, idx, grid_levels))
+    else:
+        values = np.asarray(points, dtype=float)
+    return evaluate_points(
+        base,
+        space,
+        idx,
+        values,
+        seed=seed,
+        method=method,
+        chunk=chunk,
+        generation=generation,
+        reference=reference,
+    )

@@ -1,0 +1,262 @@
+"""The files of a run: ``search.json`` (the run's description), chunk files, the run id.
+
+Chunk ``k`` is written as ``chunks/chunk_00000k.parquet`` atomically (temporary file +
+rename), with the run id and its index range in the file's metadata.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from ...core.errors import InputError
+from ...core.files import write_atomic
+from ..io import walker_to_dict
+from ..model import Walker
+from ..space import Space, walker_parts
+from .config import Chunk, SearchConfig
+from .evaluate import UNITS
+
+__all__ = [
+    "FORMAT",
+    "check_resume",
+    "chunk_path",
+    "load_manifest",
+    "manifest",
+    "read_chunk",
+    "run_id_of",
+    "write_chunk",
+]
+
+FORMAT = "passym.walker-search/1"
+
+
+def chunk_path(out: Path, k: int) -> Path:
+    """The file of chunk ``k`` of the run in ``out``.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The run's directory.
+    k : int
+        Chunk id.
+
+    Returns
+    -------
+    pathlib.Path
+        ``out/chunks/chunk_<k, 6 digits>.parquet``.
+    """
+    return Path(out) / "chunks" / f"chunk_{k:06d}.parquet"
+
+
+def write_chunk(out: Path, chunk: Chunk, df: pd.DataFrame, run_id: str) -> Path:
+    """Write a chunk's records atomically (Parquet in memory, temporary file, rename).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The run's directory.
+    chunk : Chunk
+        The chunk (its id, start and stop go into the file's metadata).
+    df : pandas.DataFrame
+        The chunk's records.
+    run_id : str
+        The run's id (stored in the file's metadata).
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
+    table = pa.Table.from_pandas(df, preserve_index=False)
+    meta = dict(table.schema.metadata or {})
+    meta.update(
+        {
+            b"passym.run_id": run_id.encode(),
+            b"passym.chunk": str(chunk.id).encode(),
+            b"passym.start": str(chunk.start).encode(),
+            b"passym.stop": str(chunk.stop).encode(),
+        }
+    )
+    table = table.replace_schema_metadata(meta)
+    buf = io.BytesIO()
+    pq.write_table(table, buf)
+    return write_atomic(chunk_path(out, chunk.id), buf.getvalue())
+
+
+def read_chunk(path: Path, chunk: Chunk, run_id: str, cols: list[str]) -> pd.DataFrame | None:
+    """A finished chunk's records, or None when the file is unreadable, of another run, or
+    does not hold exactly the chunk's indices with the expected columns.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The chunk file.
+    chunk : Chunk
+        The chunk it should hold.
+    run_id : str
+        The run's id it should carry.
+    cols : list of str
+        The columns it should have, in order (:func:`columns`).
+
+    Returns
+    -------
+    pandas.DataFrame or None
+        The records, or None if the file is not this chunk of this run.
+    """
+    try:
+        table = pq.read_table(path)
+        meta = table.schema.metadata or {}
+        if meta.get(b"passym.run_id", b"").decode() != run_id:
+            return None
+        df = table.to_pandas()
+    except Exception:  # noqa: BLE001 - any damage means: compute it again
+        return None
+    if list(df.columns) != cols or len(df) != chunk.size:
+        return None
+    if not np.array_equal(df["index"].to_numpy(), chunk.indices):
+        return None
+    return df
+
+
+def run_id_of(base: Walker, space: Space, cfg: SearchConfig) -> str:
+    """The run's id: a hash of the format, BASE, the SPACE data and the settings.
+
+    Parameters
+    ----------
+    base : Walker
+        The BASE walker.
+    space : Space
+        The search space.
+    cfg : SearchConfig
+        The run's settings.
+
+    Returns
+    -------
+    str
+        The first 20 hex digits of the SHA-256 of their JSON.
+    """
+    blob = json.dumps(
+        {"format": FORMAT, "base": walker_parts(base), "space": space.raw, "config": cfg.to_dict()},
+        sort_keys=True,
+        default=str,
+    )
+    return hashlib.sha256(blob.encode()).hexdigest()[:20]
+
+
+def manifest(
+    base: Walker, space: Space, cfg: SearchConfig, run_id: str, base_file: str, space_file: str
+) -> dict[str, Any]:
+    """The run description written to ``search.json``.
+
+    Parameters
+    ----------
+    base : Walker
+        The BASE walker.
+    space : Space
+        The search space.
+    cfg : SearchConfig
+        The run's settings.
+    run_id : str
+        The run's id (:func:`run_id_of`).
+    base_file : str
+        Name of the BASE walker file (recorded).
+    space_file : str
+        Name of the SPACE file (recorded).
+
+    Returns
+    -------
+    dict
+        Format, id, files, BASE (as parts and as a walker file), SPACE data, settings,
+        parameters, ``columns`` (None; :func:`run_search` fills it in) and ``UNITS``.
+    """
+    return {
+        "format": FORMAT,
+        "run_id": run_id,
+        "base_file": base_file,
+        "space_file": space_file,
+        "base_name": base.name,
+        "base_parts": walker_parts(base),
+        "base": walker_to_dict(base),
+        "space": space.raw,
+        "space_source": space.source,
+        "config": cfg.to_dict(),
+        "parameters": space.describe(),
+        "columns": None,
+        "units": UNITS,
+    }
+
+
+def load_manifest(out: Path) -> dict[str, Any] | None:
+    """The run description ``out/search.json``.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The run's directory.
+
+    Returns
+    -------
+    dict or None
+        Its contents; None when there is no ``search.json``.
+
+    Raises
+    ------
+    passym.core.errors.InputError
+        If the file cannot be read or is not JSON.
+    """
+    p = out / "search.json"
+    if not p.exists():
+        return None
+    try:
+        data: dict[str, Any] = json.loads(p.read_text(encoding="utf-8"))
+        return data
+    except (OSError, json.JSONDecodeError) as exc:
+        raise InputError(str(p), "", f"cannot read the run description ({exc})") from None
+
+
+def check_resume(old: dict[str, Any], new: dict[str, Any], out: Path) -> None:
+    """Refuse to resume a run whose BASE, SPACE or settings differ from the stored ones.
+
+    Parameters
+    ----------
+    old : dict
+        The stored run description.
+    new : dict
+        The description of the run asked for (:func:`manifest`).
+    out : pathlib.Path
+        The run's directory (named in the error).
+
+    Raises
+    ------
+    passym.core.errors.InputError
+        Naming what differs.
+    """
+    for key, what in (
+        ("base_parts", "another base walker"),
+        ("space", "another space file"),
+        ("config", "other search settings"),
+    ):
+        if old.get(key) != new.get(key):
+            detail = ""
+            if key == "config":
+                diff = [
+                    f"{k} {old['config'].get(k)!r} -> {v!r}"
+                    for k, v in new["config"].items()
+                    if old["config"].get(k) != v
+                ]
+                detail = f" ({', '.join(diff)})"
+            raise InputError(
+                str(out),
+                "--resume",
+                f"it holds a search with {what}{detail}; "
+                "resume it with the same inputs or use another --out",
+            )
