@@ -47,7 +47,6 @@ from __future__ import annotations
 
 import math
 import os
-import re
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
@@ -55,17 +54,28 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from ..chains.model import PointMass
 from ..core.errors import InputError
 from ..core.files import read_toml
 from ..core.units import to_si
-from .model import LEFT, RIGHT, Leg, Walker
+from .model import LEFT, RIGHT, Walker
+from .paths import (
+    SI_UNITS,
+    build_walker,
+    check_path,
+    copy_parts,
+    get_value,
+    parse_path,
+    path_kind,
+    set_value,
+    walker_parts,
+)
 
 __all__ = [
     "METHODS",
     "OBJECTIVES",
     "Param",
     "Space",
+    "build_walker",
     "load_space",
     "space_from_dict",
     "walker_parts",
@@ -91,23 +101,6 @@ SEARCH_KEYS = {
 }
 TABLES = ("free", "fixed", "objectives", "thresholds", "search")
 
-_KIND = {
-    "slope": "angle",
-    "gravity": "acceleration",
-    "mass": "mass",
-    "length": "length",
-    "at": "length",
-}
-_UNIT = {"angle": "rad", "acceleration": "m/s^2", "mass": "kg", "length": "m"}
-_PATH = re.compile(
-    r"^(?:(slope|gravity)|hip\.mass|legs\.(left|right)\.(?:(length)|"
-    r"masses\.(\d+)\.(mass|at)(?:\.([12]))?))$"
-)
-_PATH_HELP = (
-    "use slope, gravity, hip.mass, legs.<left|right>.length, "
-    "legs.<side>.masses.<k>.mass or legs.<side>.masses.<k>.at (1-based k)"
-)
-
 
 @dataclass(frozen=True)
 class Param:
@@ -132,112 +125,6 @@ class Param:
     lower: float
     upper: float
     unit: str
-
-
-def _m(path: str) -> re.Match[str]:
-    """The parsed form of a path already checked by :func:`_check_path`."""
-    m = _PATH.match(path)
-    if m is None:
-        raise ValueError(f"not a parameter path: {path!r}")
-    return m
-
-
-def walker_parts(w: Walker) -> dict[str, Any]:
-    """A walker as a plain mutable dict (SI): slope, gravity, hip, legs[side] = {length,
-    masses: [[mass, along, across], ...]}.
-
-    Parameters
-    ----------
-    w : Walker
-        The walker.
-
-    Returns
-    -------
-    dict
-        ``slope`` (rad), ``gravity`` (m/s²), ``hip`` (hip mass, kg) and ``legs``:
-        ``"left"``/``"right"`` to ``{"length": m, "masses": [[kg, m, m], ...]}`` (mass, along
-        and across from the hip).
-    """
-    return {
-        "slope": w.slope,
-        "gravity": w.gravity,
-        "hip": w.hip_mass,
-        "legs": {
-            s: {
-                "length": w.leg(s).length,
-                "masses": [[p.mass, p.along, p.across] for p in w.leg(s).masses],
-            }
-            for s in (LEFT, RIGHT)
-        },
-    }
-
-
-def _set(parts: dict[str, Any], path: str, value: float) -> None:
-    m = _m(path)
-    if m.group(1):
-        parts[m.group(1)] = value
-    elif m.group(2) is None:
-        parts["hip"] = value
-    elif m.group(3):
-        parts["legs"][m.group(2)]["length"] = value
-    else:
-        row = parts["legs"][m.group(2)]["masses"][int(m.group(4)) - 1]
-        row[0 if m.group(5) == "mass" else (2 if m.group(6) == "2" else 1)] = value
-
-
-def _get(parts: dict[str, Any], path: str) -> float:
-    m = _m(path)
-    if m.group(1):
-        return float(parts[m.group(1)])
-    if m.group(2) is None:
-        return float(parts["hip"])
-    if m.group(3):
-        return float(parts["legs"][m.group(2)]["length"])
-    row = parts["legs"][m.group(2)]["masses"][int(m.group(4)) - 1]
-    return float(row[0 if m.group(5) == "mass" else (2 if m.group(6) == "2" else 1)])
-
-
-def build_walker(parts: dict[str, Any], name: str = "") -> Walker:
-    """A :class:`Walker` from :func:`walker_parts`-style data (``ValueError`` if impossible:
-    a mass off its leg, a non-positive mass or length, a leg without inertia, ...).
-
-    Parameters
-    ----------
-    parts : dict
-        The walker in the form :func:`walker_parts` returns (SI).
-    name : str
-        Name of the walker.
-
-    Returns
-    -------
-    Walker
-        The walker.
-
-    Raises
-    ------
-    ValueError
-        If the data make no walker.
-    """
-    legs = {}
-    for s in (LEFT, RIGHT):
-        lg = parts["legs"][s]
-        L = float(lg["length"])
-        ms = []
-        for k, (m, a, c) in enumerate(lg["masses"], start=1):
-            if not m > 0:
-                raise ValueError(f"legs.{s}.masses.{k}.mass must be positive, got {m:.6g} kg")
-            if not -1e-12 <= a <= L + 1e-12:
-                raise ValueError(f"legs.{s}.masses.{k}.at = {a:.6g} m is not on the {L:.6g} m leg")
-            ms.append(PointMass(float(m), float(a), float(c)))
-        legs[s] = Leg(L, tuple(ms))
-    return Walker(
-        float(parts["slope"]),
-        float(parts["hip"]),
-        legs[LEFT],
-        legs[RIGHT],
-        gravity=float(parts["gravity"]),
-        name=name,
-    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -365,11 +252,11 @@ class Space:
         dict
             The candidate in the form of :func:`walker_parts`.
         """
-        p = _copy_parts(self.base_parts)
+        p = copy_parts(self.base_parts)
         for path, v in self.fixed.items():
-            _set(p, path, v)
+            set_value(p, path, v)
         for prm, v in zip(self.params, values, strict=True):
-            _set(p, prm.path, float(v))
+            set_value(p, prm.path, float(v))
         return p
 
     def walker(self, values: Iterable[float], name: str = "") -> Walker:
@@ -402,7 +289,7 @@ class Space:
         numpy.ndarray, shape (d,)
             The values (SI), in :attr:`names` order.
         """
-        return np.array([_get(self.base_parts, p.path) for p in self.params])
+        return np.array([get_value(self.base_parts, p.path) for p in self.params])
 
     def t_max(self) -> float:
         """Step-time limit for every candidate: 20 natural time units √(L/g) of the longest
@@ -441,46 +328,8 @@ class Space:
         ]
 
 
-def _copy_parts(p: dict[str, Any]) -> dict[str, Any]:
-    return {
-        "slope": p["slope"],
-        "gravity": p["gravity"],
-        "hip": p["hip"],
-        "legs": {
-            s: {
-                "length": p["legs"][s]["length"],
-                "masses": [list(r) for r in p["legs"][s]["masses"]],
-            }
-            for s in (LEFT, RIGHT)
-        },
-    }
-
-
-def _check_path(path: str, base: Walker, source: str, where: str) -> str:
-    m = _PATH.match(path.strip()) if isinstance(path, str) else None
-    if not m:
-        raise InputError(source, where, f"unknown parameter path ({_PATH_HELP})")
-    if m.group(4) is not None:
-        side, k = m.group(2), int(m.group(4))
-        n = len(base.leg(side).masses)
-        if not 1 <= k <= n:
-            raise InputError(source, where, f"BASE has {n} mass(es) on the {side} leg (k = 1..{n})")
-    return path.strip()
-
-
-def _kind(path: str) -> str:
-    m = _m(path)
-    if m.group(1):
-        return _KIND[m.group(1)]
-    if m.group(2) is None:
-        return "mass"
-    if m.group(3):
-        return "length"
-    return _KIND[m.group(5)]
-
-
 def _check_value(path: str, v: float, source: str, where: str, text: Any) -> None:
-    kind = _kind(path)
+    kind = path_kind(path)
     if path == "slope" and not abs(v) < math.pi / 2:
         raise InputError(source, where, f"slope {text!r} is not within ±90 deg")
     if path == "gravity" and not v > 0:
@@ -552,15 +401,15 @@ def space_from_dict(data: dict[str, Any], base: Walker, source: str = "<space>")
     params: list[Param] = []
     for path, rng in free.items():
         where = f'free."{path}"'
-        p = _check_path(path, base, source, where)
+        p = check_path(path, base, source, where)
         if not (isinstance(rng, list) and len(rng) == 2):
             raise InputError(
                 source,
                 where,
                 f"expected a range [LOW, HIGH] with units, e.g. "
-                f'["1 {_UNIT[_kind(p)]}", "2 {_UNIT[_kind(p)]}"], got {rng!r}',
+                f'["1 {SI_UNITS[path_kind(p)]}", "2 {SI_UNITS[path_kind(p)]}"], got {rng!r}',
             )
-        kind = _kind(p)
+        kind = path_kind(p)
         lo, hi = (to_si(v, kind, source=source, field=where) for v in rng)
         if not lo < hi:
             raise InputError(
@@ -570,16 +419,16 @@ def space_from_dict(data: dict[str, Any], base: Walker, source: str = "<space>")
         _check_value(p, hi, source, where, rng[1])
         if any(q.path == p for q in params):
             raise InputError(source, where, "named twice")
-        params.append(Param(p, kind, lo, hi, _UNIT[kind]))
+        params.append(Param(p, kind, lo, hi, SI_UNITS[kind]))
     fixed: dict[str, float] = {}
     for path, v in data.get("fixed", {}).items():
         where = f'fixed."{path}"'
-        p = _check_path(path, base, source, where)
+        p = check_path(path, base, source, where)
         if any(q.path == p for q in params):
             raise InputError(source, where, "is also free: name it in [free] or [fixed], not both")
         if not isinstance(v, str):
             raise InputError(source, where, f"expected one value with units, got {v!r}")
-        val = to_si(v, _kind(p), source=source, field=where)
+        val = to_si(v, path_kind(p), source=source, field=where)
         _check_value(p, val, source, where, v)
         fixed[p] = val
     objectives = dict(DEFAULT_OBJECTIVES) if "objectives" not in data else {}
@@ -633,7 +482,7 @@ def _check_on_leg(sp: Space, source: str) -> None:
     """Every ``at`` range must fit on its leg at the leg's longest."""
     p = sp.parts(sp.upper)
     for prm in sp.params:
-        m = _m(prm.path)
+        m = parse_path(prm.path)
         if prm.path.endswith((".at", ".at.1")):
             L = p["legs"][m.group(2)]["length"]
             if prm.upper > L + 1e-12:
@@ -643,7 +492,7 @@ def _check_on_leg(sp: Space, source: str) -> None:
                     f"HIGH {prm.upper:g} m is beyond the end of the {L:g} m {m.group(2)} leg",
                 )
     for path, v in sp.fixed.items():
-        m = _m(path)
+        m = parse_path(path)
         if path.endswith((".at", ".at.1")):
             L = p["legs"][m.group(2)]["length"]
             if v > L + 1e-12:
