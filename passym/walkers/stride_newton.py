@@ -21,25 +21,27 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 from numpy.typing import NDArray
+from typing_extensions import override
 
 from ..chains.simulate import chain_rhs
+from ..core.results import Result, jsonable
 from ..core.symmetry import asymmetry
 from ..numerics import solve_dense
 from . import cycle as cyc
 from .batch import BatchResult, Packed, pack_walkers, run_batch
 from .gait import RTOL
-from .model import LEFT, RIGHT, Walker
+from .model import Walker
 
 __all__ = [
     "BatchCycles",
     "SectionGeometry",
     "StrideNewton",
     "batch_cycles",
-    "per_side_means",
     "stride_angles",
     "stride_newton",
     "walk_steps",
@@ -189,17 +191,12 @@ def stride_newton(
     t_max: float,
     res: StrideNewton | None = None,
 ) -> StrideNewton:
-    """Stride fixed points of walkers ``which`` from ``x0`` (len(which), 3), all at once.
+    """Stride fixed points of walkers ``which`` from ``x0``, all at once.
 
-    Newton-Broyden on G(x) = P(x) − x: the Jacobian is a forward difference at the start,
-    then Broyden rank-one updates; it is recomputed by differences when a step fails to
-    reduce the residual by 10 %, when the line search fails, and at the fixed point (whose
-    ∂P/∂x gives the Floquet multipliers). Steps are capped at 0.2 (scaled) and halved
-    (8 times at most) while the residual grows (more than 2× with a fresh Jacobian, at all
-    with a Broyden one; a failed search with a Broyden Jacobian is retried with a fresh
-    one). Converged at
-    max|G| <= ``NEWTON_TOL``; given up after ``NEWTON_MAX_ITER`` iterations, or after 15
-    with the residual still above 1e-3.
+    Newton-Broyden on G(x) = P(x) − x (module docstring); the Jacobian is also recomputed
+    when a step fails to reduce the residual by 10 % or the line search (8 halvings at
+    most) fails; a failed search with a Broyden Jacobian is retried with a fresh one.
+    Given up after ``NEWTON_MAX_ITER`` iterations, or after 15 with the residual above 1e-3.
 
     Parameters
     ----------
@@ -429,39 +426,9 @@ def stride_angles(
     return out
 
 
-def per_side_means(
-    length: np.ndarray, time_: np.ndarray, n: int
-) -> tuple[dict[str, float], dict[str, float]]:
-    """Mean step length and time per landing side of the first ``n`` steps.
-
-    Parameters
-    ----------
-    length, time_ : numpy.ndarray, shape (steps,)
-        Step lengths (m) and times (s) of a walk from the left stance: step k lands the
-        right foot when k is even.
-    n : int
-        Steps taken.
-
-    Returns
-    -------
-    tuple of (dict of str to float, dict of str to float)
-        Side to mean length and to mean time (NaN for a side with no step).
-    """
-    out_l: dict[str, float] = {}
-    out_t: dict[str, float] = {}
-    for side, par in ((RIGHT, 0), (LEFT, 1)):
-        ks = [k for k in range(n) if k % 2 == par]
-        out_l[side] = float(np.mean(length[ks])) if ks else math.nan
-        out_t[side] = float(np.mean(time_[ks])) if ks else math.nan
-    return out_l, out_t
-
-
-@dataclass(frozen=True, eq=False)
-class BatchCycles:
-    """Stride gaits of many walkers (:func:`batch_cycles`); per walker ``w``:
-    ``converged[w]``, fixed point ``x[w]`` (left stance), ``length[w]``/``time[w]`` =
-    (step 1 on the left leg, landing right; step 2 landing left), ``jac[w]`` (∂P/∂x),
-    ``message[w]``; ``walk`` is the ten-step walk from the start.
+@dataclass(frozen=True, eq=False, repr=False)
+class BatchCycles(Result):
+    """Stride gaits of many walkers (:func:`batch_cycles`), indexed by walker ``w``.
 
     Attributes
     ----------
@@ -504,6 +471,18 @@ class BatchCycles:
     packed: Packed = field(repr=False)
     geometry: SectionGeometry = field(repr=False)
 
+    @override
+    def to_dict(self) -> dict[str, Any]:
+        """The per-walker arrays and messages (without the walk and the packed walkers)."""
+        return {
+            k: jsonable(getattr(self, k))
+            for k in ("converged", "x", "length", "time", "residual", "iterations", "message")
+        }
+
+    @override
+    def summary(self) -> dict[str, Any]:
+        return {"walkers": int(self.converged.size), "converged": int(self.converged.sum())}
+
     def floquet(self, w: int) -> NDArray[np.complex128]:
         """Floquet multipliers of walker ``w``'s stride gait.
 
@@ -521,7 +500,7 @@ class BatchCycles:
         return mult
 
     def asymmetry(self, w: int) -> tuple[float, float]:
-        """Eq. 3.29 (left − right) of the gait's step length and time (NaN: no gait).
+        """Eq. 3.29, left − right, of walker ``w``'s step length and time (NaN: no gait).
 
         Parameters
         ----------
@@ -531,7 +510,7 @@ class BatchCycles:
         Returns
         -------
         tuple of (float, float)
-            Step-length and step-time asymmetry (fractions).
+            Fractions, by :func:`passym.core.symmetry.asymmetry`.
         """
         if not self.converged[w]:
             return math.nan, math.nan

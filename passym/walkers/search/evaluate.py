@@ -20,9 +20,9 @@ from .. import cycle as cyc
 from ..compare import compare_walkers
 from ..model import LEFT, RIGHT, Walker
 from ..space import Space
-from ..stride_newton import batch_cycles, per_side_means, stride_angles
+from ..stride_newton import batch_cycles, stride_angles
 from .candidates import candidate_unit
-from .reference import Reference, reference_gait
+from .reference import Reference, per_side_means, reference_gait
 
 __all__ = [
     "CandidateStatus",

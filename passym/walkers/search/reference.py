@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -17,13 +18,12 @@ from ..model import LEFT, RIGHT, Walker
 from ..space import walker_parts
 from ..stride_newton import (
     SectionGeometry,
-    per_side_means,
     stride_angles,
     stride_newton,
     walk_steps,
 )
 
-__all__ = ["STEP_TIME_LIMIT", "Reference", "reference_gait"]
+__all__ = ["STEP_TIME_LIMIT", "Reference", "per_side_means", "reference_gait"]
 
 FloatArray = NDArray[np.float64]
 STEP_TIME_LIMIT = 4.0  #: candidates' step-time limit, in BASE's step times
@@ -159,3 +159,30 @@ def reference_gait(base: Walker, t_max: float | None = None) -> Reference:
     )
     _REF_CACHE[key] = ref
     return ref
+
+
+def per_side_means(
+    length: np.ndarray, time_: np.ndarray, n: int
+) -> tuple[dict[str, float], dict[str, float]]:
+    """Mean step length and time per landing side of the first ``n`` steps.
+
+    Parameters
+    ----------
+    length, time_ : numpy.ndarray, shape (steps,)
+        Step lengths (m) and times (s) of a walk from the left stance: step k lands the
+        right foot when k is even.
+    n : int
+        Steps taken.
+
+    Returns
+    -------
+    tuple of (dict of str to float, dict of str to float)
+        Side to mean length and to mean time (NaN for a side with no step).
+    """
+    out_l: dict[str, float] = {}
+    out_t: dict[str, float] = {}
+    for side, par in ((RIGHT, 0), (LEFT, 1)):
+        ks = [k for k in range(n) if k % 2 == par]
+        out_l[side] = float(np.mean(length[ks])) if ks else math.nan
+        out_t[side] = float(np.mean(time_[ks])) if ks else math.nan
+    return out_l, out_t
