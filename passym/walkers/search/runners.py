@@ -10,6 +10,7 @@ from collections.abc import Callable, Iterator
 from typing import Any, Protocol
 
 import pandas as pd
+from typing_extensions import override
 
 from .config import Chunk
 
@@ -64,46 +65,23 @@ class Runner(Protocol):
         ...
 
 
-class SerialRunner:
+class SerialRunner(Runner):
     """Runs tasks in this process, one after another (tests, or no Dask)."""
 
     workers = 1
     description = "in-process (serial)"
 
+    @override
     def share(self, obj: Any) -> Any:
-        """Nothing to share in one process.
-
-        Parameters
-        ----------
-        obj : object
-            A task argument.
-
-        Returns
-        -------
-        object
-            ``obj`` itself.
-        """
         return obj
 
+    @override
     def run(
         self, fn: Callable[..., pd.DataFrame], calls: list[Call]
     ) -> Iterator[tuple[Chunk, pd.DataFrame]]:
-        """Run ``fn(*args)`` for each ``(chunk, args, key)``, in order.
-
-        Parameters
-        ----------
-        fn : callable
-            The task function; returns one chunk's records.
-        calls : list of tuple of (Chunk, tuple, str)
-            Per task: its chunk, the arguments of ``fn`` and its key (unused here).
-
-        Yields
-        ------
-        tuple of (Chunk, pandas.DataFrame)
-            Each task's chunk and result, in the order of ``calls``.
-        """
         for tag, args, _key in calls:
             yield tag, fn(*args)
 
+    @override
     def close(self) -> None:
-        """Nothing to release."""
+        pass
