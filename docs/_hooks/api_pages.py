@@ -88,8 +88,12 @@ def packages() -> list[str]:
 
 
 def modules(package: str) -> list[str]:
-    """The modules of ``passym.<package>``, in reading order."""
-    found = sorted(p.stem for p in (SRC / package).glob("*.py") if not p.stem.startswith("_"))
+    """The modules (and subpackages) of ``passym.<package>``, in reading order."""
+    base = SRC / package
+    found = sorted(
+        {p.stem for p in base.glob("*.py") if not p.stem.startswith("_")}
+        | {p.name for p in base.iterdir() if (p / "__init__.py").is_file() and p.name[0] != "_"}
+    )
     first = [m for m in ORDER.get(package, ()) if m in found]
     return first + [m for m in found if m not in first]
 
@@ -107,6 +111,11 @@ def page(package: str) -> str:
     ]
     for mod in modules(package):
         lines += [f"::: passym.{package}.{mod}", ""]
+        sub = SRC / package / mod
+        if sub.is_dir():  # a subpackage: its modules after it
+            for p in sorted(sub.glob("*.py")):
+                if not p.stem.startswith("_"):
+                    lines += [f"::: passym.{package}.{mod}.{p.stem}", ""]
     return "\n".join(lines)
 
 

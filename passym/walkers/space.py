@@ -53,9 +53,11 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import override
 
 from ..core.errors import InputError
 from ..core.files import read_toml
+from ..core.results import Result
 from ..core.units import to_si
 from .model import LEFT, RIGHT, Walker
 from .paths import (
@@ -127,8 +129,8 @@ class Param:
     unit: str
 
 
-@dataclass(frozen=True, eq=False)
-class Space:
+@dataclass(frozen=True, eq=False, repr=False)
+class Space(Result):
     """A parsed search space bound to its base walker (see the module docstring).
 
     Attributes
@@ -163,46 +165,22 @@ class Space:
 
     @property
     def dim(self) -> int:
-        """Number of free parameters d.
-
-        Returns
-        -------
-        int
-            ``len(params)``.
-        """
+        """Number of free parameters d."""
         return len(self.params)
 
     @property
     def names(self) -> list[str]:
-        """The free parameters' paths.
-
-        Returns
-        -------
-        list of str
-            The paths, in the order of a candidate's values.
-        """
+        """The free parameters' paths, in the order of a candidate's values."""
         return [p.path for p in self.params]
 
     @property
     def lower(self) -> npt.NDArray[np.float64]:
-        """Lower ends of the ranges.
-
-        Returns
-        -------
-        numpy.ndarray, shape (d,)
-            Each free parameter's lower bound (SI).
-        """
+        """Lower ends of the ranges (SI), shape (d,)."""
         return np.array([p.lower for p in self.params])
 
     @property
     def upper(self) -> npt.NDArray[np.float64]:
-        """Upper ends of the ranges.
-
-        Returns
-        -------
-        numpy.ndarray, shape (d,)
-            Each free parameter's upper bound (SI).
-        """
+        """Upper ends of the ranges (SI), shape (d,)."""
         return np.array([p.upper for p in self.params])
 
     def from_unit(self, u: npt.ArrayLike) -> npt.NDArray[np.float64]:
@@ -326,6 +304,34 @@ class Space:
             {"path": p.path, "lower": p.lower, "upper": p.upper, "unit": p.unit}
             for p in self.params
         ]
+
+    @override
+    def to_dict(self) -> dict[str, Any]:
+        """The space's description: free parameters (:meth:`describe`), fixed values, weights."""
+        return {
+            "source": self.source,
+            "parameters": self.describe(),
+            "fixed": dict(self.fixed),
+            "objectives": dict(self.objectives),
+            "thresholds": dict(self.thresholds),
+            "search": dict(self.search),
+        }
+
+    @override
+    def summary(self) -> dict[str, Any]:
+        return {"source": self.source, "free": self.dim, "fixed": len(self.fixed)}
+
+    def to_frame(self) -> Any:
+        """The free parameters as a table.
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per parameter: ``path``, ``lower``, ``upper`` (SI), ``unit``.
+        """
+        import pandas as pd
+
+        return pd.DataFrame(self.describe(), columns=["path", "lower", "upper", "unit"])
 
 
 def _check_value(path: str, v: float, source: str, where: str, text: Any) -> None:

@@ -169,13 +169,7 @@ class SymOption(Result):
 
     @property
     def symmetric(self) -> bool:
-        """Whether the option has a gait with equal steps.
-
-        Returns
-        -------
-        bool
-            True if there is a gait and both asymmetries are within :data:`SYM_TOL`.
-        """
+        """A gait with both |asymmetries| within :data:`SYM_TOL`."""
         return self.gait and abs(self.asym_length) <= SYM_TOL and abs(self.asym_time) <= SYM_TOL
 
     @override
