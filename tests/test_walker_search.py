@@ -503,3 +503,104 @@ def test_symmetrize_needs_both_legs_when_the_light_leg_lacks_mass_near_the_hip(t
     right = next(x for x in exact[0]["added"] if x["side"] == "right")
     assert left["at"] == pytest.approx(0.9) and right["at"] == pytest.approx(total.x, abs=1e-4)
     assert abs(exact[0]["asymmetry"]["length"]) < 1e-6 and exact[0]["stable"]
+
+
+# -----------------------------------------------------------------------------------------
+# the library face: packages, results, one eq. 3.29
+# -----------------------------------------------------------------------------------------
+#: public names of the single-module search.py / symmetrize.py that code and docs import
+OLD_SEARCH_NAMES = (
+    "BatchCycles Chunk Reference SearchConfig SearchSummary SerialRunner Runner Call "
+    "batch_cycles candidate_unit chunk_path cma_optimizer columns default_population "
+    "evaluate_chunk evaluate_points fitness load_results manifest matches objective_frame "
+    "objective_values pareto_front plan read_chunk reference_gait resolve_config run_id_of "
+    "run_search write_chunk FORMAT STATUSES PENALTY UNITS DEFAULTS NEWTON_TOL NEWTON_RTOL "
+    "NEWTON_MAX_ITER WALK_STEPS SAMPLES STEP_TIME_LIMIT FLOAT_COLUMNS INT_COLUMNS "
+    "BOOL_COLUMNS STR_COLUMNS"
+).split()
+OLD_SYMMETRIZE_NAMES = (
+    "AddRange Added LiftRange SymOption SymmetrizeResult parse_add parse_lift symmetrize "
+    "with_additions SYM_TOL SOLVE_TOL LP_GRID"
+).split()
+
+
+def test_every_public_name_resolves_at_its_old_address():
+    import passym.walkers.search as search
+    import passym.walkers.space as space
+    import passym.walkers.symmetrize as symmetrize
+
+    for mod, old in ((search, OLD_SEARCH_NAMES), (symmetrize, OLD_SYMMETRIZE_NAMES)):
+        assert set(old) <= set(mod.__all__)
+        for name in mod.__all__:
+            assert getattr(mod, name) is not None, name
+    for name in space.__all__:
+        assert getattr(space, name) is not None, name
+    from passym.walkers.distributed import DaskRunner
+    from passym.walkers.search.dask_runner import DaskRunner as same
+
+    assert DaskRunner is same
+
+
+def test_statuses_are_str_enums_equal_to_their_strings():
+    from passym.walkers.symmetrize import OptionKind, SymmetrizeStatus
+
+    assert S.STATUSES == ("ok", "fell", "no cycle", "invalid")
+    assert [str(s) for s in S.CandidateStatus] == list(S.STATUSES)
+    assert S.CandidateStatus.NO_CYCLE == "no cycle"
+    assert {str(k) for k in OptionKind} == {"exact", "steps", "closest"}
+    assert SymmetrizeStatus.NO_OPTION == "no option"
+
+
+def test_search_results_are_results_with_one_row_per_candidate(tmp_path):
+    space = write(tmp_path / "space.toml", SMALL_SPACE)
+    out = tmp_path / "run"
+    summ = serial_run(out, space, method="sobol", budget=6, chunk_size=4, seed=3)
+    res = S.load_results(out)
+    frame = res.to_frame()
+    assert len(frame) == 6 and list(frame["index"]) == list(range(6))
+    d = res.to_dict()
+    assert d["finished"] == d["planned"] == 6 and sum(d["counts"].values()) == 6
+    assert d["counts"] == {k: v for k, v in summ.counts.items() if k != "stable"}
+    assert d["stable"] == summ.counts["stable"] and d["matches"] == summ.matches
+    assert json.loads((out / "summary.json").read_text(encoding="utf-8")) == json.loads(
+        json.dumps(summ.to_dict())
+    )
+    for obj in (res, summ, S.reference_gait(load_walker(BASE))):
+        text = repr(obj)
+        assert text.startswith(type(obj).__name__ + "(") and len(text) < 400
+    review = S.review_search(out, top=3)
+    rd = review.to_dict()
+    assert len(rd["best"]) == 3 and rd["finished"] == 6
+    assert rd["chosen"]["index"] == int(review.row["index"])
+    sp = load_space(space, load_walker(BASE))
+    assert sp.to_frame()["path"].tolist() == sp.names
+    assert sp.to_dict()["parameters"] == sp.describe()
+
+
+def test_ten_step_table_is_eq_3_29_of_the_walks_mean_steps():
+    base = load_walker(BASE)
+    asym = load_walker(ASYM)
+    ref = S.reference_gait(base)
+    walks = S.ten_steps(base, asym, ref)
+    for side in ("left", "right"):
+        row = walks.side(side)
+        a = float(np.mean(walks.base.lengths(side)))
+        b = float(np.mean(walks.match.lengths(side)))
+        assert row["base_m"] == a and row["match_m"] == b
+        assert row["asymmetry"] == pytest.approx((a - b) / (0.5 * (a + b)), rel=1e-12, abs=1e-15)
+    t = walks.to_dict()
+    assert t["thesis_percent"] == {"left": 2.5, "right": 9.5}
+
+
+def test_batch_cycles_asymmetry_is_left_minus_right_over_the_mean():
+    from passym.walkers.stride_newton import batch_cycles
+
+    w = load_walker(ASYM)
+    ref = S.reference_gait(load_walker(BASE))
+    bc = batch_cycles([w], ref.x, ref.t_max)
+    assert bc.converged[0]
+    (L_r, L_l), (T_r, T_l) = bc.length[0], bc.time[0]
+    al, at = bc.asymmetry(0)
+    assert al == pytest.approx((L_l - L_r) / (0.5 * (L_l + L_r)), rel=1e-12, abs=1e-15)
+    assert at == pytest.approx((T_l - T_r) / (0.5 * (T_l + T_r)), rel=1e-12, abs=1e-15)
+    assert bc.summary() == {"walkers": 1, "converged": 1}

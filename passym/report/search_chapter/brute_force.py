@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from ...walkers.model import LEFT, RIGHT, Walker
+from ...walkers.paths import SI_UNITS, path_kind
 from ...walkers.published import PRINTED_TABLE_3_5
 from ..html import Cell, Markup, Section, code, para
 from ..html import units as units_line
@@ -41,13 +42,9 @@ def _run_search(
     if run_dir.exists():  # a fresh run each build (our own folder)
         shutil.rmtree(run_dir)
     cfg = S.resolve_config(space, method=METHOD, budget=budget, chunk_size=CHUNK, seed=SEED)
-    if workers <= 0:
-        runner: Any = S.SerialRunner()
-    else:
-        from ...walkers.search.dask_runner import DaskRunner
-
+    if workers > 0:
         out.progress(f"search: starting a local Dask cluster ({workers} workers)")
-        runner = DaskRunner(workers=workers)
+    runner = S.make_runner(max(workers, 0), None)
     done = {"n": 0}
 
     def on_chunk(_chunk: Any, rows: int) -> None:
@@ -82,14 +79,7 @@ def _space_rows(space: Any) -> list[list[object]]:
     for p in space.describe():
         rows.append([p["path"], "free", p["lower"], p["upper"], p["unit"]])
     for path, v in space.fixed.items():
-        unit = (
-            "kg"
-            if path.endswith("mass")
-            else "m"
-            if (path.endswith(".at") or path.endswith("length"))
-            else ""
-        )
-        rows.append([path, "fixed", v, v, unit])
+        rows.append([path, "fixed", v, v, SI_UNITS[path_kind(path)]])
     return rows
 
 

@@ -49,7 +49,8 @@ class LiftRange:
     upper: float
 
 
-def _side_and_range(text: str, option: str) -> tuple[str, str, str]:
+def _side_and_range(text: str, option: str) -> tuple[str, float, float, str, str]:
+    """(side, LOW, HIGH in m, LOW and HIGH as written) of ``SIDE:LOW..HIGH``."""
     if ":" not in text:
         raise InputError(
             option, "", f'expected SIDE:LOW..HIGH, e.g. "right:0.1 m..0.9 m"; got {text!r}'
@@ -59,8 +60,9 @@ def _side_and_range(text: str, option: str) -> tuple[str, str, str]:
         raise InputError(option, "", f"side must be 'left' or 'right', got {side!r}")
     if ".." not in rng:
         raise InputError(option, side, f"expected LOW..HIGH with units, got {rng!r}")
-    lo, hi = (p.strip() for p in rng.split("..", 1))
-    return side, lo, hi
+    lo_s, hi_s = (p.strip() for p in rng.split("..", 1))
+    lo = to_si(lo_s, "length", source=option, field=side)
+    return side, lo, to_si(hi_s, "length", source=option, field=side), lo_s, hi_s
 
 
 def parse_add(text: str, option: str = "--add") -> AddRange:
@@ -83,9 +85,7 @@ def parse_add(text: str, option: str = "--add") -> AddRange:
     passym.core.errors.InputError
         If the text is malformed, a position is negative, or LOW is above HIGH.
     """
-    side, lo_s, hi_s = _side_and_range(text, option)
-    lo = to_si(lo_s, "length", source=option, field=side)
-    hi = to_si(hi_s, "length", source=option, field=side)
+    side, lo, hi, lo_s, hi_s = _side_and_range(text, option)
     if lo < 0:
         raise InputError(
             option,
@@ -118,9 +118,7 @@ def parse_lift(text: str, option: str = "--leg-length") -> LiftRange:
     passym.core.errors.InputError
         If the text is malformed or LOW is not below HIGH.
     """
-    side, lo_s, hi_s = _side_and_range(text, option)
-    lo = to_si(lo_s, "length", source=option, field=side)
-    hi = to_si(hi_s, "length", source=option, field=side)
+    side, lo, hi, lo_s, hi_s = _side_and_range(text, option)
     if not lo < hi:
         raise InputError(option, side, f"empty range {lo_s}..{hi_s}: LOW must be below HIGH")
     return LiftRange(side, lo, hi)
