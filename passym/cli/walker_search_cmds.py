@@ -288,10 +288,9 @@ def search_report_cmd(
         ),
     )
     figs["match_walker"] = str(wpath)
-    review = replace(review, files=figs)
-    data = review.to_dict()
-    write_atomic(out / "report.json", json.dumps(data, indent=2, default=str) + "\n")
-    data["files"]["report"] = str(out / "report.json")
+    report = out / "report.json"
+    write_atomic(report, json.dumps(replace(review, files=figs).to_dict(), indent=2) + "\n")
+    data = replace(review, files={**figs, "report": str(report)}).to_dict()
     if json_out:
         print_json(data)
         return

@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 from typing_extensions import override
 
 from ...core.errors import InputError
-from ...core.results import Result
+from ...core.results import Result, jsonable
 from ...core.symmetry import asymmetry
 from .. import cycle as cyc
 from ..gait import RTOL, Walk, walk
@@ -289,25 +289,28 @@ class SearchReview(Result):
             d["objectives"] = {k: float(v) for k, v in obj.loc[r.name].items()}
             return d
 
-        return {
-            "results": res.out,
-            "run_id": res.run_id,
-            "config": res.manifest["config"],
-            "finished": len(df),
-            "planned": int(res.manifest["config"]["budget"]),
-            "counts": {s: int((df["status"] == s).sum()) for s in STATUSES},
-            "stable": res.stable(),
-            "matches": len(matched),
-            "thresholds": space.thresholds,
-            "objectives": space.objectives,
-            "best": [rec(r) for _, r in rank_candidates(df, matched).head(self.top).iterrows()],
-            "pareto": [int(ok.iloc[k]["index"]) for k in front],
-            "chosen": rec(self.row),
-            "table_3_5": None if self.walks is None else self.walks.to_dict(),
-            "reference": self.reference.to_dict(),
-            "files": dict(self.files),
-            "notes": self.notes,
-        }
+        data: dict[str, Any] = jsonable(
+            {
+                "results": res.out,
+                "run_id": res.run_id,
+                "config": res.manifest["config"],
+                "finished": len(df),
+                "planned": int(res.manifest["config"]["budget"]),
+                "counts": {s: int((df["status"] == s).sum()) for s in STATUSES},
+                "stable": res.stable(),
+                "matches": len(matched),
+                "thresholds": space.thresholds,
+                "objectives": space.objectives,
+                "best": [rec(r) for _, r in rank_candidates(df, matched).head(self.top).iterrows()],
+                "pareto": [int(ok.iloc[k]["index"]) for k in front],
+                "chosen": rec(self.row),
+                "table_3_5": None if self.walks is None else self.walks.to_dict(),
+                "reference": self.reference.to_dict(),
+                "files": dict(self.files),
+                "notes": self.notes,
+            }
+        )
+        return data
 
     @override
     def summary(self) -> dict[str, Any]:
