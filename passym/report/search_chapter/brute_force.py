@@ -26,7 +26,6 @@ from .common import (
     computed,
     pct,
     printed,
-    upct,
 )
 from .exact import exact_match_section
 
@@ -347,8 +346,8 @@ def section_search(
     tsec.add(
         para(
             Markup(
-                f"Chosen: candidate {cidx}, {how}: KMC residual {upct(as_float(row['kmc_residual']))}, "
-                f"gait distance {upct(as_float(row['gait_distance']))}, "
+                f"Chosen: candidate {cidx}, {how}: KMC residual {pct(as_float(row['kmc_residual']), signed=False)}, "
+                f"gait distance {pct(as_float(row['gait_distance']), signed=False)}, "
                 f"{'stable' if row['stable'] else 'not stable'} (max |λ| "
                 f"{as_float(row['max_multiplier']):.3g}); walker file {code(rel_w)}. Both walkers start "
                 f"from the base walker's gait state on the left stance leg and walk {STEPS} steps; "

@@ -29,7 +29,6 @@ __all__ = [
     "computed",
     "pct",
     "printed",
-    "upct",
 ]
 
 # the package is installed as files, so this Traversable is a pathlib.Path
@@ -104,8 +103,8 @@ def printed(v: object) -> Cell:
     return Cell(v, "printed")
 
 
-def pct(x: float | None, digits: int = 3) -> str:
-    """A signed fraction in % (asymmetries); "—" when missing.
+def pct(x: float | None, digits: int = 3, *, signed: bool = True) -> str:
+    """A fraction in % ("—" when missing): signed for asymmetries, unsigned for distances.
 
     Parameters
     ----------
@@ -113,31 +112,17 @@ def pct(x: float | None, digits: int = 3) -> str:
         The fraction.
     digits : int
         Significant digits.
+    signed : bool
+        Print the sign of positive values.
 
     Returns
     -------
     str
         The text.
     """
-    return "—" if x is None or not math.isfinite(float(x)) else f"{100 * float(x):+.{digits}g} %"
-
-
-def upct(x: float | None, digits: int = 3) -> str:
-    """An unsigned fraction in % (residuals, distances); "—" when missing.
-
-    Parameters
-    ----------
-    x : float or None
-        The fraction.
-    digits : int
-        Significant digits.
-
-    Returns
-    -------
-    str
-        The text.
-    """
-    return "—" if x is None or not math.isfinite(float(x)) else f"{100 * float(x):.{digits}g} %"
+    if x is None or not math.isfinite(float(x)):
+        return "—"
+    return f"{100 * float(x):{'+' if signed else ''}.{digits}g} %"
 
 
 def as_float(x: Any) -> float:
