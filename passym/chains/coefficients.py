@@ -39,6 +39,9 @@ from .model import Chain
 
 FloatArray = NDArray[np.float64]
 
+#: Units of the M and G coefficients, as the JSON outputs name them.
+KMC_UNITS = {"M": "kg*m^2", "G": "kg*m"}
+
 
 @dataclass(frozen=True, eq=False)
 class ChainCoefficients:
@@ -209,7 +212,7 @@ def coefficients(chain: Chain) -> ChainCoefficients:
 
 
 def kmc_values(chain: Chain) -> dict[str, float]:
-    """Shortcut for ``coefficients(chain).kmc()``.
+    """The KMCs of ``chain``: ``coefficients(chain).kmc()``.
 
     Parameters
     ----------
@@ -219,6 +222,26 @@ def kmc_values(chain: Chain) -> dict[str, float]:
     Returns
     -------
     dict of str to float
-        The KMCs by name (kg·m² for M, kg·m for G).
+        KMC name to value (kg·m² for M, kg·m for G).
     """
     return coefficients(chain).kmc()
+
+
+def partner_of(name: str) -> str | None:
+    """The coefficient an off-axis partner pairs with, ``None`` for a non-partner.
+
+    The one definition of a partner: a name ending in ``s`` (``M1,2s`` → ``M1,2``) or ``c``
+    (``G1c`` → ``G1``), for chain KMC names and walker coefficient names (``L.M1,2s``)
+    alike. Comparisons and designs measure a partner against its pair's magnitude.
+
+    Parameters
+    ----------
+    name : str
+        A coefficient name.
+
+    Returns
+    -------
+    str or None
+        The pair's name.
+    """
+    return name[:-1] if name.endswith(("s", "c")) else None

@@ -16,16 +16,20 @@ When the two systems sit in different gravity, the G coefficients are compared a
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from .coefficients import coefficients
+from typing_extensions import override
+
+from ..core.results import Result
+from .coefficients import KMC_UNITS, coefficients, partner_of
 from .independence import independent_names, relation_residuals
 from .model import Chain
 
 
-@dataclass(frozen=True)
-class KmcDiff:
+@dataclass(frozen=True, repr=False)
+class KmcDiff(Result):
     """One KMC of both chains and their relative difference.
 
     Attributes
@@ -48,8 +52,8 @@ class KmcDiff:
     independent: bool
 
 
-@dataclass(frozen=True)
-class Comparison:
+@dataclass(frozen=True, repr=False)
+class Comparison(Result):
     """Outcome of :func:`compare_chains`. ``b`` values are reported before scaling.
 
     Attributes
@@ -78,32 +82,37 @@ class Comparison:
     rows: tuple[KmcDiff, ...]
     notes: tuple[str, ...] = field(default=())
 
-    def as_dict(self) -> dict[str, Any]:
-        """JSON-ready form, with the units of the M and G coefficients.
-
-        Returns
-        -------
-        dict of str to Any
-            The scalar fields, ``units``, ``kmc`` (name -> ``a``, ``b``, ``rel_diff``,
-            ``independent``) and ``notes``.
-        """
+    @override
+    def to_dict(self) -> dict[str, Any]:
         return {
             "matched": self.matched,
             "scale": self.scale,
             "max_rel_diff": self.max_rel_diff,
             "tol": self.tol,
             "passive": self.passive,
-            "units": {"M": "kg*m^2", "G": "kg*m"},
-            "kmc": {
-                r.name: {"a": r.a, "b": r.b, "rel_diff": r.rel_diff, "independent": r.independent}
-                for r in self.rows
-            },
+            "units": KMC_UNITS,
+            "kmc": kmc_rows_dict(self.rows),
             "notes": list(self.notes),
         }
 
 
-def _partner_of(name: str) -> str | None:
-    return name[:-1] if name.endswith(("s", "c")) else None
+def kmc_rows_dict(rows: Sequence[KmcDiff]) -> dict[str, dict[str, Any]]:
+    """Rows as ``name -> {a, b, rel_diff, independent}`` (the JSON ``kmc`` table).
+
+    Parameters
+    ----------
+    rows : sequence of KmcDiff
+        The compared coefficients.
+
+    Returns
+    -------
+    dict of str to dict
+        One entry per row, in order.
+    """
+    return {
+        r.name: {"a": r.a, "b": r.b, "rel_diff": r.rel_diff, "independent": r.independent}
+        for r in rows
+    }
 
 
 def best_common_scale(a: dict[str, float], b: dict[str, float], names: list[str]) -> float:
@@ -154,6 +163,66 @@ def rel_diff(
     return 0.0 if den == 0 else abs(a - b) / den
 
 
+def kmc_differences(
+    ka: Mapping[str, float],
+    kb: Mapping[str, float],
+    *,
+    gravity_a: float,
+    gravity_b: float,
+    is_gravity: Callable[[str], bool],
+    passive: bool,
+    independent: set[str],
+) -> tuple[float, tuple[KmcDiff, ...], list[str]]:
+    """Every coefficient of A against B's, after folding gravity and B's common scale.
+
+    The measures of the module docstring, shared by chains and walkers: B's G coefficients
+    (``is_gravity``) become g·G scaled to A's g when the gravities differ; with ``passive``
+    B is scaled by :func:`best_common_scale`; partners (:func:`partner_of`) are measured
+    against their pair's magnitude.
+
+    Parameters
+    ----------
+    ka, kb : mapping of str to float
+        The coefficients of A and B by name (SI; the same names).
+    gravity_a, gravity_b : float
+        Their gravitational accelerations (m/s²).
+    is_gravity : callable
+        Whether a name is a gravity (G) coefficient.
+    passive : bool
+        Allow a common scale on B.
+    independent : set of str
+        The names of the independent set (flagged in the rows).
+
+    Returns
+    -------
+    scale : float
+        B's common factor (1 unless ``passive``).
+    rows : tuple of KmcDiff
+        One per name of ``ka``, B unscaled.
+    notes : list of str
+        The gravity note, when the gravities differ.
+    """
+    notes: list[str] = []
+    kb_eff = dict(kb)
+    if gravity_a != gravity_b:
+        for k in kb_eff:
+            if is_gravity(k):
+                kb_eff[k] *= gravity_b / gravity_a
+        notes.append(f"gravity differs (A {gravity_a:g}, B {gravity_b:g} m/s^2): G compared as g*G")
+    names = list(ka)
+    scale = best_common_scale(dict(ka), kb_eff, names) if passive else 1.0
+    rows = []
+    for k in names:
+        bs = kb_eff[k] * scale
+        p = partner_of(k)
+        if p is not None:
+            d = rel_diff(ka[k], bs, math.hypot(ka[p], ka[k]), math.hypot(kb_eff[p] * scale, bs))
+        else:
+            d = rel_diff(ka[k], bs)
+        rows.append(KmcDiff(k, ka[k], kb[k], d, k in independent))
+    return scale, tuple(rows), notes
+
+
 def compare_chains(a: Chain, b: Chain, *, tol: float = 0.01, passive: bool = True) -> Comparison:
     """Compare every KMC of ``a`` and ``b`` (see the module docstring for the measures).
 
@@ -182,31 +251,20 @@ def compare_chains(a: Chain, b: Chain, *, tol: float = 0.01, passive: bool = Tru
     # both carry the partner names when either has a mass off its axis
     ka = replace(coefficients(a), off_axis=off).kmc()
     kb = replace(coefficients(b), off_axis=off).kmc()
-    notes: list[str] = []
-    kb_eff = dict(kb)
-    if a.gravity != b.gravity:
-        for k in kb_eff:
-            if k.startswith("G"):
-                kb_eff[k] *= b.gravity / a.gravity
-        notes.append(f"gravity differs (A {a.gravity:g}, B {b.gravity:g} m/s^2): G compared as g*G")
-    names = list(ka)
-    scale = best_common_scale(ka, kb_eff, names) if passive else 1.0
+    scale, rows, notes = kmc_differences(
+        ka,
+        kb,
+        gravity_a=a.gravity,
+        gravity_b=b.gravity,
+        is_gravity=lambda k: k.startswith("G"),
+        passive=passive,
+        independent=set(independent_names(a.n, off)),
+    )
     if passive:
         notes.append("passive systems: B's KMCs scaled by the best common factor before matching")
-    indep = set(independent_names(a.n, off))
-    rows = []
-    for k in names:
-        bs = kb_eff[k] * scale
-        p = _partner_of(k)
-        if p is not None:
-            sa, sb = math.hypot(ka[p], ka[k]), math.hypot(kb_eff[p] * scale, bs)
-            d = rel_diff(ka[k], bs, sa, sb)
-        else:
-            d = rel_diff(ka[k], bs)
-        rows.append(KmcDiff(k, ka[k], kb[k], d, k in indep))
     worst = max(r.rel_diff for r in rows)
     for which, kmc in (("A", ka), ("B", kb)):
         bad = {r: v for r, v in relation_residuals(kmc, a.n, off).items() if v > 1e-9}
         if bad:
             notes.append(f"{which} violates {', '.join(bad)} (not a physical point-mass chain?)")
-    return Comparison(worst <= tol, scale, worst, tol, passive, tuple(rows), tuple(notes))
+    return Comparison(worst <= tol, scale, worst, tol, passive, rows, tuple(notes))

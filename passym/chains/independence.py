@@ -24,7 +24,9 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+from typing_extensions import override
 
+from ..core.results import Result
 from .coefficients import coefficients
 from .dynamics import accelerations
 from .model import Chain, Link, PointMass
@@ -137,8 +139,8 @@ def counts(n: int, off_axis: bool = False) -> dict[str, int]:
     return {"distinct": distinct, "independent": independent, "passive_ratios": independent - 1}
 
 
-@dataclass(frozen=True)
-class RankCheck:
+@dataclass(frozen=True, repr=False)
+class RankCheck(Result):
     """Numerical rank of ∂θ̈/∂(physical parameters) at random states.
 
     Attributes
@@ -165,14 +167,9 @@ class RankCheck:
     singular_values_with_torque: tuple[float, ...]
     singular_values_passive: tuple[float, ...]
 
-    def as_dict(self) -> dict[str, Any]:
-        """JSON-ready summary (the singular values are left out).
-
-        Returns
-        -------
-        dict of str to Any
-            ``n``, ``off_axis``, ``parameters``, ``rank_with_torque``, ``rank_passive``.
-        """
+    @override
+    def to_dict(self) -> dict[str, Any]:
+        # the singular values are left out
         return {
             "n": self.n,
             "off_axis": self.off_axis,

@@ -6,20 +6,46 @@ State ``y = [θ_1..θ_n, θ̇_1..θ̇_n]`` (rad, rad/s). Parameters are packed a
 
 from __future__ import annotations
 
+import enum
+import os
 from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
+from typing_extensions import override
 
-from ..numerics import STATUS_SUCCESS, solve_dense
+from ..core.files import write_atomic
+from ..core.results import Result
+from ..numerics import STATUS_MAX_STEPS, STATUS_STEP_UNDERFLOW, STATUS_SUCCESS, solve_dense
 from .coefficients import ChainCoefficients, coefficients
 from .dynamics import energy
 from .model import Chain
 from .torques import PASSIVE, TorqueModel
 from .two_link import is_passive_two_link, two_link_rhs
 
+if TYPE_CHECKING:
+    import pandas as pd
+
 FloatArray = NDArray[np.float64]
+
+
+class SimulationStatus(enum.StrEnum):
+    """How a run ended (the integrator's status in words)."""
+
+    OK = "ok"
+    MAX_STEPS = "maximum number of steps exceeded"
+    STEP_UNDERFLOW = "step size underflow"
+    FAILED = "failed"
+
+
+_STATUS_OF_CODE = {
+    STATUS_SUCCESS: SimulationStatus.OK,
+    STATUS_MAX_STEPS: SimulationStatus.MAX_STEPS,
+    STATUS_STEP_UNDERFLOW: SimulationStatus.STEP_UNDERFLOW,
+}
 
 
 @njit(cache=True)
@@ -158,8 +184,8 @@ def rhs_value(
     return out
 
 
-@dataclass(frozen=True, eq=False)
-class Trajectory:
+@dataclass(frozen=True, eq=False, repr=False)
+class Trajectory(Result):
     """A simulated run. ``theta``, ``omega`` have shape (len(t), n); SI units.
 
     Attributes
@@ -175,10 +201,8 @@ class Trajectory:
     energy : numpy.ndarray, shape (m,)
         Total mechanical energy (J), zero potential hanging straight down; NaN where the
         state is not finite.
-    status : int
-        Integrator status (0 success, -1 too many steps, -2 step-size underflow).
-    message : str
-        ``status`` in words.
+    status : SimulationStatus
+        How the run ended.
     passive : bool
         Whether no torque was applied.
     n_steps : int
@@ -192,22 +216,20 @@ class Trajectory:
     theta: FloatArray
     omega: FloatArray
     energy: FloatArray
-    status: int
-    message: str
+    status: SimulationStatus
     passive: bool
     n_steps: int
     n_rhs: int
 
     @property
     def ok(self) -> bool:
-        """Whether the run reached its end.
+        """Whether the run reached its end."""
+        return self.status is SimulationStatus.OK
 
-        Returns
-        -------
-        bool
-            ``status == STATUS_SUCCESS``.
-        """
-        return self.status == STATUS_SUCCESS
+    @property
+    def message(self) -> str:
+        """``status`` in words."""
+        return self.status.value
 
     @property
     def energy_drift(self) -> float:
@@ -221,6 +243,69 @@ class Trajectory:
         """
         e = self.energy[np.isfinite(self.energy)]
         return float(np.max(np.abs(e - e[0]))) if e.size else float("nan")
+
+    @override
+    def summary(self) -> dict[str, Any]:
+        return {
+            "status": self.status,
+            "name": self.name,
+            "samples": int(self.t.size),
+            "links": int(self.theta.shape[1]),
+            "passive": self.passive,
+            "energy_drift": self.energy_drift,
+        }
+
+    @override
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            **self.summary(),
+            "status": self.status.value,
+            "n_steps": self.n_steps,
+            "n_rhs": self.n_rhs,
+            "t": self.t.tolist(),
+            "theta": self.theta.tolist(),
+            "omega": self.omega.tolist(),
+            "energy": self.energy.tolist(),
+        }
+
+    def to_frame(self) -> pd.DataFrame:
+        """The samples as a table.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``t_s``, ``theta{i}_rad``, ``omega{i}_rad_s`` (1-based links) and
+            ``energy_J``, one row per sample.
+        """
+        import pandas as pd
+
+        n = self.theta.shape[1]
+        columns: dict[str, FloatArray] = {"t_s": self.t}
+        columns.update({f"theta{i + 1}_rad": self.theta[:, i] for i in range(n)})
+        columns.update({f"omega{i + 1}_rad_s": self.omega[:, i] for i in range(n)})
+        columns["energy_J"] = self.energy
+        return pd.DataFrame(columns)
+
+    def write_csv(self, path: str | os.PathLike[str]) -> Path:
+        """Write ``t, theta1.., omega1..`` (s, rad, rad/s; 12 significant digits) as CSV.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            Destination (written atomically).
+
+        Returns
+        -------
+        pathlib.Path
+            The path written.
+        """
+        n = self.theta.shape[1]
+        header = ",".join(
+            ["t"] + [f"theta{i + 1}" for i in range(n)] + [f"omega{i + 1}" for i in range(n)]
+        )
+        rows = np.column_stack((self.t, self.theta, self.omega))
+        lines = [header] + [",".join(f"{v:.12g}" for v in row) for row in rows]
+        return write_atomic(path, "\n".join(lines) + "\n")
 
 
 def simulate(
@@ -283,7 +368,6 @@ def simulate(
     y, status, n_steps, n_rhs = solve_dense(
         rhs, 0.0, y0, t, p, rtol, rtol * 1e-2 if atol is None else atol, max_steps
     )
-    messages = {0: "ok", -1: "maximum number of steps exceeded", -2: "step size underflow"}
     th, om = y[:, :n], y[:, n:]
     ok = np.all(np.isfinite(y), axis=1)
     e = np.full(count, np.nan)
@@ -296,8 +380,7 @@ def simulate(
         th,
         om,
         e,
-        int(status),
-        messages.get(int(status), "failed"),
+        _STATUS_OF_CODE.get(int(status), SimulationStatus.FAILED),
         torque.is_passive,
         int(n_steps),
         int(n_rhs),

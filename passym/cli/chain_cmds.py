@@ -8,13 +8,12 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
-import numpy as np
 import typer
 from rich.table import Table
 
-from ..chains.coefficients import coefficients
+from ..chains.coefficients import KMC_UNITS
 from ..core.errors import InputError
 from ..core.files import write_atomic
 from ..core.units import to_si
@@ -31,9 +30,6 @@ from .parse import (
 if TYPE_CHECKING:
     from ..chains.design import Addition
     from ..chains.model import Chain
-    from ..chains.simulate import Trajectory
-
-_UNIT = {"M": "kg*m^2", "G": "kg*m"}
 
 
 @app.command()
@@ -48,53 +44,33 @@ def kmc(
     ),
 ) -> None:
     """Kinematically matched coefficients (KMCs) of a system, in SI (kg*m^2, kg*m)."""
-    from ..chains.independence import counts, independent_names, rank_check, relations
     from ..chains.io import load_chain
-    from ..chains.symbolic import symbolic_kmc
+    from ..chains.kmc_summary import kmc_summary
 
     chain = load_chain(file)
-    c = coefficients(chain)
-    values = c.kmc()
-    cnt = counts(chain.n, chain.has_off_axis)
-    rank = rank_check(chain.n, chain.has_off_axis)
-    expr = {k: str(v) for k, v in symbolic_kmc(chain).items()} if symbolic else None
-    data: dict[str, Any] = {
-        "file": str(file),
-        "name": chain.name,
-        "links": chain.n,
-        "gravity": chain.gravity,
-        "kmc": values,
-        "units": _UNIT,
-        "distinct": cnt["distinct"],
-        "independent": cnt["independent"],
-        "passive_ratios": cnt["passive_ratios"],
-        "independent_set": independent_names(chain.n, chain.has_off_axis),
-        "relations": relations(chain.n, chain.has_off_axis),
-        "numerical_check": rank.as_dict(),
-    }
-    if expr is not None:
-        data["symbolic"] = expr
+    summary = kmc_summary(chain, symbolic=symbolic)
     if json_out:
-        print_json(data)
+        print_json({"file": str(file), **summary.to_dict()})
         return
     table = Table(title=f"KMCs of {chain.name or file}")
     table.add_column("KMC")
     table.add_column("value")
     table.add_column("unit")
-    if symbolic:
+    if summary.symbolic is not None:
         table.add_column("expression")
-    for k, v in values.items():
-        row = [k, f"{v:.6g}", _UNIT[k[0]]]
-        if expr is not None:  # --symbolic
-            row.append(expr[k])
+    for k, v in summary.kmc.items():
+        row = [k, f"{v:.6g}", KMC_UNITS[k[0]]]
+        if summary.symbolic is not None:
+            row.append(summary.symbolic[k])
         table.add_row(*row)
     console.print(table)
+    cnt, rank = summary.counts, summary.numerical_check
     console.print(
         f"{cnt['distinct']} distinct coefficients; {cnt['independent']} independent quantities "
         f"decide the motion, {cnt['passive_ratios']} ratios decide passive motion "
         f"(numerical rank: {rank.rank_with_torque} with torque, {rank.rank_passive} passive)."
     )
-    for r in data["relations"]:
+    for r in summary.relations:
         console.print(f"  dependent: {r}", highlight=False)
 
 
@@ -120,13 +96,15 @@ def compare(
         raise InputError(str(b), "links", f"has {cb.n} links but {a} has {ca.n}")
     result = compare_chains(ca, cb, tol=tol, passive=not active)
     if json_out:
-        print_json({"a": str(a), "b": str(b), **result.as_dict()})
+        print_json({"a": str(a), "b": str(b), **result.to_dict()})
     else:
         table = Table(title=f"{ca.name or a}  vs  {cb.name or b}")
         for col in ("KMC", "A", "B", "rel. diff", "unit"):
             table.add_column(col)
         for r in result.rows:
-            table.add_row(r.name, f"{r.a:.6g}", f"{r.b:.6g}", f"{r.rel_diff:.3%}", _UNIT[r.name[0]])
+            table.add_row(
+                r.name, f"{r.a:.6g}", f"{r.b:.6g}", f"{r.rel_diff:.3%}", KMC_UNITS[r.name[0]]
+            )
         console.print(table)
         for note in result.notes:
             console.print(f"note: {note}", highlight=False)
@@ -215,9 +193,8 @@ def design(
     json_out: bool = typer.Option(False, "--json", help="Print JSON."),
 ) -> None:
     """Design physically different systems whose KMCs equal TARGET's."""
-    from ..chains.design import design_matched
-    from ..chains.independence import relations
-    from ..chains.io import load_chain, save_chain
+    from ..chains.design import DesignStatus, design_matched, save_designs
+    from ..chains.io import load_chain
 
     tgt = load_chain(target)
     if add_to is not None:
@@ -240,67 +217,24 @@ def design(
         max_last_length=last,
         round_to=_parse_round(round_to),
     )
-    files: list[str] = []
-    for i, d in enumerate(result.designs, start=1):
-        path = save_chain(
-            d.chain,
-            out / f"design_{i:02d}.toml",
-            comment=f"Designed by passym to match {target} (max KMC residual {d.max_residual:.2e})",
-        )
-        files.append(str(path))
-        if d.rounded is not None:
-            save_chain(
-                d.rounded,
-                out / f"design_{i:02d}_rounded.toml",
-                comment=f"Rounded; max KMC residual {d.rounded_max_residual:.2e}",
-            )
-    data: dict[str, Any] = {
-        "target": str(target),
-        "status": result.status,
-        "message": result.message,
-        "family_dimension": result.family_dimension,
-        "free_parameters": list(result.free_parameters),
-        "equations": list(result.equations),
-        "relations": relations(tgt.n, tgt.has_off_axis),
-        "designs": [
-            {
-                "file": f,
-                "max_residual": d.max_residual,
-                "residuals": d.residuals,
-                "rounded_max_residual": d.rounded_max_residual,
-                "masses": _masses(d.chain),
-            }
-            for f, d in zip(files, result.designs, strict=True)
-        ],
-    }
-    if result.closest is not None:
-        data["closest"] = {
-            "residuals": result.closest.residuals,
-            "masses": _masses(result.closest.chain),
-        }
-    write_atomic(out / "design.json", __import__("json").dumps(data, indent=2))
+    result = save_designs(result, out, str(target))
     if json_out:
-        print_json(data)
+        print_json({"target": str(target), **result.to_dict()})
     else:
         console.print(f"{result.status}: {result.message}", highlight=False)
-        for f, d in zip(files, result.designs, strict=True):
+        for d in result.designs:
             extra = f", rounded: {d.rounded_max_residual:.2e}" if d.rounded is not None else ""
-            console.print(f"  {f}: max KMC residual {d.max_residual:.2e}{extra}", highlight=False)
+            console.print(
+                f"  {d.file}: max KMC residual {d.max_residual:.2e}{extra}", highlight=False
+            )
         if result.closest is not None:
             console.print(
                 "closest attempt residuals: "
                 + ", ".join(f"{k} {v:.2e}" for k, v in result.closest.residuals.items()),
                 highlight=False,
             )
-    if result.status == "infeasible":
+    if result.status == DesignStatus.INFEASIBLE:
         raise typer.Exit(1)
-
-
-def _masses(chain: Chain) -> list[list[dict[str, float]]]:
-    return [
-        [{"mass_kg": p.mass, "along_m": p.along, "across_m": p.across} for p in link.masses]
-        for link in chain.links
-    ]
 
 
 def _design_device(
@@ -313,8 +247,8 @@ def _design_device(
     out: Path,
     json_out: bool,
 ) -> None:
-    from ..chains.design import design_additions
-    from ..chains.io import load_chain, save_chain
+    from ..chains.design import AdditionStatus, design_additions, save_device
+    from ..chains.io import load_chain
 
     existing = load_chain(add_to)
     if not add:
@@ -322,39 +256,19 @@ def _design_device(
     additions = _parse_additions(add, existing.n)
     cap = to_si(max_added, "mass", source="--max-added") if max_added else None
     r = design_additions(existing, tgt, additions, max_added=cap, up_to_scale=up_to_scale)
-    path = save_chain(
-        r.chain,
-        out / "device.toml",
-        comment=f"{add_to} plus added masses to match {target} ({r.status})",
-    )
-    data: dict[str, Any] = {
-        "target": str(target),
-        "existing": str(add_to),
-        "status": r.status,
-        "message": r.message,
-        "total_added_kg": r.total_added,
-        "scale": r.scale,
-        "added": [
-            None if a is None else {"link": ad.link + 1, "mass_kg": a.mass, "along_m": a.along}
-            for ad, a in zip(additions, r.added, strict=True)
-        ],
-        "residuals": r.residuals,
-        "file": str(path),
-    }
-    write_atomic(out / "device.json", __import__("json").dumps(data, indent=2))
+    r = save_device(r, out, existing=str(add_to), target=str(target))
     if json_out:
-        print_json(data)
+        print_json({"target": str(target), "existing": str(add_to), **r.to_dict()})
     else:
         console.print(f"{r.status}: {r.message}", highlight=False)
-        for item in data["added"]:
-            if item:
+        for ad, m in zip(r.additions, r.added, strict=True):
+            if m is not None:
                 console.print(
-                    f"  add {item['mass_kg'] * 1e3:.4g} g on link {item['link']} at "
-                    f"{item['along_m'] * 100:.4g} cm",
+                    f"  add {m.mass * 1e3:.4g} g on link {ad.link + 1} at {m.along * 100:.4g} cm",
                     highlight=False,
                 )
-        console.print(f"  written {path}", highlight=False)
-    if r.status != "ok":
+        console.print(f"  written {r.file}", highlight=False)
+    if r.status != AdditionStatus.OK:
         raise typer.Exit(1)
 
 
@@ -392,9 +306,8 @@ def simulate(
     json_out: bool = typer.Option(False, "--json", help="Print JSON."),
 ) -> None:
     """Simulate one or several systems from the same initial state and overlay them."""
-    from ..chains.frequencies import dominant_frequency, small_angle_frequencies
     from ..chains.io import load_chain
-    from ..chains.simulate import simulate as run_simulation
+    from ..chains.simulation_set import simulate_systems
 
     chains = [load_chain(f) for f in files]
     n = chains[0].n
@@ -408,61 +321,33 @@ def simulate(
             vals *= n
         if len(vals) != n:
             raise InputError(name, "", f"give {n} values (one per link), got {len(vals)}")
-    om0 = om0 if len(om0) == n else om0 * n
     dur = to_si(duration, "time", source="--duration")
     hz = to_si(rate, "frequency", source="--rate")
     if dur <= 0 or hz <= 0:
         raise InputError("--duration/--rate", "", "must be positive")
     if not 0 < rtol < 1:
         raise InputError("--rtol", "", f"must be between 0 and 1, got {rtol}")
-    tm = torque_model(torque, n)
-    trajs = [
-        run_simulation(
-            c, th0, om0, duration=dur, rate=hz, torque=tm, rtol=rtol, name=c.name or f.stem
-        )
-        for f, c in zip(files, chains, strict=True)
-    ]
-    results = []
-    for f, c, tr in zip(files, chains, trajs, strict=True):
-        entry = {
-            "file": str(f),
-            "name": tr.name,
-            "status": tr.message,
-            "samples": int(tr.t.size),
-            "dominant_frequency_hz": [dominant_frequency(tr.theta[:, i], hz) for i in range(n)],
-            "small_angle_frequencies_hz": small_angle_frequencies(coefficients(c)).tolist(),
-            "energy_drift": tr.energy_drift if tm.is_passive else None,
-            "energy_drift_units": "J",
-            "max_angle_diff_vs_first_rad": float(np.nanmax(np.abs(tr.theta - trajs[0].theta))),
-        }
-        if out is not None:
-            path = (
-                out
-                if len(files) == 1
-                else out.with_name(f"{out.stem}_{f.stem}{out.suffix or '.csv'}")
-            )
-            _write_csv(path, tr)
-            entry["csv"] = str(path)
-        results.append(entry)
+    result = simulate_systems(
+        chains,
+        th0,
+        om0,
+        duration=dur,
+        rate=hz,
+        torque=torque_model(torque, n),
+        rtol=rtol,
+        names=[c.name or f.stem for f, c in zip(files, chains, strict=True)],
+        sources=[str(f) for f in files],
+    )
+    if out is not None:
+        result = result.write_csvs(out)
     if plot is not None:
-        from ..plots.chains import overlay_figure
+        from ..plots.chains import overlay_figure, to_png
 
-        fig = overlay_figure(trajs, title="Overlay from the same initial state")
+        fig = overlay_figure(result.trajectories, title="Overlay from the same initial state")
         plot.parent.mkdir(parents=True, exist_ok=True)
-        import io
-
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", dpi=120)
-        write_atomic(plot, buf.getvalue())
-    data = {
-        "systems": results,
-        "passive": tm.is_passive,
-        "rtol": rtol,
-        "duration_s": dur,
-        "rate_hz": hz,
-    }
+        write_atomic(plot, to_png(fig, dpi=120))
     if json_out:
-        print_json(data)
+        print_json(result.to_dict())
         return
     table = Table(title="Simulation")
     for col in (
@@ -474,7 +359,7 @@ def simulate(
         "max |Δθ| vs first (rad)",
     ):
         table.add_column(col)
-    for e in results:
+    for e in result.to_dict()["systems"]:
         table.add_row(
             e["name"],
             e["status"],
@@ -484,13 +369,3 @@ def simulate(
             f"{e['max_angle_diff_vs_first_rad']:.2e}",
         )
     console.print(table)
-
-
-def _write_csv(path: Path, tr: Trajectory) -> None:
-    n = tr.theta.shape[1]
-    header = ",".join(
-        ["t"] + [f"theta{i + 1}" for i in range(n)] + [f"omega{i + 1}" for i in range(n)]
-    )
-    rows = np.column_stack((tr.t, tr.theta, tr.omega))
-    lines = [header] + [",".join(f"{v:.12g}" for v in row) for row in rows]
-    write_atomic(path, "\n".join(lines) + "\n")

@@ -33,7 +33,7 @@ def kmc(
     w = load_walker(file)
     data = walker_kmc(w)
     ma = matching_analysis(w)
-    data["matching"] = ma.as_dict()
+    data["matching"] = ma.to_dict()
     if json_out:
         print_json({"file": str(file), **data})
         return
@@ -87,7 +87,7 @@ def compare(
     wa, wb = load_walker(a), load_walker(b)
     result = compare_walkers(wa, wb, tol=tol, passive=not active)
     if json_out:
-        print_json({"a": str(a), "b": str(b), **result.as_dict()})
+        print_json({"a": str(a), "b": str(b), **result.to_dict()})
     else:
         table = Table(title=f"{wa.name or a}  vs  {wb.name or b}")
         for col in ("KMC", "A", "B", "rel. diff", "unit"):

@@ -16,14 +16,12 @@ import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from importlib.resources import files
 from itertools import combinations
 from pathlib import Path
 from typing import Any, ClassVar, cast
 
 import numpy as np
 import sympy as sp
-from scipy.optimize import least_squares
 from scipy.special import ellipk
 
 from ..chains.coefficients import coefficients
@@ -31,13 +29,19 @@ from ..chains.compare import compare_chains
 from ..chains.design import design_matched
 from ..chains.frequencies import dominant_frequency, small_angle_frequencies
 from ..chains.independence import counts, rank_check, relations
-from ..chains.io import load_chain, save_chain
+from ..chains.io import save_chain
 from ..chains.model import Chain
+from ..chains.printed import (
+    TYPO_TOL,
+    PrintedTable,
+    TypoDiagnosis,
+    kmc_rel_diff,
+    load_printed_tables,
+    typo_diagnosis,
+)
 from ..chains.simulate import Trajectory, simulate
 from ..chains.symbolic import substitutions, symbolic_kmc
 from ..chains.torques import PASSIVE, TorqueModel
-from ..core.files import read_toml
-from ..core.units import ureg
 from ..plots import chains as plots
 from .files import ChapterFiles, Progress
 from .html import Cell, Chapter, Markup, Section, bullet_list, code, escape, para, table
@@ -47,7 +51,6 @@ from .html import units as units_line
 DURATION = 12.0  # s, the thesis's double-pendulum trial length
 RATE = 50.0  # Hz, the thesis's camera frame rate
 CHECK_TOL = 0.01  # printed system vs its table
-TYPO_TOL = 0.005  # a single-parameter change must bring every KMC within this
 ROUND_TO = (1e-4, 1e-3)  # 0.1 g, 0.1 cm
 DESIGN_K, DESIGN_COUNT, DESIGN_SEED = 2, 3, 0
 VISCOUS = 5e-4  # N·m·s/rad, the same joint friction on every system
@@ -57,8 +60,6 @@ MEASURED_HZ, MEASURED_SPREAD, MODEL_BELOW = 0.88, 0.04, 0.06  # printed in the t
 TABLE_3_1 = {1: 2, 2: 5, 3: 9}  # printed; n = 4 follows the printed recursion
 
 G_CM2, G_CM = 1e7, 1e5  # kg·m² -> g·cm², kg·m -> g·cm
-# the package is installed as files, so this Traversable is a pathlib.Path
-EXAMPLES = cast(Path, files("passym") / "examples" / "chains")
 
 
 def _thesis_unit(name: str) -> tuple[float, str]:
@@ -67,65 +68,6 @@ def _thesis_unit(name: str) -> tuple[float, str]:
 
 def _thesis(name: str, si: float) -> float:
     return si * _thesis_unit(name)[0]
-
-
-# -- inputs ---------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class PrintedTable:
-    """One thesis table: its systems (as printed) and its printed KMC values (SI).
-
-    Attributes
-    ----------
-    key : str
-        Short name, e.g. ``"table3_2"`` (also the stem of the chapter's file names).
-    title : str
-        The table's title, e.g. ``"Table 3.2: ..."``.
-    files : tuple of str
-        The system files (in ``passym/examples/chains``), one per system.
-    systems : tuple of passym.chains.model.Chain
-        The systems, with their parameters as printed.
-    kmc : dict of str to float
-        The printed KMC values in SI units (``M…`` kg·m², ``G…`` kg·m).
-    """
-
-    key: str
-    title: str
-    files: tuple[str, ...]
-    systems: tuple[Chain, ...]
-    kmc: dict[str, float]
-
-    @property
-    def label(self) -> str:
-        """The table's name, e.g. "Table 3.2".
-
-        Returns
-        -------
-        str
-            The title up to its first colon.
-        """
-        return self.title.split(":")[0]
-
-
-def _printed_si(name: str, text: str) -> float:
-    unit = "kg*m**2" if name.startswith("M") else "kg*m"
-    return float(ureg.Quantity(text).to(unit).magnitude)
-
-
-def load_printed() -> list[PrintedTable]:
-    """Tables 3.2 and 3.3 from the bundled examples.
-
-    Returns
-    -------
-    list of PrintedTable
-        The tables of ``printed_tables.toml``, in file order, with their systems loaded.
-    """
-    data = read_toml(EXAMPLES / "printed_tables.toml")
-    out = []
-    for key, spec in data.items():
-        systems = tuple(load_chain(EXAMPLES / f) for f in spec["systems"])
-        kmc = {k: _printed_si(k, v) for k, v in spec["kmc"].items()}
-        out.append(PrintedTable(key, spec["title"], tuple(spec["systems"]), systems, kmc))
-    return out
 
 
 # -- output helpers -------------------------------------------------------------------------
@@ -193,253 +135,6 @@ def _expr_html(expr: sp.Expr) -> Markup:
     s = re.sub(r"\^(\d+)", r"<sup>\1</sup>", s)
     s = re.sub(r"([A-Za-z]+)_([0-9,]+)", r"\1<sub>\2</sub>", s)
     return Markup(s)
-
-
-# -- physical parameters (for the typo diagnosis) -------------------------------------------
-@dataclass(frozen=True)
-class Param:
-    """A printed parameter: mass ``m`` / position ``l`` of mass p on link i, or length ``L``.
-
-    Attributes
-    ----------
-    kind : str
-        ``"m"`` (a point mass), ``"l"`` (its distance from the link's pivot) or ``"L"``
-        (a link's length).
-    link : int
-        Link index i (0-based).
-    index : int
-        Index p of the point mass on its link (0-based); unused for ``"L"``.
-    """
-
-    kind: str
-    link: int
-    index: int = 0
-
-    @property
-    def label(self) -> str:
-        """Thesis notation: m11, l12, l1.
-
-        Returns
-        -------
-        str
-            The parameter's name with 1-based link (and mass) numbers.
-        """
-        if self.kind == "L":
-            return f"l{self.link + 1}"
-        return f"{self.kind}{self.link + 1}{self.index + 1}"
-
-    @property
-    def unit(self) -> tuple[float, str]:
-        """The thesis's unit of the parameter.
-
-        Returns
-        -------
-        tuple of (float, str)
-            Factor from SI and the unit's name: ``(1e3, "g")`` for masses, ``(1e2, "cm")``
-            for positions and lengths.
-        """
-        return (1e3, "g") if self.kind == "m" else (1e2, "cm")
-
-
-def physical_parameters(chain: Chain) -> list[Param]:
-    """Every mass, mass position and link length of ``chain`` (the last link's length excluded).
-
-    Parameters
-    ----------
-    chain : passym.chains.model.Chain
-        The system.
-
-    Returns
-    -------
-    list of Param
-        Per link, each point mass and its position, then the lengths of all links but the
-        last.
-    """
-    out = []
-    for i, link in enumerate(chain.links):
-        for p in range(len(link.masses)):
-            out += [Param("m", i, p), Param("l", i, p)]
-    out += [Param("L", i) for i in range(chain.n - 1)]
-    return out
-
-
-def get_param(chain: Chain, prm: Param) -> float:
-    """The value of one physical parameter of ``chain``.
-
-    Parameters
-    ----------
-    chain : passym.chains.model.Chain
-        The system.
-    prm : Param
-        The parameter.
-
-    Returns
-    -------
-    float
-        Its value in SI units (kg for a mass, m for a position or a length).
-    """
-    link = chain.links[prm.link]
-    if prm.kind == "L":
-        # "L" parameters exist only for the links that have a length (all but the last)
-        return float(cast(float, link.length))
-    q = link.masses[prm.index]
-    return q.mass if prm.kind == "m" else q.along
-
-
-def set_param(chain: Chain, prm: Param, value: float, name: str | None = None) -> Chain:
-    """A copy of ``chain`` with one parameter changed.
-
-    Parameters
-    ----------
-    chain : passym.chains.model.Chain
-        The system.
-    prm : Param
-        The parameter to change.
-    value : float
-        Its new value in SI units (kg or m).
-    name : str, optional
-        Name of the copy; default ``chain.name``.
-
-    Returns
-    -------
-    passym.chains.model.Chain
-        The changed copy (``chain`` is not modified).
-    """
-    links = list(chain.links)
-    link = links[prm.link]
-    if prm.kind == "L":
-        links[prm.link] = replace(link, length=value)
-    else:
-        masses = list(link.masses)
-        field_ = "mass" if prm.kind == "m" else "along"
-        masses[prm.index] = replace(masses[prm.index], **{field_: value})
-        links[prm.link] = replace(link, masses=tuple(masses))
-    return replace(chain, links=tuple(links), name=chain.name if name is None else name)
-
-
-def kmc_rel_diff(chain: Chain, printed: dict[str, float]) -> dict[str, float]:
-    """Signed relative difference (computed − printed) / |printed| of every printed KMC.
-
-    Parameters
-    ----------
-    chain : passym.chains.model.Chain
-        The system whose KMCs are computed.
-    printed : dict of str to float
-        Printed KMC values in SI units (``M…`` kg·m², ``G…`` kg·m).
-
-    Returns
-    -------
-    dict of str to float
-        The relative difference (dimensionless) of each KMC of ``printed``.
-    """
-    kmc = coefficients(chain).kmc()
-    return {k: (kmc[k] - v) / abs(v) for k, v in printed.items()}
-
-
-def _bounds(chain: Chain, prm: Param, v0: float) -> tuple[float, float]:
-    if prm.kind == "m":
-        return 1e-9, max(20 * v0, 2 * chain.total_mass)
-    scale = max(
-        [link.length or 0.0 for link in chain.links]
-        + [q.along for link in chain.links for q in link.masses]
-    )
-    return (1e-9 if prm.kind == "L" else 0.0), max(20 * v0, 3 * scale)
-
-
-def best_single_change(chain: Chain, prm: Param, printed: dict[str, float]) -> tuple[float, float]:
-    """(value, max |rel. residual|) of the one value of ``prm`` that best fits ``printed``.
-
-    1-D bounded least squares on the relative residuals of every printed KMC; KMCs are
-    quadratic in a parameter, so several starts guard against a local minimum.
-
-    Parameters
-    ----------
-    chain : passym.chains.model.Chain
-        The system as printed.
-    prm : Param
-        The parameter that is varied.
-    printed : dict of str to float
-        Printed KMC values in SI units (``M…`` kg·m², ``G…`` kg·m).
-
-    Returns
-    -------
-    tuple of (float, float)
-        The best value of ``prm`` (SI: kg or m) and the largest |relative residual| of the
-        KMCs with it (dimensionless); the printed value if no start improves on it.
-    """
-    v0 = get_param(chain, prm)
-    lo, hi = _bounds(chain, prm, v0)
-
-    def res(x: np.ndarray) -> np.ndarray:
-        """Relative KMC residuals with ``prm`` set to ``x[0]``.
-
-        Parameters
-        ----------
-        x : numpy.ndarray, shape (1,)
-            The parameter's value (SI: kg or m).
-
-        Returns
-        -------
-        numpy.ndarray
-            (computed − printed) / |printed| of every printed KMC (dimensionless).
-        """
-        return np.array(list(kmc_rel_diff(set_param(chain, prm, float(x[0])), printed).values()))
-
-    best = (v0, float(np.max(np.abs(res(np.array([v0]))))))
-    cost = float(np.sum(res(np.array([v0])) ** 2))
-    for f in (1.0, 0.25, 3.0, 10.0):
-        x0 = float(np.clip(v0 * f, lo + 1e-12, hi - 1e-12))
-        sol = least_squares(res, [x0], bounds=([lo], [hi]), xtol=1e-14, ftol=1e-14, gtol=1e-14)
-        c = float(np.sum(sol.fun**2))
-        if c < cost:
-            cost, best = c, (float(sol.x[0]), float(np.max(np.abs(sol.fun))))
-    return best
-
-
-def typo_diagnosis(
-    chain: Chain, printed: dict[str, float], tol: float = TYPO_TOL
-) -> dict[str, Any]:
-    """For each single physical parameter, the value that best reproduces the printed KMCs.
-
-    Returns ``{"candidates": [...], "fixes": [...]}``; a fix brings every KMC within ``tol``.
-    Values are in the thesis's units (g, cm).
-
-    Parameters
-    ----------
-    chain : passym.chains.model.Chain
-        The system as printed.
-    printed : dict of str to float
-        Printed KMC values in SI units (``M…`` kg·m², ``G…`` kg·m).
-    tol : float, optional
-        Largest |relative residual| (dimensionless) a fix may leave on any KMC.
-
-    Returns
-    -------
-    dict of str to object
-        ``tolerance`` (``tol``); ``candidates``, one record per parameter sorted by
-        ``max_rel_residual`` (``parameter``, ``kind``, 1-based ``link`` and ``index``,
-        ``unit``, ``printed`` and best ``value`` in g or cm, ``max_rel_residual``,
-        ``fixes``); and ``fixes``, the candidates within ``tol``.
-    """
-    cands: list[dict[str, Any]] = []
-    for prm in physical_parameters(chain):
-        value, worst = best_single_change(chain, prm, printed)
-        f, unit = prm.unit
-        cands.append(
-            {
-                "parameter": prm.label,
-                "kind": prm.kind,
-                "link": prm.link + 1,
-                "index": prm.index + 1,
-                "unit": unit,
-                "printed": round(get_param(chain, prm) * f, 9),
-                "value": value * f,
-                "max_rel_residual": worst,
-                "fixes": worst <= tol,
-            }
-        )
-    cands.sort(key=lambda c: c["max_rel_residual"])
-    return {"tolerance": tol, "candidates": cands, "fixes": [c for c in cands if c["fixes"]]}
 
 
 # -- simulation helpers ---------------------------------------------------------------------
@@ -660,7 +355,9 @@ def _symbolic_table(out: Out, tab: PrintedTable, summary: dict[str, Any]) -> Mar
 
 
 # -- (b) check against the tables and the typo diagnosis --------------------------------------
-def section_check(out: Out, tables: list[PrintedTable]) -> tuple[Section, dict[str, Any]]:
+def section_check(
+    out: Out, tables: list[PrintedTable]
+) -> tuple[Section, dict[str, Any], dict[str, TypoDiagnosis]]:
     """Check each printed system against its table's printed KMCs and diagnose typos.
 
     Parameters
@@ -672,10 +369,10 @@ def section_check(out: Out, tables: list[PrintedTable]) -> tuple[Section, dict[s
 
     Returns
     -------
-    tuple of (Section, dict of str to object)
-        The section and its summary: ``checks`` (per system: relative differences, the
-        worst KMC, within 1 %?) and ``typo_diagnosis`` (per failing system, see
-        :func:`typo_diagnosis`).
+    tuple of (Section, dict of str to object, dict of str to TypoDiagnosis)
+        The section, its summary (``checks``: per system, relative differences, the worst
+        KMC, within 1 %?; ``typo_diagnosis``: per failing system, see
+        :func:`passym.chains.printed.typo_diagnosis`) and the diagnoses by system name.
     """
     out.progress("chains: checking printed systems against their tables")
     sec = Section("Printed systems against their tables", id="chains-check")
@@ -709,14 +406,15 @@ def section_check(out: Out, tables: list[PrintedTable]) -> tuple[Section, dict[s
     )
     sec.add(out.csv_note("printed_check.csv"))
     failing = [(tab, c) for tab in tables for c in tab.systems if not checks[c.name]["within_1pct"]]
-    sub, diag = _typo_section(out, failing)
+    sub, diagnoses = _typo_section(out, failing)
     sec.subsections.append(sub)
-    return sec, {"checks": checks, "typo_diagnosis": diag}
+    diag = {name: d.to_dict() for name, d in diagnoses.items()}
+    return sec, {"checks": checks, "typo_diagnosis": diag}, diagnoses
 
 
 def _typo_section(
     out: Out, failing: list[tuple[PrintedTable, Chain]]
-) -> tuple[Section, dict[str, Any]]:
+) -> tuple[Section, dict[str, TypoDiagnosis]]:
     out.progress("chains: typo diagnosis")
     sec = Section("Typo diagnosis", id="chains-typo")
     sec.add(
@@ -734,12 +432,13 @@ def _typo_section(
             f"{100 * TYPO_TOL:g} % is reported as a likely typo."
         )
     )
-    diag, csv_rows = {}, []
+    diag: dict[str, TypoDiagnosis] = {}
+    csv_rows: list[list[object]] = []
     if not failing:
         sec.add(para("Every printed system reproduces its table; nothing to diagnose."))
     for tab, c in failing:
-        d = typo_diagnosis(c, tab.kmc)
-        diag[c.name] = d
+        diag[c.name] = typo_diagnosis(c, tab.kmc)
+        d = diag[c.name].to_dict()
         rows = [
             [
                 x["parameter"],
@@ -804,33 +503,6 @@ def _typo_section(
     )
     sec.add(out.csv_note("typo_diagnosis.csv"))
     return sec, diag
-
-
-def corrected_system(chain: Chain, diag: dict[str, Any]) -> Chain | None:
-    """``chain`` with its diagnosed typo fixed (value rounded to the printed 0.1 g / 0.1 cm).
-
-    Parameters
-    ----------
-    chain : passym.chains.model.Chain
-        The system as printed.
-    diag : dict of str to object
-        Its :func:`typo_diagnosis`.
-
-    Returns
-    -------
-    passym.chains.model.Chain or None
-        The system with the first fix applied, named after the fix; None if no single
-        change fixes it.
-    """
-    if not diag.get("fixes"):
-        return None
-    fx = diag["fixes"][0]
-    prm = Param(fx["kind"], fx["link"] - 1, fx["index"] - 1)
-    f, unit = prm.unit
-    value = round(fx["value"], 1)
-    return set_param(
-        chain, prm, value / f, name=f"{chain.name} corrected ({fx['parameter']} = {value:g} {unit})"
-    )
 
 
 # -- (c) pairwise comparison ----------------------------------------------------------------
@@ -973,7 +645,7 @@ def section_independence(out: Out) -> tuple[Section, list[dict[str, Any]]]:
                     "off_axis": off,
                     "table_3_1": _table_3_1(n) if not off else None,
                     **c,
-                    **rc.as_dict(),
+                    **rc.to_dict(),
                     "agree": agree,
                     "relations": rel,
                 }
@@ -1773,7 +1445,7 @@ def build(out_root: Path, progress: Progress | None = None) -> Chapter:
         pairwise comparison, independence, designs, simulations, frequencies, friction).
     """
     out = Out(Path(out_root), progress or (lambda _msg: None))
-    tables = load_printed()
+    tables = load_printed_tables()
     t32, t33 = (next(t for t in tables if t.key == k) for k in ("table3_2", "table3_3"))
     chapter = Section("Rotating chains (thesis §3.1)", [_overview()], id="chains")
     summary: dict[str, Any] = {"tables": {}}
@@ -1781,13 +1453,13 @@ def build(out_root: Path, progress: Progress | None = None) -> Chapter:
         sec, s = section_table(out, tab, tab.title)
         chapter.subsections.append(sec)
         summary["tables"][tab.key] = s
-    sec, s = section_check(out, tables)
+    sec, s, diagnoses = section_check(out, tables)
     chapter.subsections.append(sec)
     summary.update(s)
     corrected = {}
-    for name, diag in s["typo_diagnosis"].items():
+    for name, diagnosis in diagnoses.items():
         chain = next(c for t in tables for c in t.systems if c.name == name)
-        fixed = corrected_system(chain, diag)
+        fixed = diagnosis.corrected(chain)
         if fixed is not None:
             corrected[name] = fixed
             slugname = next(

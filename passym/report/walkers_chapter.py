@@ -906,7 +906,7 @@ def section_matching(
                 ma.slack,
             ]
         )
-        summary[key] = ma.as_dict()
+        summary[key] = ma.to_dict()
     sec.add(
         out.table(
             "matching_analysis.csv",
@@ -1573,7 +1573,7 @@ def section_compare(
         )
     )
     summary = {
-        "kmc": {"exact": ce.as_dict(), "near": cn.as_dict()},
+        "kmc": {"exact": ce.to_dict(), "near": cn.to_dict()},
         "max_walk_difference": {"exact": d_exact, "near": d_near},
         "table3_5": {
             "printed_pct": PRINTED_TABLE_3_5,

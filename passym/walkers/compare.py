@@ -18,36 +18,20 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..chains.compare import best_common_scale, rel_diff
+from typing_extensions import override
+
+from ..chains.coefficients import KMC_UNITS
+from ..chains.compare import KmcDiff, kmc_differences, kmc_rows_dict, rel_diff
+from ..core.results import Result
 from .kmc import has_off_axis, independent_names, kmc_values, relation_residuals
 from .model import Walker
 
-
-@dataclass(frozen=True)
-class WalkerKmcDiff:
-    """One coefficient of a :class:`WalkerComparison`.
-
-    Attributes
-    ----------
-    name : str
-        Coefficient name, e.g. ``"L.M1,1"`` (see :func:`passym.walkers.kmc.coefficient_names`).
-    a, b : float
-        Its values for walkers A and B (kg·m² for M, kg·m for G; B unscaled, G without g).
-    rel_diff : float
-        Relative difference after gravity folding and B's common scale (dimensionless).
-    independent : bool
-        Whether the coefficient belongs to :func:`passym.walkers.kmc.independent_names`.
-    """
-
-    name: str
-    a: float
-    b: float
-    rel_diff: float
-    independent: bool
+#: One coefficient of a :class:`WalkerComparison` (B unscaled, G without g): the chains' row.
+WalkerKmcDiff = KmcDiff
 
 
-@dataclass(frozen=True)
-class WalkerComparison:
+@dataclass(frozen=True, repr=False)
+class WalkerComparison(Result):
     """Outcome of :func:`compare_walkers`; ``b`` values are reported before scaling.
 
     Attributes
@@ -95,16 +79,8 @@ class WalkerComparison:
         cands = [(r.rel_diff, r.name) for r in self.rows] + [(self.slope_rel_diff, "slope")]
         return max(cands, key=lambda c: c[0])[1]
 
-    def as_dict(self) -> dict[str, Any]:
-        """JSON-ready form, with the units of the M and G coefficients.
-
-        Returns
-        -------
-        dict of str to Any
-            The fields, ``worst``, ``slope`` (``a``, ``b`` in rad and ``rel_diff``),
-            ``units`` and ``kmc`` (per coefficient ``a``, ``b``, ``rel_diff``,
-            ``independent``).
-        """
+    @override
+    def to_dict(self) -> dict[str, Any]:
         return {
             "matched": self.matched,
             "scale": self.scale,
@@ -118,17 +94,10 @@ class WalkerComparison:
                 "rel_diff": self.slope_rel_diff,
                 "unit": "rad",
             },
-            "units": {"M": "kg*m^2", "G": "kg*m"},
-            "kmc": {
-                r.name: {"a": r.a, "b": r.b, "rel_diff": r.rel_diff, "independent": r.independent}
-                for r in self.rows
-            },
+            "units": KMC_UNITS,
+            "kmc": kmc_rows_dict(self.rows),
             "notes": list(self.notes),
         }
-
-
-def _partner_of(name: str) -> str | None:
-    return name[:-1] if name.endswith(("s", "c")) else None
 
 
 def compare_walkers(
@@ -162,29 +131,19 @@ def compare_walkers(
         raise ValueError(f"tol must be a non-negative number, got {tol}")
     off = has_off_axis(a) or has_off_axis(b)
     ka, kb = kmc_values(a, off), kmc_values(b, off)
-    notes: list[str] = []
-    kb_eff = dict(kb)
-    if a.gravity != b.gravity:
-        for k in kb_eff:
-            if ".G" in k:
-                kb_eff[k] *= b.gravity / a.gravity
-        notes.append(f"gravity differs (A {a.gravity:g}, B {b.gravity:g} m/s^2): G compared as g*G")
-    names = list(ka)
-    scale = best_common_scale(ka, kb_eff, names) if passive else 1.0
+    scale, rows, notes = kmc_differences(
+        ka,
+        kb,
+        gravity_a=a.gravity,
+        gravity_b=b.gravity,
+        is_gravity=lambda k: ".G" in k,
+        passive=passive,
+        independent=set(independent_names(off)),
+    )
     if passive:
         notes.append(
             "passive walkers: B's coefficients scaled by the best common factor before matching"
         )
-    indep = set(independent_names(off))
-    rows = []
-    for k in names:
-        bs = kb_eff[k] * scale
-        p = _partner_of(k)
-        if p is not None:
-            d = rel_diff(ka[k], bs, math.hypot(ka[p], ka[k]), math.hypot(kb_eff[p] * scale, bs))
-        else:
-            d = rel_diff(ka[k], bs)
-        rows.append(WalkerKmcDiff(k, ka[k], kb[k], d, k in indep))
     slope_d = rel_diff(a.slope, b.slope)
     if slope_d > 0:
         notes.append(
@@ -205,6 +164,6 @@ def compare_walkers(
         a.slope,
         b.slope,
         slope_d,
-        tuple(rows),
+        rows,
         tuple(notes),
     )
