@@ -72,13 +72,7 @@ class ChainCoefficients:
 
     @property
     def n(self) -> int:
-        """Number of links.
-
-        Returns
-        -------
-        int
-            Length of ``Gs``.
-        """
+        """Number of links."""
         return int(self.Gs.shape[0])
 
     def packed(self) -> FloatArray:

@@ -200,24 +200,12 @@ class Chain:
 
     @property
     def n(self) -> int:
-        """Number of links (degrees of freedom).
-
-        Returns
-        -------
-        int
-            ``len(links)``.
-        """
+        """Number of links (degrees of freedom)."""
         return len(self.links)
 
     @property
     def total_mass(self) -> float:
-        """Total mass of the chain (kg).
-
-        Returns
-        -------
-        float
-            Sum of every link's own mass (kg).
-        """
+        """Total mass of the chain (kg)."""
         return sum(link.own_mass for link in self.links)
 
     def mass_beyond(self, i: int) -> float:
@@ -237,11 +225,5 @@ class Chain:
 
     @property
     def has_off_axis(self) -> bool:
-        """True when any point mass sits off its link's axis.
-
-        Returns
-        -------
-        bool
-            Whether some point mass has ``across != 0``.
-        """
+        """True when any point mass sits off its link's axis."""
         return any(p.across != 0.0 for link in self.links for p in link.masses)

@@ -60,13 +60,7 @@ class PrintedTable:
 
     @property
     def label(self) -> str:
-        """The table's name, e.g. "Table 3.2".
-
-        Returns
-        -------
-        str
-            The title up to its first colon.
-        """
+        """The table's name, e.g. "Table 3.2"."""
         return self.title.split(":")[0]
 
 
@@ -126,14 +120,7 @@ class Param:
 
     @property
     def unit(self) -> tuple[float, str]:
-        """The thesis's unit of the parameter.
-
-        Returns
-        -------
-        tuple of (float, str)
-            Factor from SI and the unit's name: ``(1e3, "g")`` for masses, ``(1e2, "cm")``
-            for positions and lengths.
-        """
+        """Factor from SI and the thesis's unit: ``(1e3, "g")`` for masses, ``(1e2, "cm")`` else."""
         return (1e3, "g") if self.kind == "m" else (1e2, "cm")
 
 

@@ -65,14 +65,7 @@ class TorqueModel:
 
     @property
     def is_passive(self) -> bool:
-        """True when no torque of any kind is applied.
-
-        Returns
-        -------
-        bool
-            Whether every friction, drag and actuator value is zero (``frequency`` and
-            ``phase`` alone apply nothing).
-        """
+        """True when no torque of any kind is applied."""
         return not any(
             any(v != 0 for v in getattr(self, f))
             for f in ("viscous", "coulomb", "drag", "constant", "amplitude")

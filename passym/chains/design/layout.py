@@ -63,13 +63,7 @@ class Parameter:
 
     @property
     def name(self) -> str:
-        """The parameter's name, 1-based.
-
-        Returns
-        -------
-        str
-            E.g. ``"m1,2"`` for mass 2 on link 1.
-        """
+        """The parameter's name, 1-based, e.g. ``"m1,2"`` for mass 2 on link 1."""
         return f"{self.kind}{self.link + 1},{self.index + 1}"
 
 

@@ -87,13 +87,7 @@ class Design(Result):
 
     @property
     def rounded_max_residual(self) -> float | None:
-        """The largest residual of the rounded design.
-
-        Returns
-        -------
-        float or None
-            ``max(rounded_residuals)``; ``None`` without a rounded design.
-        """
+        """The largest residual of the rounded design (None without one)."""
         return max(self.rounded_residuals.values()) if self.rounded_residuals else None
 
     @override
