@@ -154,7 +154,7 @@ def reduced_parameters(chain: Chain) -> tuple[FloatArray, FloatArray, FloatArray
     Parameters
     ----------
     chain : Chain
-        The chain.
+        Any chain, on or off axis, with or without rods.
 
     Returns
     -------
@@ -186,7 +186,7 @@ def coefficients(chain: Chain) -> ChainCoefficients:
     Parameters
     ----------
     chain : Chain
-        The chain.
+        Any chain; its gravity is carried along, not folded into G.
 
     Returns
     -------
@@ -211,7 +211,7 @@ def kmc_values(chain: Chain) -> dict[str, float]:
     Parameters
     ----------
     chain : Chain
-        The chain.
+        Any chain; the partners are listed only when a mass sits off axis.
 
     Returns
     -------

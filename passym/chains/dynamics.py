@@ -3,6 +3,11 @@
 All kernels take the coefficient arrays of :class:`~passym.chains.coefficients.ChainCoefficients`
 (never the masses), so two systems with equal KMCs evaluate to bit-identical right-hand sides.
 They are ``numba.njit(cache=True)`` functions, callable from Python and from other kernels.
+
+Their arguments, named alike everywhere: ``Mc``, ``Ms`` (n, n) the cosine (diagonal J_i) and
+antisymmetric sine inertia coefficients (kg·m²); ``Gs``, ``Gc`` (n,) the sine and cosine
+gravity coefficients (kg·m, without g); ``g`` (m/s²); ``theta`` (n,) absolute link angles from
+the downward vertical (rad); ``omega`` (n,) their rates (rad/s).
 """
 
 from __future__ import annotations
@@ -25,13 +30,8 @@ def mass_matrix(Mc: FloatArray, Ms: FloatArray, theta: FloatArray) -> FloatArray
 
     Parameters
     ----------
-    Mc : numpy.ndarray, shape (n, n)
-        Cosine coefficients, diagonal J_i (kg·m²), see
-        :class:`~passym.chains.coefficients.ChainCoefficients`.
-    Ms : numpy.ndarray, shape (n, n)
-        Antisymmetric sine coefficients (kg·m²).
-    theta : numpy.ndarray, shape (n,)
-        Absolute link angles from the downward vertical (rad).
+    Mc, Ms, theta : numpy.ndarray
+        See the module docstring.
 
     Returns
     -------
@@ -57,12 +57,8 @@ def velocity_matrix(Mc: FloatArray, Ms: FloatArray, theta: FloatArray) -> FloatA
 
     Parameters
     ----------
-    Mc : numpy.ndarray, shape (n, n)
-        Cosine coefficients (kg·m²).
-    Ms : numpy.ndarray, shape (n, n)
-        Antisymmetric sine coefficients (kg·m²).
-    theta : numpy.ndarray, shape (n,)
-        Absolute link angles from the downward vertical (rad).
+    Mc, Ms, theta : numpy.ndarray
+        See the module docstring.
 
     Returns
     -------
@@ -86,14 +82,8 @@ def gravity_vector(Gs: FloatArray, Gc: FloatArray, g: float, theta: FloatArray) 
 
     Parameters
     ----------
-    Gs : numpy.ndarray, shape (n,)
-        Sine gravity coefficients P_i (kg·m).
-    Gc : numpy.ndarray, shape (n,)
-        Cosine gravity coefficients Q_i (kg·m).
-    g : float
-        Gravitational acceleration (m/s²).
-    theta : numpy.ndarray, shape (n,)
-        Absolute link angles from the downward vertical (rad).
+    Gs, Gc, g, theta
+        See the module docstring.
 
     Returns
     -------
@@ -161,16 +151,8 @@ def accelerations(
 
     Parameters
     ----------
-    Mc, Ms : numpy.ndarray, shape (n, n)
-        Cosine and sine inertia coefficients (kg·m²).
-    Gs, Gc : numpy.ndarray, shape (n,)
-        Sine and cosine gravity coefficients (kg·m), without g.
-    g : float
-        Gravitational acceleration (m/s²).
-    theta : numpy.ndarray, shape (n,)
-        Absolute link angles from the downward vertical (rad).
-    omega : numpy.ndarray, shape (n,)
-        Absolute angular rates θ̇ (rad/s).
+    Mc, Ms, Gs, Gc, g, theta, omega
+        See the module docstring.
     torque : numpy.ndarray, shape (n,)
         Generalised torques T on the absolute angles (N·m), e.g. from
         :func:`passym.chains.torques.applied_torque`.

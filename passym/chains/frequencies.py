@@ -17,7 +17,7 @@ def equilibrium(c: ChainCoefficients) -> NDArray[np.float64]:
     Parameters
     ----------
     c : ChainCoefficients
-        The chain's coefficients.
+        The chain's coefficients; only ``Gs`` and ``Gc`` matter.
 
     Returns
     -------
@@ -37,7 +37,7 @@ def small_angle_frequencies(c: ChainCoefficients) -> NDArray[np.float64]:
     Parameters
     ----------
     c : ChainCoefficients
-        The chain's coefficients.
+        The chain's coefficients (their gravity sets the stiffness K).
 
     Returns
     -------

@@ -217,7 +217,7 @@ def chain_to_dict(chain: Chain) -> dict[str, Any]:
     Parameters
     ----------
     chain : Chain
-        The chain.
+        The chain to write; rods and off-axis offsets are kept.
 
     Returns
     -------

@@ -155,18 +155,8 @@ def simulate_systems(
     ----------
     chains : sequence of Chain
         The chains, all with the same number of links.
-    theta0 : array_like, shape (n,) or scalar
-        Initial absolute link angles from the downward vertical (rad).
-    omega0 : array_like, shape (n,), scalar or None, default None
-        Initial rates (rad/s); ``None`` starts at rest.
-    duration : float
-        Simulated time (s).
-    rate : float
-        Sample rate (Hz).
-    torque : TorqueModel, default PASSIVE
-        Applied torques, the same on every chain.
-    rtol : float, default 1e-10
-        Relative tolerance of the integrator.
+    theta0, omega0, duration, rate, torque, rtol
+        As :func:`~passym.chains.simulate.simulate`, the same for every chain.
     names : sequence of str or None, default None
         Label of each run (default: the chains' names).
     sources : sequence of str or None, default None

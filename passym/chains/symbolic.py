@@ -80,7 +80,7 @@ def substitutions(chain: Chain) -> dict[sp.Symbol, float]:
     Parameters
     ----------
     chain : Chain
-        The chain.
+        The chain whose masses, positions and lengths the symbols stand for.
 
     Returns
     -------

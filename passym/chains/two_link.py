@@ -95,14 +95,19 @@ def lane_coefficients(p: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
 
     Parameters
     ----------
-    p : numpy.ndarray, shape (>= 29,)
-        Packed chain parameters (see :func:`passym.chains.simulate.pack`).
+    p : numpy.ndarray
+        Packed parameters (:func:`passym.chains.simulate.pack`) of a passive two-link chain.
 
     Returns
     -------
     numpy.ndarray, shape (8,)
         ``M1,1, M1,2, M1,2s, M2,2`` (kg m²) and ``g·G1, g·G1c, g·G2, g·G2c`` (N m), the
         order of :data:`LANE_ROWS`.
+
+    Raises
+    ------
+    ValueError
+        When ``p`` is not a passive two-link chain.
     """
     if not is_passive_two_link(p):
         raise ValueError("lane_coefficients needs a passive two-link chain")

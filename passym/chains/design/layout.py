@@ -28,7 +28,7 @@ def link_lengths(chain: Chain) -> tuple[float, ...]:
     Parameters
     ----------
     chain : Chain
-        The chain.
+        A chain; its last link needs no length.
 
     Returns
     -------

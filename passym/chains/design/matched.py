@@ -45,7 +45,7 @@ def point_masses(chain: Chain) -> list[list[dict[str, float]]]:
     Parameters
     ----------
     chain : Chain
-        The chain.
+        The chain (its rods are not point masses and are left out).
 
     Returns
     -------

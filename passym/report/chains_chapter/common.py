@@ -141,38 +141,6 @@ def verdict(ok: bool, yes: str = "within 1 %", no: str = "not within 1 %") -> Ce
     return Cell(yes if ok else no, "ok" if ok else "bad")
 
 
-def printed_cell(v: object) -> Cell:
-    """A cell of a value printed in the thesis (highlighted as printed).
-
-    Parameters
-    ----------
-    v : object
-        The value.
-
-    Returns
-    -------
-    Cell
-        The cell.
-    """
-    return Cell(v, "printed")
-
-
-def computed_cell(v: object) -> Cell:
-    """A cell of a value computed by passym (highlighted as computed).
-
-    Parameters
-    ----------
-    v : object
-        The value.
-
-    Returns
-    -------
-    Cell
-        The cell.
-    """
-    return Cell(v, "computed")
-
-
 def expr_html(expr: sp.Expr) -> Markup:
     """A sympy expression with sub/superscripts: ``l_11**2*m_11`` -> l₁₁²·m₁₁ in HTML.
 

@@ -16,7 +16,7 @@ from ...chains.printed import (
 from ...plots import chains as plots
 from ..html import Markup, Section, code, para, table
 from ..html import units as units_line
-from .common import DESIGN_COUNT, DESIGN_K, DESIGN_SEED, ROUND_TO, Out, params_rows
+from .common import DESIGN_COUNT, DESIGN_K, DESIGN_SEED, PARAM_HEADER, ROUND_TO, Out, params_rows
 
 
 # -- (e) designed alternatives ----------------------------------------------------------------
@@ -196,16 +196,7 @@ def section_designs(out: Out, sets: list[DesignSet]) -> tuple[Section, list[dict
     )
     out.csv(
         "designs.csv",
-        [
-            "design",
-            "version",
-            "link",
-            "mass",
-            "mass (g)",
-            "position",
-            "from pivot (cm)",
-            "link length (cm)",
-        ],
+        ["design", "version", *PARAM_HEADER[1:]],
         csv_rows,
     )
     out.csv(

@@ -12,7 +12,7 @@ from ...chains.coefficients import coefficients
 from ...chains.frequencies import dominant_frequency, small_angle_frequencies
 from ...chains.model import Chain
 from ...chains.simulate import Trajectory
-from ..html import Section, para, table
+from ..html import Cell, Section, para, table
 from ..html import units as units_line
 from .common import (
     DURATION,
@@ -21,8 +21,6 @@ from .common import (
     MODEL_BELOW,
     RATE,
     Out,
-    computed_cell,
-    printed_cell,
 )
 
 
@@ -108,17 +106,17 @@ def section_frequencies(
             [
                 [
                     "measured frequency of the three single pendulums",
-                    printed_cell(f"{MEASURED_HZ:.2f} ± {MEASURED_SPREAD:.2f}"),
+                    Cell(f"{MEASURED_HZ:.2f} ± {MEASURED_SPREAD:.2f}", "printed"),
                     "printed (thesis §3.1.3.2)",
                 ],
                 [
                     "undamped model peak, 0.06 Hz below the measured peak",
-                    printed_cell(f"{MEASURED_HZ - MODEL_BELOW:.2f}"),
+                    Cell(f"{MEASURED_HZ - MODEL_BELOW:.2f}", "printed"),
                     "derived from the printed text",
                 ],
                 [
                     "mean dominant peak of the computed single-pendulum runs",
-                    computed_cell(f"{mean:.3f}"),
+                    Cell(f"{mean:.3f}", "computed"),
                     "computed",
                 ],
             ],

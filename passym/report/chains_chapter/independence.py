@@ -5,9 +5,9 @@ from __future__ import annotations
 from typing import Any
 
 from ...chains.independence import counts, rank_check, relations
-from ..html import Markup, Section, escape, para, table
+from ..html import Cell, Markup, Section, escape, para, table
 from ..html import units as units_line
-from .common import TABLE_3_1, Out, computed_cell, printed_cell, verdict
+from .common import TABLE_3_1, Out, verdict
 
 
 # -- (d) independence -----------------------------------------------------------------------
@@ -72,10 +72,10 @@ def section_independence(out: Out) -> tuple[Section, list[dict[str, Any]]]:
                 [
                     n,
                     "yes" if off else "no",
-                    printed_cell(printed),
-                    computed_cell(c["distinct"]),
-                    computed_cell(c["independent"]),
-                    computed_cell(c["passive_ratios"]),
+                    Cell(printed, "printed"),
+                    Cell(c["distinct"], "computed"),
+                    Cell(c["independent"], "computed"),
+                    Cell(c["passive_ratios"], "computed"),
                     rc.parameters,
                     rc.rank_with_torque,
                     rc.rank_passive,

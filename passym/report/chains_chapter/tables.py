@@ -22,11 +22,9 @@ from .common import (
     CHECK_TOL,
     PARAM_HEADER,
     Out,
-    computed_cell,
     expr_html,
     params_rows,
     pct,
-    printed_cell,
     thesis_unit,
     thesis_value,
     verdict,
@@ -74,10 +72,10 @@ def section_table(out: Out, tab: PrintedTable, title: str) -> tuple[Section, dic
     }
     for k in names:
         _, unit = thesis_unit(k)
-        row = [k, unit, printed_cell(thesis_value(k, tab.kmc[k]))]
+        row = [k, unit, Cell(thesis_value(k, tab.kmc[k]), "printed")]
         for c, kmc in zip(tab.systems, kmcs, strict=True):
             d = (kmc[k] - tab.kmc[k]) / abs(tab.kmc[k])
-            row += [computed_cell(thesis_value(k, kmc[k])), pct(d)]
+            row += [Cell(thesis_value(k, kmc[k]), "computed"), pct(d)]
             csv_rows.append(
                 [
                     tab.label,
@@ -242,8 +240,8 @@ def _typo_section(
             [
                 x["parameter"],
                 x["unit"],
-                printed_cell(x["printed"]),
-                computed_cell(x["value"]),
+                Cell(x["printed"], "printed"),
+                Cell(x["value"], "computed"),
                 f"{100 * x['max_rel_residual']:.3g} %",
                 verdict(x["fixes"], "fixes every KMC", "no"),
             ]

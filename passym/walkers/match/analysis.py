@@ -48,7 +48,7 @@ def min_leg_mass(leg: Leg) -> float:
     Parameters
     ----------
     leg : Leg
-        The leg.
+        Any leg, its masses on or off its axis.
 
     Returns
     -------
@@ -66,7 +66,7 @@ def single_mass_leg(leg: Leg) -> Leg:
     Parameters
     ----------
     leg : Leg
-        The leg.
+        The leg to reduce to one mass (it keeps its length).
 
     Returns
     -------
