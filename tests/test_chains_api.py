@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -46,6 +47,13 @@ def test_every_exported_name_resolves() -> None:
     assert len(passym.chains.__all__) > 40
     for name in passym.chains.__all__:
         assert getattr(passym.chains, name) is not None, name
+
+
+def test_the_docstring_promises_exactly_the_exports() -> None:
+    doc = passym.chains.__doc__ or ""
+    promised = set(re.findall(r":(?:func|class):`(\w+)`|``([A-Z_]+)``", doc))
+    names = {a or b for a, b in promised}
+    assert names == set(passym.chains.__all__)
 
 
 def test_importing_the_package_loads_no_compiled_kernel() -> None:

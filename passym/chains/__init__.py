@@ -6,7 +6,7 @@ Exported (loaded on first use):
 * system files: :func:`load_chain`, :func:`save_chain`, :func:`chain_from_dict`,
   :func:`chain_to_dict`;
 * coefficients: :func:`coefficients` (:class:`ChainCoefficients`), :func:`kmc_values`,
-  :func:`partner_of`, :func:`symbolic_kmc`;
+  :func:`partner_of`, :func:`symbolic_kmc`, ``KMC_UNITS``;
 * the ``passym kmc`` summary: :func:`kmc_summary` (:class:`KmcSummary`);
 * independence: :func:`independent_names`, :func:`relations`, :func:`relation_residuals`,
   :func:`counts`, :func:`rank_check` (:class:`RankCheck`);
@@ -17,10 +17,10 @@ Exported (loaded on first use):
   :class:`AdditionResult`, :class:`AdditionStatus`), :func:`round_chain`,
   :func:`save_designs`, :func:`save_device`;
 * the thesis's printed tables: :func:`load_printed_tables` (:class:`PrintedTable`),
-  :func:`typo_diagnosis` (:class:`TypoDiagnosis`);
+  :func:`typo_diagnosis` (:class:`TypoDiagnosis`, :class:`TypoCandidate`);
 * simulation: :func:`simulate` (:class:`Trajectory`, :class:`SimulationStatus`),
-  :func:`simulate_systems` (:class:`SimulationSet`, :class:`SystemRun`), torque models (:class:`TorqueModel`,
-  ``PASSIVE``), :func:`energy`;
+  :func:`simulate_systems` (:class:`SimulationSet`, :class:`SystemRun`), torque models
+  (:class:`TorqueModel`, ``PASSIVE``), :func:`energy`;
 * frequencies: :func:`small_angle_frequencies`, :func:`dominant_frequency`,
   :func:`equilibrium`.
 """

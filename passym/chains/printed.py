@@ -130,7 +130,7 @@ def physical_parameters(chain: Chain) -> list[Param]:
     Parameters
     ----------
     chain : Chain
-        The system.
+        The system as printed (point masses on axis; rods are not parameters).
 
     Returns
     -------

@@ -260,12 +260,12 @@ def params_rows(chain: Chain) -> list[list[object]]:
     Parameters
     ----------
     chain : Chain
-        The system.
+        The system, named in the first column.
 
     Returns
     -------
     list of list
-        The rows.
+        The rows (NaN link length on the last link).
     """
     rows = []
     for i, link in enumerate(chain.links):

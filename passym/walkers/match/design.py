@@ -131,7 +131,7 @@ class WalkerLayout:
         Returns
         -------
         Walker
-            The walker.
+            The layout's slope and gravity, the fixed and the given values.
         """
         vals = dict(self.fixed)
         vals.update({p.name: float(v) for p, v in zip(self.free, x, strict=True)})
