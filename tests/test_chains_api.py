@@ -104,3 +104,15 @@ def test_the_table_3_3_typo_is_m11() -> None:
     corrected = diag.corrected(t33.systems[0])
     assert corrected is not None and corrected.links[0].masses[0].mass == pytest.approx(0.035)
     assert diag.to_dict()["fixes"][0]["unit"] == "g"
+
+
+def test_tabular_results_give_frames() -> None:
+    chain = ps.chains.load_chain(ps.examples.path("chains/table3_3_system2.toml"))
+    cmp = ps.chains.compare_chains(chain, chain)
+    frame = cmp.to_frame()
+    assert list(frame["name"]) == [r.name for r in cmp.rows]
+    assert frame["rel_diff"].max() == cmp.max_rel_diff
+    result = ps.chains.design_matched(chain, 2, count=1)
+    assert result.status == ps.chains.DesignStatus.OK
+    assert result.to_frame()["max_residual"].iloc[0] == result.designs[0].max_residual
+    assert "designs" in result.to_dict() and repr(result).startswith("DesignResult(status=ok")

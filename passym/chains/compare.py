@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from typing_extensions import override
 
@@ -26,6 +26,9 @@ from ..core.results import Result
 from .coefficients import KMC_UNITS, coefficients, partner_of
 from .independence import independent_names, relation_residuals
 from .model import Chain
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 @dataclass(frozen=True, repr=False)
@@ -94,6 +97,19 @@ class Comparison(Result):
             "kmc": kmc_rows_dict(self.rows),
             "notes": list(self.notes),
         }
+
+    def to_frame(self) -> pd.DataFrame:
+        """One row per coefficient: ``name``, ``a``, ``b`` (B unscaled), ``rel_diff``,
+        ``independent``.
+
+        Returns
+        -------
+        pandas.DataFrame
+            The rows, in order.
+        """
+        import pandas as pd
+
+        return pd.DataFrame([r.to_dict() for r in self.rows])
 
 
 def kmc_rows_dict(rows: Sequence[KmcDiff]) -> dict[str, dict[str, Any]]:

@@ -14,7 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from importlib.resources import files
 from pathlib import Path
-from typing import Any, cast
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from scipy.optimize import least_squares
@@ -32,6 +32,9 @@ TYPO_TOL = 0.005
 
 # the package is installed as files, so this Traversable is a pathlib.Path
 EXAMPLES = cast(Path, files("passym") / "examples" / "chains")
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 @dataclass(frozen=True)
@@ -339,6 +342,18 @@ class TypoDiagnosis(Result):
             "candidates": [c.to_dict() for c in self.candidates],
             "fixes": [c.to_dict() for c in self.fixes],
         }
+
+    def to_frame(self) -> pd.DataFrame:
+        """One row per candidate parameter, best first (the fields of :class:`TypoCandidate`).
+
+        Returns
+        -------
+        pandas.DataFrame
+            The candidates.
+        """
+        import pandas as pd
+
+        return pd.DataFrame([c.to_dict() for c in self.candidates])
 
     def corrected(self, chain: Chain) -> Chain | None:
         """``chain`` with its best fix applied (value rounded to the printed 0.1 g / 0.1 cm).

@@ -11,7 +11,7 @@ import os
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -23,6 +23,9 @@ from .frequencies import dominant_frequency, small_angle_frequencies
 from .model import Chain
 from .simulate import Trajectory, simulate
 from .torques import PASSIVE, TorqueModel
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 @dataclass(frozen=True, repr=False)
@@ -109,6 +112,20 @@ class SimulationSet(Result):
             "duration_s": self.duration,
             "rate_hz": self.rate,
         }
+
+    def to_frame(self) -> pd.DataFrame:
+        """One row per run: the scalar entries of its ``to_dict()``.
+
+        Returns
+        -------
+        pandas.DataFrame
+            ``file``, ``name``, ``status``, ``samples``, ``energy_drift`` (J) and
+            ``max_angle_diff_vs_first_rad``, one row per chain.
+        """
+        import pandas as pd
+
+        keys = ("file", "name", "status", "samples", "energy_drift", "max_angle_diff_vs_first_rad")
+        return pd.DataFrame([{k: r.to_dict()[k] for k in keys} for r in self.runs])
 
     def write_csvs(self, path: str | os.PathLike[str]) -> SimulationSet:
         """Write each run as CSV (:meth:`Trajectory.write_csv`).

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from typing_extensions import override
 
@@ -28,6 +28,9 @@ from .model import Walker
 
 #: One coefficient of a :class:`WalkerComparison` (B unscaled, G without g): the chains' row.
 WalkerKmcDiff = KmcDiff
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 @dataclass(frozen=True, repr=False)
@@ -98,6 +101,19 @@ class WalkerComparison(Result):
             "kmc": kmc_rows_dict(self.rows),
             "notes": list(self.notes),
         }
+
+    def to_frame(self) -> pd.DataFrame:
+        """One row per coefficient: ``name``, ``a``, ``b`` (B unscaled), ``rel_diff``,
+        ``independent``.
+
+        Returns
+        -------
+        pandas.DataFrame
+            The rows, in order.
+        """
+        import pandas as pd
+
+        return pd.DataFrame([r.to_dict() for r in self.rows])
 
 
 def compare_walkers(

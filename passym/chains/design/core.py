@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import least_squares
 
+from ...core.results import Result
 from ..coefficients import partner_of
 
 FloatArray = NDArray[np.float64]
@@ -179,8 +180,8 @@ def family_dimension(fn: ResidualFn, x: FloatArray) -> int:
     return x.size - rank
 
 
-@dataclass(frozen=True)
-class Multistart:
+@dataclass(frozen=True, repr=False)
+class Multistart(Result):
     """What :func:`multistart_designs` found.
 
     Attributes

@@ -15,7 +15,7 @@ import os
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from typing_extensions import override
@@ -37,6 +37,9 @@ from .core import (
 from .layout import Layout, default_layout, parameter_value, round_chain, target_vector
 
 DESIGN_TOL = 1e-9
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 def point_masses(chain: Chain) -> list[list[dict[str, float]]]:
@@ -152,6 +155,28 @@ class DesignResult(Result):
                 "masses": point_masses(self.closest.chain),
             }
         return data
+
+    def to_frame(self) -> pd.DataFrame:
+        """One row per design: ``file``, ``max_residual``, ``rounded_max_residual``.
+
+        Returns
+        -------
+        pandas.DataFrame
+            The designs, in order (``file`` None until :func:`save_designs`).
+        """
+        import pandas as pd
+
+        return pd.DataFrame(
+            [
+                {
+                    "file": d.file,
+                    "max_residual": d.max_residual,
+                    "rounded_max_residual": d.rounded_max_residual,
+                }
+                for d in self.designs
+            ],
+            columns=["file", "max_residual", "rounded_max_residual"],
+        )
 
 
 def _residual_fn(
