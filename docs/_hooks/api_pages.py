@@ -88,10 +88,22 @@ def packages() -> list[str]:
 
 
 def modules(package: str) -> list[str]:
-    """The modules of ``passym.<package>``, in reading order."""
-    found = sorted(p.stem for p in (SRC / package).glob("*.py") if not p.stem.startswith("_"))
+    """The modules of ``passym.<package>``, in reading order; a subpackage ``sub`` is
+    followed by its own modules (``sub.module``)."""
+    root = SRC / package
+    found = sorted(p.stem for p in root.glob("*.py") if not p.stem.startswith("_"))
+    found += sorted(
+        d.name for d in root.iterdir() if (d / "__init__.py").is_file() and d.name[0] != "_"
+    )
     first = [m for m in ORDER.get(package, ()) if m in found]
-    return first + [m for m in found if m not in first]
+    out = []
+    for m in first + sorted(m for m in found if m not in first):
+        out.append(m)
+        if (root / m).is_dir():
+            out += sorted(
+                f"{m}.{p.stem}" for p in (root / m).glob("*.py") if not p.stem.startswith("_")
+            )
+    return out
 
 
 def page(package: str) -> str:
