@@ -88,14 +88,22 @@ def packages() -> list[str]:
 
 
 def modules(package: str) -> list[str]:
-    """The modules (and subpackages) of ``passym.<package>``, in reading order."""
-    base = SRC / package
-    found = sorted(
-        {p.stem for p in base.glob("*.py") if not p.stem.startswith("_")}
-        | {p.name for p in base.iterdir() if (p / "__init__.py").is_file() and p.name[0] != "_"}
+    """The modules of ``passym.<package>``, in reading order; a subpackage ``sub`` is
+    followed by its own modules (``sub.module``)."""
+    root = SRC / package
+    found = sorted(p.stem for p in root.glob("*.py") if not p.stem.startswith("_"))
+    found += sorted(
+        d.name for d in root.iterdir() if (d / "__init__.py").is_file() and d.name[0] != "_"
     )
     first = [m for m in ORDER.get(package, ()) if m in found]
-    return first + [m for m in found if m not in first]
+    out = []
+    for m in first + sorted(m for m in found if m not in first):
+        out.append(m)
+        if (root / m).is_dir():
+            out += sorted(
+                f"{m}.{p.stem}" for p in (root / m).glob("*.py") if not p.stem.startswith("_")
+            )
+    return out
 
 
 def page(package: str) -> str:
@@ -111,11 +119,6 @@ def page(package: str) -> str:
     ]
     for mod in modules(package):
         lines += [f"::: passym.{package}.{mod}", ""]
-        sub = SRC / package / mod
-        if sub.is_dir():  # a subpackage: its modules after it
-            for p in sorted(sub.glob("*.py")):
-                if not p.stem.startswith("_"):
-                    lines += [f"::: passym.{package}.{mod}.{p.stem}", ""]
     return "\n".join(lines)
 
 
