@@ -237,23 +237,61 @@ def test_analysis_of_averaged_trials_peak_and_uncertainty() -> None:
 
 
 # -- friction --------------------------------------------------------------------------------
-def test_friction_fit_recovers_known_coefficients_within_its_interval() -> None:
-    """Viscous 3e-4 N·m·s/rad and Coulomb 8e-4 N·m, 10 s from 60° with 0.3° white noise and
-    a 0.2° error in the release angle: both inside their 95 % intervals, within 10 %."""
-    true = TorqueModel(viscous=(3e-4,), coulomb=(8e-4,))
-    tr = simulate(SINGLE, [math.radians(60)], duration=10.0, rate=50.0, torque=true)
-    rng = np.random.default_rng(1)
+FRICTION = TorqueModel(viscous=(3e-4,), coulomb=(8e-4,))
+# what the fit should find: the torques, the correction to a release angle given 0.2° too
+# high, and no release-time shift
+FRICTION_TRUTH = {
+    "viscous1": 3e-4,
+    "coulomb1": 8e-4,
+    "theta0_1": math.radians(-0.2),
+    "shift": 0.0,
+}
+
+
+def _noisy_release_fit(seed: int, duration: float = 10.0):
+    """The fit to one release from 60°, 0.3° white noise, the release angle given as 60.2°."""
+    tr = simulate(SINGLE, [math.radians(60)], duration=duration, rate=50.0, torque=FRICTION)
+    rng = np.random.default_rng(seed)
     meas = tr.theta + rng.normal(0, math.radians(0.3), tr.theta.shape)
-    fit = fit_friction(SINGLE, tr.t, meas, [math.radians(60.2)])
-    for name, value in (("viscous1", 3e-4), ("coulomb1", 8e-4)):
-        lo, hi = fit.interval(name)
-        assert lo <= value <= hi, (name, lo, value, hi)
-        assert fit.value(name) == pytest.approx(value, rel=0.1)
-    lo, hi = fit.interval("theta0_1")
-    assert lo <= math.radians(-0.2) <= hi
+    return fit_friction(SINGLE, tr.t, meas, [math.radians(60.2)])
+
+
+def test_friction_fit_recovers_known_coefficients() -> None:
+    """Viscous 3e-4 N·m·s/rad and Coulomb 8e-4 N·m, 10 s from 60° with 0.3° white noise and
+    a 0.2° error in the release angle: both within 10 %, the residual down to the noise.
+    (Whether the intervals hold the truth is a matter of many releases: see below.)"""
+    fit = _noisy_release_fit(1)
+    for name in ("viscous1", "coulomb1"):
+        assert fit.value(name) == pytest.approx(FRICTION_TRUTH[name], rel=0.1)
     assert fit.rms == pytest.approx(math.radians(0.3), rel=0.1)  # down to the noise
     assert fit.rms_start > 20 * fit.rms  # the undamped model is far off
     assert fit.as_dict()["parameters"]["viscous1"]["unit"] == "N*m*s/rad"
+
+
+@pytest.mark.parametrize(
+    "releases, duration",
+    [(40, 5.0), pytest.param(200, 10.0, marks=pytest.mark.slow)],
+)
+def test_friction_intervals_are_calibrated(releases: int, duration: float) -> None:
+    """A 95 % interval misses the truth one time in twenty, so one release proves nothing:
+    over many noisy releases with known coefficients, the share of intervals holding the
+    truth is within the 99.9 % binomial range of 0.95, and the standardised errors
+    (estimate − truth) / stderr have a mean square within the 99.9 % χ² range of 1 (the
+    standard errors neither too small nor too large). Measured with numpy 2.4.6 / scipy
+    1.17.1: 40 releases of 5 s cover 0.925-0.95, 200 of 10 s 0.93-0.96, the standardised
+    errors' SD 0.92-1.09."""
+    from scipy.stats import binom, chi2
+
+    fits = [_noisy_release_fit(seed, duration) for seed in range(releases)]
+    low, high = binom.interval(0.999, releases, 0.95)
+    z2_low, z2_high = chi2.interval(0.999, releases)
+    for name, truth in FRICTION_TRUTH.items():
+        inside = sum(lo <= truth <= hi for lo, hi in (f.interval(name) for f in fits))
+        assert low <= inside <= high, (name, inside, releases)
+        z = [(f.value(name) - truth) / f.stderr[f.names.index(name)] for f in fits]
+        assert z2_low <= float(np.sum(np.square(z))) <= z2_high, (name, np.std(z))
+        # the estimates centre on the truth: their mean is within 4 standard errors of it
+        assert abs(np.mean(z)) < 4 / math.sqrt(releases), (name, np.mean(z))
 
 
 def test_matched_systems_need_matched_torques() -> None:
