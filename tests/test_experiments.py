@@ -25,7 +25,7 @@ from passym.chains.torques import TorqueModel
 from passym.cli.main import app
 from passym.core.errors import InputError
 from passym.experiments.analyse import Trial, align, analyse, detect_release, lowpass, spectrum
-from passym.experiments.friction import fit_friction, same_bearing_runs
+from passym.experiments.friction import FitStatus, fit_friction, same_bearing_runs
 from passym.experiments.render import RenderSettings, angle_function, render_video
 from passym.experiments.track import colour_range, read_csv, track_video, write_overlay
 
@@ -231,7 +231,7 @@ def test_analysis_of_averaged_trials_peak_and_uncertainty() -> None:
     assert one.peaks[0].method.startswith("half the periodogram bin")
     # friction makes the swing smaller and faster than the undamped model
     assert pk.frequency > an.models["passive"].peak
-    data = an.as_dict()
+    data = an.to_dict()
     assert data["filter"]["order"] == 2 and data["filter"]["cutoff_hz"] == 6.0
     assert "mean1" in an.to_csv().splitlines()[0]
 
@@ -265,7 +265,8 @@ def test_friction_fit_recovers_known_coefficients() -> None:
         assert fit.value(name) == pytest.approx(FRICTION_TRUTH[name], rel=0.1)
     assert fit.rms == pytest.approx(math.radians(0.3), rel=0.1)  # down to the noise
     assert fit.rms_start > 20 * fit.rms  # the undamped model is far off
-    assert fit.as_dict()["parameters"]["viscous1"]["unit"] == "N*m*s/rad"
+    assert isinstance(fit.status, FitStatus) and fit.status > 0  # converged
+    assert fit.to_dict()["parameters"]["viscous1"]["unit"] == "N*m*s/rad"
 
 
 @pytest.mark.parametrize(
@@ -301,11 +302,52 @@ def test_matched_systems_need_matched_torques() -> None:
     s1, s3 = (load_chain(EX / f"table3_2_system{k}.toml") for k in (1, 3))
     torque = TorqueModel(viscous=(1.5e-4,), coulomb=(4e-4,))
     runs = same_bearing_runs(torque, SINGLE, [s1, s3], [math.pi / 2], duration=8.0, rate=50.0)
-    by = {r["system"]: r for r in runs}
+    by = {r.system: r for r in runs}
     a1, a3 = by[s1.name], by[s3.name]
-    assert abs(a1["amplitude_identical_rad"] - a3["amplitude_identical_rad"]) < math.radians(0.3)
-    assert a1["amplitude_same_bearing_rad"] - a3["amplitude_same_bearing_rad"] > math.radians(2)
-    assert a1["coulomb_same_bearing_nm"][0] == pytest.approx(4e-4 * 47.3 / 56.0, rel=1e-9)
+    assert abs(a1.amplitude_identical_rad - a3.amplitude_identical_rad) < math.radians(0.3)
+    assert a1.amplitude_same_bearing_rad - a3.amplitude_same_bearing_rad > math.radians(2)
+    assert a1.coulomb_same_bearing_nm[0] == pytest.approx(4e-4 * 47.3 / 56.0, rel=1e-9)
+
+
+# -- the public API --------------------------------------------------------------------------
+def test_every_exported_name_resolves_and_the_package_imports_no_numba() -> None:
+    import subprocess
+    import sys
+
+    import passym.experiments as ex
+
+    assert {"track", "analyse", "fit_friction", "render"} <= set(ex.__all__)
+    for name in ex.__all__:
+        assert getattr(ex, name) is not None, name
+    assert callable(ex.analyse) and callable(ex.track) and callable(ex.render)
+    code = "import sys, passym.experiments; assert 'numba' not in sys.modules"
+    assert subprocess.run([sys.executable, "-c", code], check=False).returncode == 0
+
+
+def test_notebook_style_render_track_analyse(tmp_path) -> None:
+    """What a notebook types: film a release, track it, analyse it against the model."""
+    import passym as ps
+
+    ex = ps.experiments
+    truth = ex.render(
+        SINGLE,
+        [math.radians(60)],
+        tmp_path / "r.avi",
+        duration=3.0,
+        settings=ex.RenderSettings(hold=0.3),
+    )
+    tracked = ex.track(truth.path, "red")
+    assert isinstance(tracked, ex.TrackResult) and not tracked.lost.any()
+    assert tracked.to_dict()["frames"] == truth.to_dict()["frames"] == 151
+    assert list(tracked.to_frame().columns) == ["t", "theta1", "lost1"]
+    an = ex.analyse([tracked], SINGLE)
+    assert isinstance(an, ex.Analysis) and an.releases[0].method is ex.ReleaseMethod.REFINED
+    assert an.peaks[0].frequency == pytest.approx(an.models["passive"].peak, rel=0.01)
+    frame = an.to_frame()
+    assert list(frame.columns[:5]) == ["t", "mean1", "sd1", "count1", "filtered1"]
+    assert frame.shape[0] == an.t.size
+    assert repr(an).startswith("Analysis(system=") and len(repr(an)) < 300
+    assert repr(tracked).startswith("TrackResult(") and len(repr(tracked)) < 300
 
 
 # -- CLI ---------------------------------------------------------------------------------------

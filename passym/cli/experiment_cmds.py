@@ -8,7 +8,7 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING, cast
+from typing import cast
 
 import typer
 from rich.table import Table
@@ -18,9 +18,6 @@ from ..core.files import write_atomic
 from ..core.units import to_si
 from .app import app, console, handle_errors, print_json
 from .parse import quantity_list, split_list, torque_model
-
-if TYPE_CHECKING:
-    from matplotlib.figure import Figure
 
 experiment_app = typer.Typer(
     name="experiment",
@@ -43,12 +40,6 @@ def _numbers(text: str, count: int, option: str, what: str) -> list[float]:
     if len(vals) != count or not all(math.isfinite(v) for v in vals):
         raise InputError(option, text, f"expected {what}")
     return vals
-
-
-def _png(fig: Figure) -> bytes:
-    from ..plots.chains import to_png
-
-    return to_png(fig, dpi=110)
 
 
 @app.command()
@@ -83,7 +74,9 @@ def track(
     json_out: bool = typer.Option(False, "--json", help="Print JSON."),
 ) -> None:
     """Track coloured links in a video: each link's angle per frame (lost frames flagged)."""
-    from ..experiments.track import colour_ranges, track_video, write_overlay
+    from ..experiments.colours import colour_ranges
+    from ..experiments.overlay import write_overlay
+    from ..experiments.track import track as track_links
 
     ranges = colour_ranges(links)
     piv = (
@@ -101,8 +94,8 @@ def track(
         ]
     if fps is not None and not fps > 0:
         raise InputError("--fps", "", f"must be positive, got {fps}")
-    res = track_video(video, ranges, pivot=piv, fps=fps, joints=jd, min_area_fraction=min_area)
-    data = res.summary()
+    res = track_links(video, ranges, pivot=piv, fps=fps, joints=jd, min_area_fraction=min_area)
+    data = res.to_dict()
     if out is not None:
         data["csv"] = str(write_atomic(out, res.to_csv()))
     if overlay is not None:
@@ -184,7 +177,8 @@ def render(
 ) -> None:
     """Render a simulated pendulum as a video with coloured links (to test the tracker)."""
     from ..chains.io import load_chain
-    from ..experiments.render import RenderSettings, render_video
+    from ..experiments.render import RenderSettings
+    from ..experiments.render import render as render_chain
 
     chain = load_chain(file)
     n = chain.n
@@ -228,10 +222,10 @@ def render(
             else None
         ),  # _numbers checks the count
     )
-    res = render_video(
+    res = render_chain(
         chain, th0, out, duration=dur, omega0=om0, settings=st, torque=torque_model(torque, n)
     )
-    data = {"system": chain.name, **res.as_dict()}
+    data = res.to_dict()
     if truth is not None:
         data["truth"] = str(write_atomic(truth, res.truth_csv()))
     if json_out:
@@ -300,19 +294,12 @@ def analyse_cmd(
         fit=fit,
         fit_options={"drag": drag},
     )
-    data = {"system_file": str(system), **an.as_dict()}
+    data = {"system_file": str(system), **an.to_dict()}
     if out is not None:
-        from ..plots import experiments as figs
+        from ..plots.experiments import write_analysis_files
 
-        files = {"csv": write_atomic(out / "analysis.csv", an.to_csv())}
         label = f"{chain.name or system.stem}: {len(trials)} release(s)"
-        for name, fig in (
-            ("measurement.png", figs.measurement_figure(an, title=label)),
-            ("error.png", figs.error_figure(an)),
-            ("spectrum.png", figs.spectrum_figure(an)),
-            ("envelope.png", figs.envelope_figure(an)),
-        ):
-            files[name] = write_atomic(out / name, _png(fig))
+        files = write_analysis_files(an, out, title=label)
         data["files"] = {k: str(v) for k, v in files.items()}
         write_atomic(out / "analysis.json", json.dumps(data, indent=2, default=float) + "\n")
     if json_out:
@@ -333,7 +320,7 @@ def analyse_cmd(
                 str(i + 1),
                 m.name,
                 f"{math.degrees(m.rms()[i]):.2f}",
-                f"{m.agree_until(an.t)[i]:.2f}",
+                f"{m.agree_until()[i]:.2f}",
                 f"{m.peaks[i]:.4f}",
             )
     console.print(table)

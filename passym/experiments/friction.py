@@ -21,22 +21,40 @@ finite-difference steps are meaningful.
 
 from __future__ import annotations
 
+import enum
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import least_squares
 from scipy.stats import t as student_t
+from typing_extensions import override
 
 from ..chains.coefficients import coefficients
-from ..chains.frequencies import equilibrium, small_angle_frequencies
+from ..chains.frequencies import small_angle_frequencies
 from ..chains.model import Chain
-from ..chains.simulate import Trajectory, simulate
 from ..chains.torques import TorqueModel
 from ..core.errors import InputError
-from .analyse import model_angles
+from ..core.results import Result
+from .bearing import SameBearingRun, amplitude, bearing_torque, joint_loads, same_bearing_runs
+from .model import model_angles
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+__all__ = [
+    "UNITS",
+    "FitStatus",
+    "FrictionFit",
+    "SameBearingRun",
+    "amplitude",
+    "bearing_torque",
+    "fit_friction",
+    "joint_loads",
+    "same_bearing_runs",
+]
 
 UNITS = {
     "viscous": "N*m*s/rad",
@@ -47,8 +65,19 @@ UNITS = {
 }
 
 
-@dataclass(frozen=True, eq=False)
-class FrictionFit:
+class FitStatus(enum.IntEnum):
+    """``scipy.optimize.least_squares``'s status (an int, as ``--json`` has always printed it)."""
+
+    IMPROPER_INPUT = -1
+    MAX_EVALUATIONS = 0
+    GTOL = 1
+    FTOL = 2
+    XTOL = 3
+    FTOL_AND_XTOL = 4
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class FrictionFit(Result):
     """Fitted torques with standard errors and confidence intervals (SI).
 
     Attributes
@@ -81,15 +110,15 @@ class FrictionFit:
         Residual degrees of freedom, valid samples minus parameters.
     lag1 : float
         Lag-1 autocorrelation of the residuals.
-    status : int
-        ``scipy.optimize.least_squares`` status.
+    status : FitStatus
+        The solver's status (converged when positive).
     message : str
         Its message.
     nfev : int
         Residual evaluations.
     """
 
-    names: tuple[str, ...]  # e.g. viscous1, coulomb1, drag1, theta0_1, shift
+    names: tuple[str, ...]
     values: np.ndarray
     stderr: np.ndarray
     ci_low: np.ndarray
@@ -97,13 +126,13 @@ class FrictionFit:
     confidence: float
     correlation: np.ndarray
     torque: TorqueModel
-    theta0: np.ndarray  # rad, fitted release angles: (n,), or (k, n) for k trials
-    shift: float | np.ndarray  # s, fitted release-time shift(s) (0 unless fitted)
-    rms_start: float  # rad, rms residual of the undamped model from the given release state
-    rms: float  # rad, rms residual at the optimum
+    theta0: np.ndarray
+    shift: float | np.ndarray
+    rms_start: float
+    rms: float
     dof: int
-    lag1: float  # lag-1 autocorrelation of the residuals
-    status: int
+    lag1: float
+    status: FitStatus
     message: str
     nfev: int
 
@@ -150,32 +179,43 @@ class FrictionFit:
         i = self.names.index(name)
         return float(self.ci_low[i]), float(self.ci_high[i])
 
-    def as_dict(self) -> dict[str, Any]:
-        """The fit as a JSON-ready mapping.
+    def unit(self, name: str) -> str:
+        """The unit of one parameter.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`names`.
 
         Returns
         -------
-        dict of str to object
-            ``parameters`` (value, stderr, ci and unit of each), the confidence level,
-            correlation matrix, RMS residuals (rad) and improvement, dof, residual
-            autocorrelation and interval widening, solver status, message, evaluations
-            and the method.
+        str
+            Its entry of :data:`UNITS` (``""`` if none).
         """
-        params = {}
-        for i, nm in enumerate(self.names):
-            kind = (
-                "theta0"
-                if nm.startswith("theta0")
-                else "shift"
-                if nm.startswith("shift")
-                else nm.rstrip("0123456789")
-            )
-            params[nm] = {
+        kind = (
+            "theta0"
+            if name.startswith("theta0")
+            else "shift"
+            if name.startswith("shift")
+            else name.rstrip("0123456789")
+        )
+        return UNITS.get(kind, "")
+
+    @override
+    def to_dict(self) -> dict[str, Any]:
+        """``parameters`` (value, stderr, ci and unit of each), the confidence level,
+        correlation matrix (4 decimals), RMS residuals (rad) and improvement, dof, residual
+        autocorrelation and interval widening, solver status, message, evaluations and the
+        method."""
+        params = {
+            nm: {
                 "value": float(self.values[i]),
                 "stderr": float(self.stderr[i]),
                 "ci": [float(self.ci_low[i]), float(self.ci_high[i])],
-                "unit": UNITS.get(kind, ""),
+                "unit": self.unit(nm),
             }
+            for i, nm in enumerate(self.names)
+        }
         return {
             "parameters": params,
             "confidence": self.confidence,
@@ -186,12 +226,44 @@ class FrictionFit:
             "dof": self.dof,
             "residual_lag1_autocorrelation": self.lag1,
             "ci_widening_if_ar1": self.widening,
-            "status": self.status,
+            "status": int(self.status),
             "message": self.message,
             "evaluations": self.nfev,
             "method": "least squares on the simulated trajectory (scipy least_squares, "
             "trf); covariance s^2 (J^T J)^-1",
         }
+
+    @override
+    def summary(self) -> dict[str, Any]:
+        """Status, the torque coefficients' values, RMS residuals (rad) and dof."""
+        out: dict[str, Any] = {"status": self.status.name}
+        out.update(
+            {nm: self.value(nm) for nm in self.names if not nm.startswith(("theta0", "shift"))}
+        )
+        out.update({"rms_rad": self.rms, "rms_undamped_rad": self.rms_start, "dof": self.dof})
+        return out
+
+    def to_frame(self) -> pd.DataFrame:
+        """The parameters as a table, one row each.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Index ``parameter``; columns ``value``, ``stderr``, ``ci_low``, ``ci_high`` (the
+            units of ``unit``) and ``unit``.
+        """
+        import pandas as pd
+
+        return pd.DataFrame(
+            {
+                "value": self.values,
+                "stderr": self.stderr,
+                "ci_low": self.ci_low,
+                "ci_high": self.ci_high,
+                "unit": [self.unit(nm) for nm in self.names],
+            },
+            index=pd.Index(self.names, name="parameter"),
+        )
 
 
 def _scales(chain: Chain) -> dict[str, np.ndarray]:
@@ -427,152 +499,7 @@ def fit_friction(
         float(np.sqrt(np.mean(r**2))),
         dof,
         lag1,
-        int(res.status),
+        FitStatus(int(res.status)),
         str(res.message),
         int(res.nfev),
     )
-
-
-# -- matched systems with the same bearing ---------------------------------------------------
-def joint_loads(chain: Chain) -> np.ndarray:
-    """Static load (N) on each joint: the weight of everything it carries.
-
-    Parameters
-    ----------
-    chain : Chain
-        The chain.
-
-    Returns
-    -------
-    numpy.ndarray, shape (n,)
-        ``g`` times the total mass of links ``j..n`` for each joint ``j`` (N).
-    """
-    return np.array(
-        [chain.gravity * sum(link.own_mass for link in chain.links[j:]) for j in range(chain.n)]
-    )
-
-
-def bearing_torque(fit_torque: TorqueModel, fitted: Chain, other: Chain) -> TorqueModel:
-    """``fit_torque`` moved to ``other`` as the *same bearing*.
-
-    Coulomb friction is scaled with the load each joint carries (μ = friction arm × load),
-    viscous and drag unchanged.
-
-    Parameters
-    ----------
-    fit_torque : TorqueModel
-        Torques fitted on ``fitted``.
-    fitted : Chain
-        The chain the torques were fitted on.
-    other : Chain
-        The chain to move them to (same number of links).
-
-    Returns
-    -------
-    TorqueModel
-        ``fit_torque`` with each Coulomb torque (N m) multiplied by the ratio of the joint
-        loads, other / fitted.
-    """
-    n = fitted.n
-    mu = np.asarray(fit_torque.packed(n)[n : 2 * n])
-    scale = joint_loads(other) / joint_loads(fitted)
-    return TorqueModel(
-        viscous=fit_torque.viscous,
-        coulomb=tuple(mu * scale),
-        drag=fit_torque.drag,
-        coulomb_eps=fit_torque.coulomb_eps,
-    )
-
-
-def amplitude(tr: Trajectory, rest: np.ndarray, window: float = 1.5) -> float:
-    """Largest |θ1 − rest| in the last ``window`` s of a run (rad).
-
-    Parameters
-    ----------
-    tr : Trajectory
-        A simulated run.
-    rest : numpy.ndarray, shape (n,)
-        Equilibrium angles (rad); only link 1 is used.
-    window : float, optional
-        Length of the end of the run looked at (s).
-
-    Returns
-    -------
-    float
-        Link 1's largest excursion from rest in that window (rad).
-    """
-    sel = tr.t >= tr.t[-1] - window
-    return float(np.max(np.abs(tr.theta[sel, 0] - rest[0])))
-
-
-def same_bearing_runs(
-    fit_torque: TorqueModel,
-    fitted: Chain,
-    chains: list[Chain],
-    theta0: ArrayLike,
-    *,
-    duration: float,
-    rate: float,
-) -> list[dict[str, Any]]:
-    """Each of ``chains`` (KMC-matched to ``fitted``) run from θ0 with two torque models.
-
-    The two are (a) the identical fitted torques and (b) the same bearing (load-scaled
-    Coulomb friction). Matched kinematics need matched torques: with (a) every matched
-    system moves alike; with (b) the heavier ones lose amplitude faster — the thesis's
-    slight amplitude differences.
-
-    Parameters
-    ----------
-    fit_torque : TorqueModel
-        Torques fitted on ``fitted``.
-    fitted : Chain
-        The chain the torques were fitted on.
-    chains : list of Chain
-        Chains matched to ``fitted``.
-    theta0 : array_like, shape (n,)
-        Release angles (rad), released from rest.
-    duration : float
-        Length of each run (s).
-    rate : float
-        Output sample rate (Hz).
-
-    Returns
-    -------
-    list of dict
-        One dict per chain: ``system``, ``total_mass_kg``, ``coulomb_same_bearing_nm``,
-        the end amplitudes ``amplitude_identical_rad`` / ``amplitude_same_bearing_rad``
-        and the largest differences from ``fitted``'s own run
-        ``max_diff_identical_rad`` / ``max_diff_same_bearing_rad`` (rad), plus the two
-        trajectories as ``runs``.
-    """
-    rest = equilibrium(coefficients(fitted))
-    ref = simulate(
-        fitted, theta0, duration=duration, rate=rate, torque=fit_torque, name=fitted.name
-    )
-    out = []
-    for ch in chains:
-        same = simulate(
-            ch,
-            theta0,
-            duration=duration,
-            rate=rate,
-            torque=fit_torque,
-            name=f"{ch.name}, identical torques",
-        )
-        bt = bearing_torque(fit_torque, fitted, ch)
-        bear = simulate(
-            ch, theta0, duration=duration, rate=rate, torque=bt, name=f"{ch.name}, same bearing"
-        )
-        out.append(
-            {
-                "system": ch.name,
-                "total_mass_kg": ch.total_mass,
-                "coulomb_same_bearing_nm": list(bt.coulomb),
-                "amplitude_identical_rad": amplitude(same, rest),
-                "amplitude_same_bearing_rad": amplitude(bear, rest),
-                "max_diff_identical_rad": float(np.max(np.abs(same.theta - ref.theta))),
-                "max_diff_same_bearing_rad": float(np.max(np.abs(bear.theta - ref.theta))),
-                "runs": (same, bear),
-            }
-        )
-    return out

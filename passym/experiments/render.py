@@ -28,86 +28,41 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, cast
+from typing import TYPE_CHECKING, Any, cast
 
 import cv2
 import numpy as np
 from numpy.typing import ArrayLike
 from scipy.interpolate import CubicHermiteSpline
+from typing_extensions import override
 
 from ..chains.model import Chain
 from ..chains.simulate import simulate
 from ..chains.torques import PASSIVE, TorqueModel
 from ..core.errors import InputError
 from ..core.files import publish
+from ..core.results import Result
+from .colours import COLOURS, colour_bgr, hsv_to_bgr
+from .scene import background, chain_points, draw_chain, draw_occluder, link_lengths, sweep_box
+from .video import AUTO_CODEC, check_readable, open_writer
 
-#: Named link colours: hue (degrees, 0-360), saturation and value (0-255) as rendered.
-#: The tracker's default HSV windows are centred on these hues.
-COLOURS: dict[str, tuple[float, int, int]] = {
-    "red": (0.0, 220, 210),
-    "orange": (28.0, 230, 235),
-    "yellow": (55.0, 220, 225),
-    "green": (125.0, 210, 170),
-    "cyan": (185.0, 220, 200),
-    "blue": (225.0, 220, 210),
-    "purple": (272.0, 190, 180),
-    "magenta": (315.0, 210, 210),
-}
+if TYPE_CHECKING:
+    import pandas as pd
 
-#: FourCC chosen by ``codec="auto"`` for each container extension.
-AUTO_CODEC = {".avi": "MJPG", ".mp4": "mp4v", ".mkv": "FFV1"}
-
-
-def hsv_to_bgr(hue_deg: float, sat: int, val: int) -> tuple[int, int, int]:
-    """One HSV colour (hue in degrees, S and V 0-255) as an 8-bit BGR triple.
-
-    Parameters
-    ----------
-    hue_deg : float
-        Hue (degrees, 0-360).
-    sat : int
-        Saturation (0-255).
-    val : int
-        Value (0-255).
-
-    Returns
-    -------
-    tuple of int
-        ``(blue, green, red)``, each 0-255.
-    """
-    px = np.array([[[int(round(hue_deg / 2.0)) % 180, sat, val]]], dtype=np.uint8)
-    b, g, r = cv2.cvtColor(px, cv2.COLOR_HSV2BGR)[0, 0]
-    return int(b), int(g), int(r)
-
-
-def colour_bgr(name: str, source: str = "--colours") -> tuple[int, int, int]:
-    """BGR of a named colour (see :data:`COLOURS`); an unknown name is an InputError.
-
-    Parameters
-    ----------
-    name : str
-        A key of :data:`COLOURS` (case and surrounding spaces ignored).
-    source : str, optional
-        Names the input in error messages.
-
-    Returns
-    -------
-    tuple of int
-        ``(blue, green, red)``, each 0-255.
-
-    Raises
-    ------
-    InputError
-        If the name is not in :data:`COLOURS`.
-    """
-    key = name.strip().lower()
-    if key not in COLOURS:
-        raise InputError(source, name, f"unknown colour (use one of {', '.join(COLOURS)})")
-    return hsv_to_bgr(*COLOURS[key])
+__all__ = [
+    "AUTO_CODEC",
+    "COLOURS",
+    "RenderResult",
+    "RenderSettings",
+    "angle_function",
+    "colour_bgr",
+    "hsv_to_bgr",
+    "render",
+    "render_video",
+]
 
 
 @dataclass(frozen=True)
@@ -194,8 +149,8 @@ class RenderSettings:
             colour_bgr(c)
 
 
-@dataclass(frozen=True, eq=False)
-class RenderResult:
+@dataclass(frozen=True, eq=False, repr=False)
+class RenderResult(Result):
     """What was rendered: the file, the true angles per frame and the picture's geometry.
 
     Attributes
@@ -220,40 +175,33 @@ class RenderResult:
         FourCC written.
     settings : RenderSettings
         The settings used.
+    system : str
+        Name of the chain filmed.
     """
 
     path: Path
-    t: np.ndarray  # (frames,) s, mid-exposure time of each frame
-    theta: np.ndarray  # (frames, n) rad, true absolute angles (chain convention)
-    release_time: float  # s
-    pivot: tuple[float, float]  # px, y down
-    scale: float  # px/m
-    joint_px: tuple[float, ...]  # pivot-to-joint length of each non-last link, px
+    t: np.ndarray
+    theta: np.ndarray
+    release_time: float
+    pivot: tuple[float, float]
+    scale: float
+    joint_px: tuple[float, ...]
     colours: tuple[str, ...]
     codec: str
     settings: RenderSettings = field(repr=False)
+    system: str = ""
 
     @property
     def frames(self) -> int:
-        """Number of frames.
-
-        Returns
-        -------
-        int
-            ``t.size``.
-        """
+        """Number of frames."""
         return int(self.t.size)
 
-    def as_dict(self) -> dict[str, Any]:
-        """The render as a JSON-ready mapping.
-
-        Returns
-        -------
-        dict of str to object
-            Video path, frames, fps, size (px), codec, pivot (px), scale (px/m), joint
-            lengths (px), colours and release time (s).
-        """
+    @override
+    def to_dict(self) -> dict[str, Any]:
+        """System, video path, frames, fps, size (px), codec, pivot (px), scale (px/m),
+        joint lengths (px), colours and release time (s)."""
         return {
+            "system": self.system,
             "video": str(self.path),
             "frames": self.frames,
             "fps": self.settings.fps,
@@ -265,6 +213,20 @@ class RenderResult:
             "colours": list(self.colours),
             "release_time_s": self.release_time,
         }
+
+    def to_frame(self) -> pd.DataFrame:
+        """The true angles per frame as a table.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``t`` (s, mid-exposure) and ``theta1``… (rad).
+        """
+        import pandas as pd
+
+        cols: dict[str, Any] = {"t": self.t}
+        cols.update({f"theta{i + 1}": self.theta[:, i] for i in range(self.theta.shape[1])})
+        return pd.DataFrame(cols)
 
     def truth_csv(self) -> str:
         """CSV text ``t,theta1..`` (s, rad) of the true angles, one row per frame.
@@ -343,190 +305,7 @@ def angle_function(
     return _theta_at
 
 
-# -- drawing ---------------------------------------------------------------------------------
-def _reach(chain: Chain) -> tuple[list[float], float]:
-    """Drawn length of every link (m) and the total reach of the chain (m)."""
-    lengths = []
-    for i, link in enumerate(chain.links):
-        if i < chain.n - 1:
-            # Chain guarantees every link but the last a length
-            lengths.append(float(cast(float, link.length)))
-        else:
-            far = [p.along for p in link.masses] + ([link.rod.length] if link.rod else [])
-            lengths.append(max(far) * 1.08 if far else 0.05)
-    return lengths, float(sum(lengths))
-
-
-def _background(
-    w: int, h: int, ss: int, clutter: int, rng: np.random.Generator, pivot: tuple[float, float]
-) -> np.ndarray:
-    """A wall with a gradient, desaturated clutter (S <= 60) and the stand above the pivot."""
-    W, H = w * ss, h * ss
-    yy = np.linspace(0.0, 1.0, H)[:, None]
-    xx = np.linspace(0.0, 1.0, W)[None, :]
-    base = 150 + 45 * yy - 20 * xx
-    img = np.empty((H, W, 3), np.float32)
-    for c, tint in enumerate((0.92, 0.98, 1.04)):  # a warm grey wall
-        img[..., c] = base * tint
-    img = np.clip(img, 0, 255).astype(np.uint8)
-    for _ in range(clutter):
-        hue = rng.uniform(0, 360)
-        sat = int(rng.uniform(0, 60))
-        val = int(rng.uniform(40, 240))
-        col = hsv_to_bgr(hue, sat, val)
-        kind = rng.integers(3)
-        x, y = int(rng.uniform(0, W)), int(rng.uniform(0, H))
-        if kind == 0:
-            dx, dy = int(rng.uniform(0.05, 0.3) * W), int(rng.uniform(0.05, 0.3) * H)
-            cv2.rectangle(img, (x, y), (x + dx, y + dy), col, -1, cv2.LINE_AA)
-        elif kind == 1:
-            cv2.circle(img, (x, y), int(rng.uniform(0.03, 0.12) * W), col, -1, cv2.LINE_AA)
-        else:
-            x2, y2 = int(rng.uniform(0, W)), int(rng.uniform(0, H))
-            cv2.line(img, (x, y), (x2, y2), col, max(1, int(rng.uniform(1, 4) * ss)), cv2.LINE_AA)
-    # the stand: a dark vertical post ending at the pivot, and its clamp
-    px, py = pivot[0] * ss, pivot[1] * ss
-    cv2.rectangle(
-        img, (int(px - 3 * ss), 0), (int(px + 3 * ss), int(py)), (70, 70, 75), -1, cv2.LINE_AA
-    )
-    return img
-
-
-_SHIFT = 4  # fixed-point bits for sub-pixel drawing
-_ONE = 1 << _SHIFT
-
-
-def _pt(x: float, y: float) -> tuple[int, int]:
-    return int(round(x * _ONE)), int(round(y * _ONE))
-
-
-def _chain_points(chain: Chain, theta: np.ndarray, geo: dict[str, Any]) -> list[np.ndarray]:
-    """Pivot, joints and far end of the chain at ``theta``, output px (y down)."""
-    p = np.array(geo["pivot"], float)
-    pts = [p]
-    for i, th in enumerate(theta):
-        p = p + geo["lengths"][i] * geo["scale"] * np.array([math.sin(th), math.cos(th)])
-        pts.append(p)
-    return pts
-
-
-def _draw_chain(
-    img: np.ndarray,
-    chain: Chain,
-    theta: np.ndarray,
-    geo: dict[str, Any],
-    origin: tuple[int, int] = (0, 0),
-) -> None:
-    """Draw the chain at ``theta`` onto ``img``, a supersampled canvas whose top-left corner is
-    at supersampled pixel ``origin`` of the full frame (in place).
-
-    A block of ss × ss canvas pixels reduces to one output pixel centred on the block's middle,
-    so canvas coordinates are shifted by (ss − 1)/2: output pixel centres then sit at integer
-    coordinates, the convention of image moments.
-    """
-    ss, s = geo["ss"], geo["scale"] * geo["ss"]
-    width = geo["width"] * ss
-    o = np.array(origin, float) - (ss - 1) / 2.0
-    p0 = np.array(geo["pivot"], float) * ss - o
-    p = p0.copy()
-    heaviest = max((q.mass for link in chain.links for q in link.masses), default=1.0)
-    joints: list[np.ndarray] = []
-    segments: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
-    for i, th in enumerate(theta):
-        u = np.array([math.sin(th), math.cos(th)])  # image direction (y down)
-        end = p + geo["lengths"][i] * s * u
-        segments.append((p.copy(), end.copy(), u))
-        if i < chain.n - 1:
-            joints.append(end.copy())
-            p = end
-    # lead weights sit on the back of the links: dark discs peeking out either side of the bar
-    for (a, _, u), link in zip(segments, chain.links, strict=True):
-        for q in link.masses:
-            c = a + q.along * s * u + q.across * s * np.array([u[1], -u[0]])
-            r = width * (0.55 + 0.3 * math.sqrt(q.mass / heaviest))
-            cv2.circle(img, _pt(*c), int(round(r * _ONE)), (55, 55, 60), -1, cv2.LINE_AA, _SHIFT)
-    for (a, b, _), bgr in zip(segments, geo["bgr"], strict=True):
-        cv2.line(img, _pt(*a), _pt(*b), bgr, max(1, int(round(width))), cv2.LINE_AA, _SHIFT)
-    for j in joints:  # the small bearing between links
-        cv2.circle(
-            img, _pt(*j), int(round(0.4 * width * _ONE)), (200, 200, 205), -1, cv2.LINE_AA, _SHIFT
-        )
-    r_axle = int(round(0.6 * width * _ONE))  # the axle
-    cv2.circle(img, _pt(*p0), r_axle, (185, 185, 190), -1, cv2.LINE_AA, _SHIFT)
-    cv2.circle(img, _pt(*p0), r_axle, (90, 90, 95), max(1, ss), cv2.LINE_AA, _SHIFT)
-    _draw_occluder(img, geo, o)
-
-
-def _draw_occluder(img: np.ndarray, geo: dict[str, Any], o: np.ndarray | None = None) -> None:
-    if o is None:
-        o = np.full(2, -(geo["ss"] - 1) / 2.0)
-    if geo["occluder"] is not None:
-        x0, y0, x1, y1 = (v * geo["ss"] for v in geo["occluder"])
-        cv2.rectangle(
-            img,
-            _pt(x0 - o[0], y0 - o[1]),
-            _pt(x1 - o[0], y1 - o[1]),
-            (120, 125, 125),
-            -1,
-            cv2.LINE_AA,
-            _SHIFT,
-        )
-
-
-def _box(points: np.ndarray, pad: float, w: int, h: int) -> tuple[int, int, int, int]:
-    """Integer output-px box (x0, y0, x1, y1) around ``points`` padded by ``pad``, clipped."""
-    x0 = int(max(0, math.floor(points[:, 0].min() - pad)))
-    y0 = int(max(0, math.floor(points[:, 1].min() - pad)))
-    x1 = int(min(w, math.ceil(points[:, 0].max() + pad)))
-    y1 = int(min(h, math.ceil(points[:, 1].max() + pad)))
-    return x0, y0, max(x1, x0 + 1), max(y1, y0 + 1)
-
-
-def _open_writer(
-    path: Path, codec: str, fps: float, size: tuple[int, int]
-) -> tuple[cv2.VideoWriter, Path, str]:
-    ext = path.suffix.lower()
-    fourcc = AUTO_CODEC.get(ext) if codec == "auto" else codec
-    if fourcc is None:
-        raise InputError(
-            str(path),
-            "",
-            f"unknown video extension {ext!r} for codec 'auto' "
-            f"(use {', '.join(AUTO_CODEC)}, or name a --codec)",
-        )
-    if len(fourcc) != 4:
-        raise InputError("--codec", fourcc, "a FourCC has exactly four characters, e.g. MJPG")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=ext, dir=path.parent)
-    os.close(fd)
-    writer = cv2.VideoWriter(tmp, cv2.VideoWriter.fourcc(*fourcc), float(fps), size)
-    if not writer.isOpened():
-        os.unlink(tmp)
-        raise InputError(
-            str(path),
-            "codec",
-            f"this OpenCV build cannot write {fourcc} into "
-            f"{ext} files (try .avi with MJPG, .mp4 with mp4v or .mkv with FFV1)",
-        )
-    return writer, Path(tmp), fourcc
-
-
-def _check_readable(tmp: Path, frames: int, path: Path, fourcc: str) -> None:
-    cap = cv2.VideoCapture(str(tmp))
-    ok, _ = cap.read() if cap.isOpened() else (False, None)
-    count = int(cap.get(cv2.CAP_PROP_FRAME_COUNT)) if ok else 0
-    cap.release()
-    if not ok or (count and abs(count - frames) > 1):
-        tmp.unlink(missing_ok=True)
-        raise InputError(
-            str(path),
-            "codec",
-            f"{fourcc} video written by this OpenCV build "
-            "does not read back; choose another codec or extension",
-        )
-
-
-def render_video(
+def render(
     chain: Chain,
     theta0: ArrayLike,
     out: str | os.PathLike[str],
@@ -579,7 +358,7 @@ def render_video(
     if len(set(colours)) < n:
         raise InputError("--colours", "", "every link needs a different colour")
     w, h = st.size
-    lengths, reach = _reach(chain)
+    lengths, reach = link_lengths(chain)
     scale = st.scale if st.scale is not None else 0.42 * min(w, h) / reach
     pivot = st.pivot if st.pivot is not None else (w / 2.0, 0.45 * h)
     geo: dict[str, Any] = {
@@ -592,7 +371,7 @@ def render_video(
         "occluder": st.occluder,
     }
     rng = np.random.default_rng(st.seed)
-    bg = _background(w, h, st.supersample, st.clutter, rng, pivot)
+    bg = background(w, h, st.supersample, st.clutter, rng, pivot)
     frames = int(math.floor(duration * st.fps + 1e-9)) + 1
     t = np.arange(frames) / st.fps
     theta_at = angle_function(
@@ -603,24 +382,24 @@ def render_video(
         offs *= st.exposure / st.fps
     else:
         offs = np.zeros(1)
-    _draw_occluder(bg, geo)
+    draw_occluder(bg, geo)
     bg_small = cv2.resize(bg, (w, h), interpolation=cv2.INTER_AREA).astype(np.float32)
     ss = st.supersample
     pad = 1.5 * st.link_width + 3
     noise = np.zeros((h, w, 3), np.float32)
     cv2.setRNGSeed(int(st.seed))  # OpenCV's generator draws the sensor noise (fast)
-    writer, tmp, fourcc = _open_writer(out, st.codec, st.fps, (w, h))
+    writer, tmp, fourcc = open_writer(out, st.codec, st.fps, (w, h))
     try:
         for k in range(frames):
             sub = theta_at(np.clip(t[k] + offs, 0.0, None))
             # only the box the chain sweeps during the exposure is drawn (supersampled)
-            pts = np.array([q for th in sub for q in _chain_points(chain, th, geo)])
-            x0, y0, x1, y1 = _box(pts, pad, w, h)
+            pts = np.array([q for th in sub for q in chain_points(chain, th, geo)])
+            x0, y0, x1, y1 = sweep_box(pts, pad, w, h)
             crop = bg[y0 * ss : y1 * ss, x0 * ss : x1 * ss]
             acc = np.zeros(crop.shape, np.float32)
             for th in sub:
                 canvas = crop.copy()
-                _draw_chain(canvas, chain, th, geo, (x0 * ss, y0 * ss))
+                draw_chain(canvas, chain, th, geo, (x0 * ss, y0 * ss))
                 acc += canvas
             frame: np.ndarray = bg_small.copy()
             frame[y0:y1, x0:x1] = cv2.resize(
@@ -640,7 +419,7 @@ def render_video(
         tmp.unlink(missing_ok=True)
         raise
     writer.release()
-    _check_readable(tmp, frames, out, fourcc)
+    check_readable(tmp, frames, out, fourcc)
     publish(tmp, out)
     truth = theta_at(t)
     joint_px = tuple(lengths[i] * scale for i in range(n - 1))
@@ -655,4 +434,9 @@ def render_video(
         colours,
         fourcc,
         st,
+        chain.name,
     )
+
+
+#: The former name of :func:`render`.
+render_video = render

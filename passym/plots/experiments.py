@@ -4,12 +4,13 @@ The functions take an analysis object by its attributes (duck typing, so this mo
 nothing from :mod:`passym.experiments`): ``t`` (s), ``aligned.trials`` (k, m, n) rad,
 ``aligned.mean`` / ``aligned.sd`` (m, n), ``filtered`` (m, n), ``models`` (name → object with
 ``name``, ``theta`` and ``error``), ``spectra`` / ``peaks`` per link, ``model_spectra(link)``
-and ``envelopes(link)``. Angles are drawn in degrees, frequencies in Hz.
+``envelopes(link)`` and ``to_csv()``. Angles are drawn in degrees, frequencies in Hz.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -17,7 +18,8 @@ import numpy.typing as npt
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from .chains import new_figure
+from ..core.files import write_atomic
+from .chains import new_figure, to_png
 
 if TYPE_CHECKING:  # for the annotations only: nothing is imported at run time
     from ..experiments.analyse import Analysis
@@ -309,3 +311,35 @@ def amplitude_bar_figure(
     ax.legend(fontsize="small")
     ax.set_title(title or "matched kinematics need matched torques", fontsize="small")
     return fig
+
+
+def write_analysis_files(
+    an: Analysis, folder: Path, title: str = "", dpi: int = 110
+) -> dict[str, Path]:
+    """Write an analysis's series (``analysis.csv``) and its four figures into ``folder``.
+
+    Parameters
+    ----------
+    an : Analysis
+        The analysis (:func:`passym.experiments.analyse.analyse`).
+    folder : pathlib.Path
+        Where to write (created if missing).
+    title : str, optional
+        Title of the measurement figure.
+    dpi : int, optional
+        Resolution of the PNG files.
+
+    Returns
+    -------
+    dict of str to pathlib.Path
+        ``csv`` and each PNG's name to the file written.
+    """
+    files = {"csv": write_atomic(folder / "analysis.csv", an.to_csv())}
+    for name, fig in (
+        ("measurement.png", measurement_figure(an, title=title)),
+        ("error.png", error_figure(an)),
+        ("spectrum.png", spectrum_figure(an)),
+        ("envelope.png", envelope_figure(an)),
+    ):
+        files[name] = write_atomic(folder / name, to_png(fig, dpi=dpi))
+    return files

@@ -22,15 +22,18 @@ from typing import Any, ClassVar, cast
 
 import numpy as np
 from scipy.special import ellipk
+from typing_extensions import override
 
 from ..chains.coefficients import coefficients
 from ..chains.frequencies import small_angle_frequencies
 from ..chains.io import load_chain
 from ..chains.torques import TorqueModel
-from ..experiments.analyse import analyse, trial_from_track
-from ..experiments.friction import FrictionFit, same_bearing_runs
-from ..experiments.render import RenderSettings, render_video
-from ..experiments.track import track_video, write_overlay
+from ..experiments.analyse import analyse
+from ..experiments.bearing import same_bearing_runs
+from ..experiments.friction import FrictionFit
+from ..experiments.overlay import write_overlay
+from ..experiments.render import RenderSettings, render
+from ..experiments.track import track
 from ..plots import experiments as figs
 from ..plots.chains import overlay_figure
 from .files import ChapterFiles, Progress
@@ -65,36 +68,9 @@ class _Out(ChapterFiles):
 
     FOLDER: ClassVar[str] = "experiments"
 
-    def csv_value(self, v: object) -> object:
-        """Floats with 10 significant figures.
-
-        Parameters
-        ----------
-        v : object
-            A header or row value.
-
-        Returns
-        -------
-        object
-            What :mod:`csv` should write.
-        """
-        return f"{v:.10g}" if isinstance(v, float) else v
-
+    @override
     def caption(self, caption: str, rel: str) -> str:
-        """The caption, labelled synthetic, with the file's path.
-
-        Parameters
-        ----------
-        caption : str
-            The caption.
-        rel : str
-            The image file, relative to ``root``.
-
-        Returns
-        -------
-        str
-            ``"SYNTHETIC .... caption [rel]"``.
-        """
+        """``"SYNTHETIC ... caption [rel]"``."""
         return f"{SYNTHETIC}. {caption} [{rel}]"
 
 
@@ -173,13 +149,13 @@ def build(out_root: Path, progress: Progress | None = None) -> Chapter:
             seed=k + 1,
         )
         path = (out.dir if k == 0 else Path(scratch.name)) / f"release_{k + 1}.avi"
-        r = render_video(
+        r = render(
             chain, [th0], path, duration=DURATION + st.hold, settings=st, torque=truth_torque
         )
         if k == 0:
             out.record(path)
         out.text(f"release_{k + 1}_truth.csv", r.truth_csv())
-        tr = track_video(path, ["red"])
+        tr = track(path, ["red"])
         out.text(f"release_{k + 1}_angles.csv", tr.to_csv())
         renders.append(r)
         tracks.append(tr)
@@ -249,9 +225,8 @@ def build(out_root: Path, progress: Progress | None = None) -> Chapter:
 
     # 2. analyse ---------------------------------------------------------------------------
     out.progress("experiments: aligning, filtering and fitting friction")
-    trials = [trial_from_track(tr) for tr in tracks]
     an = analyse(
-        trials,
+        tracks,
         chain,
         cutoff=CUTOFF,
         order=ORDER,
@@ -364,7 +339,7 @@ def build(out_root: Path, progress: Progress | None = None) -> Chapter:
                     m.name,
                     _deg(m.rms()[0]),
                     _deg(float(np.nanmax(np.abs(m.error[:, 0])))),
-                    f"{m.agree_until(an.t)[0]:.2f}",
+                    f"{m.agree_until()[0]:.2f}",
                 ]
                 for m in (passive, damped)
             ],
@@ -466,14 +441,14 @@ def build(out_root: Path, progress: Progress | None = None) -> Chapter:
     runs = same_bearing_runs(
         ff.torque, chain, [chain] + others, an.theta0, duration=DURATION, rate=FPS
     )
-    labels = [r["system"].replace("Table 3.2, ", "") for r in runs]
+    labels = [r.system.replace("Table 3.2, ", "") for r in runs]
     sec.add(
         out.figure(
             "same_bearing.png",
             figs.amplitude_bar_figure(
                 labels,
-                [r["amplitude_identical_rad"] for r in runs],
-                [r["amplitude_same_bearing_rad"] for r in runs],
+                [r.amplitude_identical_rad for r in runs],
+                [r.amplitude_same_bearing_rad for r in runs],
             ),
             "Table 3.2 systems 1-3 (matched KMCs) with the fitted friction: identical torques keep "
             "them identical; the same bearing, whose Coulomb friction grows with the weight it "
@@ -484,7 +459,7 @@ def build(out_root: Path, progress: Progress | None = None) -> Chapter:
         out.figure(
             "same_bearing_motion.png",
             overlay_figure(
-                [r["runs"][1] for r in runs], title="Same bearing (load-scaled Coulomb friction)"
+                [r.same_bearing for r in runs], title="Same bearing (load-scaled Coulomb friction)"
             ),
             "Motion of the three matched systems with the same bearing.",
         )
@@ -500,11 +475,11 @@ def build(out_root: Path, progress: Progress | None = None) -> Chapter:
             ],
             [
                 [
-                    r["system"],
-                    f"{r['total_mass_kg'] * 1e3:.1f}",
-                    _deg(r["amplitude_identical_rad"]),
-                    _deg(r["amplitude_same_bearing_rad"]),
-                    _deg(r["max_diff_same_bearing_rad"]),
+                    r.system,
+                    f"{r.total_mass_kg * 1e3:.1f}",
+                    _deg(r.amplitude_identical_rad),
+                    _deg(r.amplitude_same_bearing_rad),
+                    _deg(r.max_diff_same_bearing_rad),
                 ]
                 for r in runs
             ],
@@ -512,7 +487,7 @@ def build(out_root: Path, progress: Progress | None = None) -> Chapter:
         )
     )
     chapter.subsections.append(sec)
-    bearing = [{k: v for k, v in r.items() if k != "runs"} for r in runs]
+    bearing = [r.to_dict() for r in runs]
     out.text(
         "summary_friction.csv",
         "parameter,value,ci_low,ci_high,true\n"
@@ -536,14 +511,14 @@ def build(out_root: Path, progress: Progress | None = None) -> Chapter:
             (ta - r.release_time) * FPS
             for r, ta in zip(renders, an.aligned.release_times, strict=True)
         ],
-        "peak": pk.as_dict(),
+        "peak": pk.to_dict(),
         "model_peak_hz": passive.peak,
         "damped_peak_hz": damped.peak,
         "exact_undamped_hz": exact,
         "thesis_measured_hz": MEASURED_HZ,
         "rms_error_rad": {"passive": passive.rms()[0], "damped": damped.rms()[0]},
         "friction": fit_summary,
-        "friction_fit": ff.as_dict(),
+        "friction_fit": ff.to_dict(),
         "same_bearing": bearing,
         "friction_relative_error": rel,
         "files": list(out.written),
