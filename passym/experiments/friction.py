@@ -65,6 +65,13 @@ UNITS = {
 }
 
 
+def _unit(name: str) -> str:
+    """The :data:`UNITS` entry of a parameter name (``viscous1``, ``theta0_2_t1``...)."""
+    if name.startswith(("theta0", "shift")):
+        return UNITS["theta0" if name.startswith("theta0") else "shift"]
+    return UNITS.get(name.rstrip("0123456789"), "")
+
+
 class FitStatus(enum.IntEnum):
     """``scipy.optimize.least_squares``'s status (an int, as ``--json`` has always printed it)."""
 
@@ -179,28 +186,6 @@ class FrictionFit(Result):
         i = self.names.index(name)
         return float(self.ci_low[i]), float(self.ci_high[i])
 
-    def unit(self, name: str) -> str:
-        """The unit of one parameter.
-
-        Parameters
-        ----------
-        name : str
-            One of :attr:`names`.
-
-        Returns
-        -------
-        str
-            Its entry of :data:`UNITS` (``""`` if none).
-        """
-        kind = (
-            "theta0"
-            if name.startswith("theta0")
-            else "shift"
-            if name.startswith("shift")
-            else name.rstrip("0123456789")
-        )
-        return UNITS.get(kind, "")
-
     @override
     def to_dict(self) -> dict[str, Any]:
         """``parameters`` (value, stderr, ci and unit of each), the confidence level,
@@ -212,7 +197,7 @@ class FrictionFit(Result):
                 "value": float(self.values[i]),
                 "stderr": float(self.stderr[i]),
                 "ci": [float(self.ci_low[i]), float(self.ci_high[i])],
-                "unit": self.unit(nm),
+                "unit": _unit(nm),
             }
             for i, nm in enumerate(self.names)
         }
@@ -260,7 +245,7 @@ class FrictionFit(Result):
                 "stderr": self.stderr,
                 "ci_low": self.ci_low,
                 "ci_high": self.ci_high,
-                "unit": [self.unit(nm) for nm in self.names],
+                "unit": [_unit(nm) for nm in self.names],
             },
             index=pd.Index(self.names, name="parameter"),
         )
