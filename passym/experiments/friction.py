@@ -1,4 +1,4 @@
-"""Joint friction fitted to a measured decay, and what it means for matched systems.
+"""Joint friction fitted to a measured decay (what it means for matched systems: :mod:`.bearing`).
 
 The undamped model drifts from the measurement (thesis Fig. 3.4: "the amplitude and period
 decrease over time for the actual systems"). :func:`fit_friction` finds the joint torques of
@@ -13,6 +13,10 @@ Uncertainty: ``cov = s² (JᵀJ)⁻¹`` with ``J`` the Jacobian of the residuals
 ``s² = Σr² / (m − p)``; the intervals are ``± t_{(1+conf)/2, m−p} √diag(cov)``. They assume
 independent residuals; when the residuals are correlated (model error, a filtered record) the
 report gives the lag-1 autocorrelation ρ and the AR(1) widening factor √((1+ρ)/(1−ρ)).
+With independent residuals they are calibrated: over 200 simulated 10 s releases with white
+noise and known coefficients, the 95 % intervals of the torques, the release angle and the
+shift held the truth 93-96 % of the time, the standardised errors' SD 0.95-1.03
+(``tests/test_experiments.py``).
 
 Parameters are scaled to order one inside the fit (viscous by 1 % of critical damping
 2·M_jj·ω, Coulomb and drag by 1 % of the joint's largest gravity torque g·G_j), so the

@@ -17,7 +17,7 @@ from .tracked import JointMethod, PivotMethod
 
 
 def locate_pivot(moments: np.ndarray, valid: np.ndarray) -> tuple[np.ndarray, dict[str, Any]]:
-    """Least-squares intersection of link 1's axis lines (see the module docstring).
+    """Least-squares intersection of link 1's axis lines (see :mod:`passym.experiments.track`).
 
     Parameters
     ----------
