@@ -326,9 +326,8 @@ def test_every_exported_name_resolves_and_the_package_imports_no_numba() -> None
 
 def test_notebook_style_render_track_analyse(tmp_path) -> None:
     """What a notebook types: film a release, track it, analyse it against the model."""
-    import passym as ps
+    from passym import experiments as ex
 
-    ex = ps.experiments
     truth = ex.render(
         SINGLE,
         [math.radians(60)],

@@ -74,6 +74,16 @@ class Release(Result):
             "method": self.method.value,
         }
 
+    @override
+    def summary(self) -> dict[str, Any]:
+        """Frame, instant (s), whether a hold was found, and the method's name."""
+        return {
+            "frame": self.frame,
+            "time_s": self.time,
+            "hold_found": self.found,
+            "method": self.method.name,
+        }
+
 
 def detect_release(
     trial: Trial, *, window: float = 0.2, k: float = 6.0, floor: float = math.radians(0.3)
