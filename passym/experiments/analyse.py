@@ -193,7 +193,7 @@ class Analysis(Result):
         Parameters
         ----------
         link : int, optional
-            0-based link index.
+            Which link (0 is the first).
 
         Returns
         -------

@@ -27,7 +27,7 @@ def joint_loads(chain: Chain) -> np.ndarray:
     Parameters
     ----------
     chain : Chain
-        The chain.
+        The chain (its links' own masses in kg, its gravity in m/s²).
 
     Returns
     -------
@@ -142,9 +142,9 @@ def same_bearing_runs(
     Parameters
     ----------
     fit_torque : TorqueModel
-        Torques fitted on ``fitted``.
+        The fitted torques (``FrictionFit.torque``).
     fitted : Chain
-        The chain the torques were fitted on.
+        Their chain, whose own run is the reference.
     chains : list of Chain
         Chains matched to ``fitted``.
     theta0 : array_like, shape (n,)

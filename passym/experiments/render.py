@@ -322,9 +322,9 @@ def render(
     Parameters
     ----------
     chain : Chain
-        The chain, ``n`` links.
+        The chain filmed, ``n`` links.
     theta0 : array_like, shape (n,)
-        Release angles (rad).
+        Angles it is held at and released from (rad).
     out : str or os.PathLike
         The video file (``.avi``, ``.mp4``, ``.mkv`` with ``codec="auto"``).
     duration : float

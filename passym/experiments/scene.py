@@ -26,7 +26,7 @@ def link_lengths(chain: Chain) -> tuple[list[float], float]:
     Parameters
     ----------
     chain : Chain
-        The chain.
+        The chain drawn (every link but the last has a length).
 
     Returns
     -------
@@ -152,11 +152,11 @@ def draw_chain(
     img : numpy.ndarray of uint8
         A supersampled canvas (part of the frame).
     chain : Chain
-        The chain.
+        The chain drawn (its masses become the lead weights).
     theta : numpy.ndarray, shape (n,)
-        Link angles (rad).
+        The chain's angles in this (sub-)frame (rad).
     geo : dict of str to object
-        The picture's geometry (see the module docstring).
+        Geometry of the picture, as for :func:`chain_points`.
     origin : tuple of int, optional
         The canvas's top-left corner in supersampled pixels of the whole frame.
     """
