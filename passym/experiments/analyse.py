@@ -333,9 +333,9 @@ def trial_states(
     Parameters
     ----------
     releases : list of Release
-        Release of each trial.
+        One per trial, in the order of ``filtered_trials``.
     aligned : Aligned
-        The aligned trials (for the rate).
+        The trials aligned (its rate gives the slopes).
     filtered_trials : numpy.ndarray, shape (k, m, n)
         Filtered angles of each trial (rad).
 

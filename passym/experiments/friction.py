@@ -180,7 +180,7 @@ class FrictionFit(Result):
         Parameters
         ----------
         name : str
-            One of :attr:`names`.
+            A parameter, e.g. ``"viscous1"`` or ``"theta0_1"``.
 
         Returns
         -------
