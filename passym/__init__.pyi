@@ -1,2 +1,3 @@
+from . import walkers
 __version__: str
 __all__: list[str]

@@ -28,6 +28,6 @@ def test_cli_defaults_restated_for_a_fast_start_agree_with_the_library() -> None
     from passym.gait import synthetic_study
     from passym.walkers import gait
 
-    assert walker_cmds._RTOL == gait.RTOL
+    assert walker_cmds.RTOL == gait.RTOL
     assert gait_synth_cmds.DEFAULT_DURATION == synthetic_study.DEFAULT_DURATION
     assert gait_synth_cmds.DEFAULT_WINDOW == synthetic_study.DEFAULT_WINDOW

@@ -9,45 +9,19 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
-import numpy as np
 import typer
 from rich import box
 from rich.table import Table
 
-from ..chains.model import STANDARD_GRAVITY
 from ..core.errors import InputError
 from ..core.files import write_atomic
 from ..core.units import to_si
+from ..walkers.constants import RTOL
 from ..walkers.model import LEFT, RIGHT, Walker
 from .app import console, handle_errors, print_json, walker_app
 from .parse import split_list
-
-if TYPE_CHECKING:
-    from ..walkers.gait import Walk
-
-#: Generic start (post-impact walker angles of the classic compass gait, rounded) used when
-#: no limit cycle is available; the rates scale with the pendulum rate sqrt(g / L).
-GENERIC_START = (0.25, -1.1, -0.4)  # φ_st (rad), φ̇_st, φ̇_sw (rad/s) for L = 1 m, standard g
-_G0 = STANDARD_GRAVITY
-#: passym.walkers.gait.RTOL, restated so that the CLI starts without the compiled kernels
-#: (tests/test_cli_startup.py checks that the two agree).
-_RTOL = 1e-10
-
-UNITS = {
-    "length": "m",
-    "time": "s",
-    "angle": "rad",
-    "rate": "rad/s",
-    "energy": "J",
-    "asymmetry": "fraction (and percent)",
-}
-ASYMMETRY_FORMULA = (
-    "(L - R) / (0.5 (L + R)) of the mean step values of left and right steps "
-    "(thesis eq. 3.29); a left step ends with the left foot landing, i.e. it is "
-    "taken on the right stance leg"
-)
 
 
 def parse_start(text: str) -> tuple[float, float | None, float, float]:
@@ -87,114 +61,6 @@ def parse_start(text: str) -> tuple[float, float | None, float, float]:
             f"the stance leg must be above the slope (|φ_st| < 90 deg), got {parts[0]!r}",
         )
     return v["phi_st"], v.get("phi_sw"), v["rate_st"], v["rate_sw"]
-
-
-def _state_dict(walker: Walker, y: np.ndarray) -> dict[str, float]:
-    from ..walkers.gait import walker_angles
-
-    a, b, c, d = walker_angles(walker, y)
-    return {"phi_st": a, "phi_sw": b, "rate_st": c, "rate_sw": d}
-
-
-def _find_cycle_state(walker: Walker, stance: str) -> tuple[np.ndarray, str] | str:
-    """Post-impact chain state on ``stance`` of the walker's best gait found by
-    :func:`passym.walkers.cycle.find_cycles` (stable gaits first, then the longest step),
-    with a note; or the search's message when it finds none."""
-    from ..walkers.cycle import find_cycles  # noqa: PLC0415 (the search is optional here)
-
-    search = find_cycles(walker, stance=stance)
-    if not search.cycles:
-        return search.message
-    c = search.cycles[0]
-    kind = "stable" if c.stable else f"unstable (largest |multiplier| {c.max_multiplier:.3g})"
-    return (
-        np.asarray(c.state, dtype=float),
-        f"limit cycle: {kind} period-{c.period} gait from {c.stance} stance "
-        f"(passym.walkers.cycle.find_cycles: {search.message})",
-    )
-
-
-def default_start(walker: Walker, stance: str) -> tuple[np.ndarray, str, str]:
-    """(chain state, source, note): the limit cycle if one is found, else :data:`GENERIC_START`."""
-    from ..walkers.gait import start_state
-
-    try:
-        got = _find_cycle_state(walker, stance)
-        if not isinstance(got, str):
-            return got[0], "limit cycle", got[1]
-        reason = got
-    except ImportError:
-        reason = "limit-cycle search not available"
-    except Exception as exc:  # noqa: BLE001 - a failing search must not stop a simulation
-        reason = f"limit-cycle search failed ({type(exc).__name__}: {exc})"
-    L, g = walker.leg(stance).length, walker.gravity
-    k = math.sqrt((g / _G0) / L)
-    phi, r_st, r_sw = GENERIC_START
-    y = start_state(walker, stance, phi, r_st * k, r_sw * k)
-    note = (
-        f"generic start ({reason}): φ_st = {phi} rad, φ̇_st = {r_st * k:.4g} rad/s, "
-        f"φ̇_sw = {r_sw * k:.4g} rad/s (rates scaled by sqrt(g L0 / (g0 L))), "
-        "feet on the slope"
-    )
-    return y, "generic", note
-
-
-def _asymmetry(w: Walk) -> dict[str, Any]:
-    frac = w.asymmetry()
-    out: dict[str, Any] = {"formula": ASYMMETRY_FORMULA}
-    for what, get in (("length", w.lengths), ("time", w.times)):
-        left, right = get(LEFT), get(RIGHT)
-        f = frac[what]
-        out[what] = {
-            "fraction": f,
-            "percent": None if f is None else 100.0 * f,
-            "left_mean": float(np.mean(left)) if left else None,
-            "right_mean": float(np.mean(right)) if right else None,
-            "left_steps": len(left),
-            "right_steps": len(right),
-        }
-    return out
-
-
-def _finite(x: float) -> float | None:
-    return float(x) if math.isfinite(x) else None
-
-
-def walk_report(walker: Walker, w: Walk) -> dict[str, Any]:
-    """The JSON-ready per-step report of a walk (completed steps; the fall separately)."""
-    steps = []
-    for k, s in enumerate(w.steps, start=1):
-        if s.fell:
-            continue
-        assert s.y_next is not None  # only a fall has no next state
-        steps.append(
-            {
-                "step": k,
-                "stance": s.stance,
-                "landing": s.landing,
-                "length": s.length,
-                "time": s.time,
-                "energy": s.energy,
-                "energy_lost": s.energy_lost,
-                "state_after_impact": _state_dict(walker, s.y_next),
-            }
-        )
-    fall = None
-    if w.fell:
-        last = w.steps[-1]
-        fall = {
-            "step": len(w.steps),
-            "stance": last.stance,
-            "time": _finite(last.time),
-            "reason": w.fall_reason,
-        }
-    return {
-        "steps": steps,
-        "fell": w.fell,
-        "fall_reason": w.fall_reason or None,
-        "fall": fall,
-        "asymmetry": _asymmetry(w),
-    }
 
 
 def _csv(report: dict[str, Any]) -> str:
@@ -302,7 +168,7 @@ def simulate(
         "cycle if one is found, else a generic start.",
     ),
     stance: str = typer.Option(LEFT, "--stance", help="Stance leg of the first step: left|right."),
-    rtol: float = typer.Option(_RTOL, "--rtol", help="Relative integration tolerance."),
+    rtol: float = typer.Option(RTOL, "--rtol", help="Relative integration tolerance."),
     json_out: bool = typer.Option(False, "--json", help="Print JSON instead of a table."),
     plot: Path | None = typer.Option(
         None,
@@ -318,8 +184,10 @@ def simulate(
     Angles are walker angles: each leg's foot→hip direction from the slope normal, CCW
     positive (a leg whose foot is ahead of the hip is positive); lengths along the slope.
     """
-    from ..walkers.gait import sample_walk, start_state, walk
+    from ..walkers.gait import sample_walk, start_state
     from ..walkers.io import load_walker
+    from ..walkers.simulate import walk
+    from ..walkers.walk_result import WalkStart
 
     if steps < 1:
         raise InputError("--steps", "", f"must be a positive whole number, got {steps}")
@@ -330,30 +198,16 @@ def simulate(
     if not (math.isfinite(fps) and 0 < fps <= 100):
         raise InputError("--fps", "", f"must be between 0 and 100, got {fps}")
     walker = load_walker(file)
+    given = None
     if start is not None:
         phi_st, phi_sw, r_st, r_sw = parse_start(start)
         try:
             y0 = start_state(walker, stance, phi_st, r_st, r_sw, phi_sw=phi_sw)
         except ValueError as exc:
             raise InputError("--start", "", str(exc)) from None
-        source, note = "given", f"given --start {start!r}"
-    else:
-        y0, source, note = default_start(walker, stance)
-    w = walk(walker, y0, stance=stance, steps=steps, rtol=rtol)
-    data: dict[str, Any] = {
-        "file": str(file),
-        "name": walker.name,
-        "start": {
-            "source": source,
-            "note": note,
-            "stance": stance,
-            "state": _state_dict(walker, y0),
-        },
-        **walk_report(walker, w),
-        "units": UNITS,
-        "rtol": rtol,
-        "files": {},
-    }
+        given = WalkStart("given", f"given --start {start!r}", stance, y0)
+    w = walk(walker, given, stance=stance, steps=steps, rtol=rtol)
+    data: dict[str, Any] = {"file": str(file), **w.to_dict(), "files": {}}
     if plot is not None or animate is not None:
         from ..plots.chains import to_png  # noqa: PLC0415 (matplotlib only when asked)
         from ..plots.walkers import animate_walk, joint_angle_figure  # noqa: PLC0415

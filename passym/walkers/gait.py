@@ -29,11 +29,27 @@ from ..chains.simulate import chain_rhs
 from ..chains.simulate import pack as pack_chain
 from ..numerics import GUARD_SIG, RHS_SIG, solve_dense
 from ..numerics.first_class import by_address
+from .constants import RTOL
 from .contact import foot_ahead, guard_heelstrike, guard_midstance, impact
-from .model import LEFT, Walker, other, to_chain_angles, to_walker_angles
+from .model import LEFT, Walker, other, to_chain_angles
 from .stepper import FALL_REASONS, OK, guard_emerge, heel_strike_step
+from .walk_result import Step, Walk, walker_angles
 
-RTOL = 1e-10
+__all__ = [
+    "RTOL",
+    "Phase",
+    "Step",
+    "StepTrajectory",
+    "Walk",
+    "kinetic_energy",
+    "phase",
+    "phases",
+    "sample_walk",
+    "start_state",
+    "take_step",
+    "walk",
+    "walker_angles",
+]
 
 
 @dataclass(frozen=True, eq=False)
@@ -104,62 +120,6 @@ def phases(walker: Walker) -> dict[str, Phase]:
         ``{"left": phase(walker, "left"), "right": phase(walker, "right")}``.
     """
     return {side: phase(walker, side) for side in ("left", "right")}
-
-
-@dataclass(frozen=True)
-class Step:
-    """One step. ``y_start``/``y_end``: chain states [θ1, θ2, θ̇1, θ̇2] just after the previous
-    impact and just before this step's heel strike (rad, rad/s); ``y_next``: just after it,
-    in the next stance's chain.
-
-    Attributes
-    ----------
-    stance : str
-        ``"left"`` or ``"right"``: the leg on the ground during the step.
-    time : float
-        Duration of the step (s), or the time of the fall.
-    length : float
-        Step length (m): distance of the swing foot ahead of the stance foot along the slope
-        at the heel strike; NaN for a fall.
-    y_start : numpy.ndarray, shape (4,)
-        Chain state of the ``stance`` chain at the start of the step (rad, rad/s).
-    y_end : numpy.ndarray, shape (4,)
-        Chain state just before the heel strike, or at the fall (rad, rad/s).
-    y_next : numpy.ndarray, shape (4,) or None
-        Chain state of the next stance chain just after the impact (rad, rad/s); None for a
-        fall.
-    energy_lost : float
-        Kinetic energy lost in the impact (J); NaN for a fall.
-    energy : float
-        Total mechanical energy of the swing chain at ``y_end`` (J; potential energy zero
-        with every link hanging straight down).
-    fell : bool
-        Whether the step ended in a fall instead of a heel strike.
-    fall_reason : str
-        Why it fell (see :data:`passym.walkers.stepper.FALL_REASONS`); empty otherwise.
-    """
-
-    stance: str
-    time: float
-    length: float
-    y_start: NDArray[np.float64]
-    y_end: NDArray[np.float64]
-    y_next: NDArray[np.float64] | None
-    energy_lost: float
-    energy: float
-    fell: bool = False
-    fall_reason: str = ""
-
-    @property
-    def landing(self) -> str:
-        """The leg whose heel strike ends this step (the swing leg): names the step.
-
-        Returns
-        -------
-        str
-            ``"left"`` or ``"right"``: the other leg than :attr:`stance`.
-        """
-        return other(self.stance)
 
 
 def kinetic_energy(ph: Phase, y: NDArray[np.float64]) -> float:
@@ -256,83 +216,6 @@ def take_step(
     )
 
 
-@dataclass(frozen=True)
-class Walk:
-    """A walk of several steps; ``fell`` and ``fall_reason`` describe how it ended.
-
-    Attributes
-    ----------
-    walker_name : str
-        :attr:`Walker.name` of the walker.
-    steps : tuple of Step
-        The steps in order; the last one is the fall when ``fell``.
-    fell : bool
-        Whether the walk ended in a fall (rather than after the requested steps).
-    fall_reason : str
-        Why it fell; empty otherwise.
-    start_stance : str
-        ``"left"`` or ``"right"``: the stance leg of the first step.
-    """
-
-    walker_name: str
-    steps: tuple[Step, ...]
-    fell: bool
-    fall_reason: str
-    start_stance: str
-
-    def lengths(self, side: str) -> list[float]:
-        """Lengths (m) of the ``side`` steps: those ending with the ``side`` foot landing.
-
-        Parameters
-        ----------
-        side : str
-            ``"left"`` or ``"right"``: the landing foot.
-
-        Returns
-        -------
-        list of float
-            Step lengths (m) of the completed ``side`` steps, in order (falls left out).
-        """
-        return [s.length for s in self.steps if s.landing == side and not s.fell]
-
-    def times(self, side: str) -> list[float]:
-        """Times (s) of the ``side`` steps: those ending with the ``side`` foot landing.
-
-        Parameters
-        ----------
-        side : str
-            ``"left"`` or ``"right"``: the landing foot.
-
-        Returns
-        -------
-        list of float
-            Step durations (s) of the completed ``side`` steps, in order (falls left out).
-        """
-        return [s.time for s in self.steps if s.landing == side and not s.fell]
-
-    def asymmetry(self) -> dict[str, float | None]:
-        """Thesis eq. 3.29, (L − R)/(0.5 (L + R)), of mean step lengths and times (fractions).
-
-        A left step is one that ends with the left foot landing (the clinical convention, as
-        in :mod:`passym.gait`): it is taken standing on the right leg.
-
-        Returns
-        -------
-        dict of str to float or None
-            ``"length"`` and ``"time"``: the asymmetry as a fraction (multiply by 100 for
-            %); None where the walk has no completed step on one side.
-        """
-        out: dict[str, float | None] = {}
-        for what, get in (("length", self.lengths), ("time", self.times)):
-            left, right = get("left"), get("right")
-            if left and right:
-                a, b = float(np.mean(left)), float(np.mean(right))
-                out[what] = (a - b) / (0.5 * (a + b))
-            else:
-                out[what] = None
-        return out
-
-
 def walk(
     walker: Walker,
     y0: NDArray[np.float64],
@@ -375,10 +258,10 @@ def walk(
         s = take_step(ph[side], ph[other(side)], y, t_max=t_max, rtol=rtol)
         out.append(s)
         if s.fell:
-            return Walk(walker.name, tuple(out), True, s.fall_reason, stance)
+            return Walk(walker, tuple(out), True, s.fall_reason, stance, rtol=rtol)
         assert s.y_next is not None  # only a fall has no next state
         y, side = s.y_next, other(side)
-    return Walk(walker.name, tuple(out), False, "", stance)
+    return Walk(walker, tuple(out), False, "", stance, rtol=rtol)
 
 
 def start_state(
@@ -426,25 +309,6 @@ def start_state(
         phi_sw = -math.acos(ratio)
     th1, th2 = to_chain_angles(walker, phi_st, phi_sw)
     return np.array([th1, th2, rate_st, rate_sw])
-
-
-def walker_angles(walker: Walker, y: NDArray[np.float64]) -> tuple[float, float, float, float]:
-    """(φ_st, φ_sw, φ̇_st, φ̇_sw) of a chain state.
-
-    Parameters
-    ----------
-    walker : Walker
-        The walker (its slope is used).
-    y : numpy.ndarray, shape (4,)
-        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` (rad, rad/s).
-
-    Returns
-    -------
-    tuple of (float, float, float, float)
-        Leg angles from the slope normal (rad, wrapped to [−π, π)) and their rates (rad/s).
-    """
-    a, b = to_walker_angles(walker, float(y[0]), float(y[1]))
-    return a, b, float(y[2]), float(y[3])
 
 
 @dataclass(frozen=True, eq=False)
