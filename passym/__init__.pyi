@@ -1,3 +1,4 @@
-from . import walkers
+from . import walkers as walkers
+
 __version__: str
 __all__: list[str]

@@ -32,11 +32,12 @@ from typer.testing import CliRunner
 
 from passym.chains.model import PointMass
 from passym.cli.main import app
-from passym.walkers import basin as basin_mod
 from passym.walkers import cycle as cyc
-from passym.walkers import gait, sweep
+from passym.walkers import gait
+from passym.walkers.basin import CONVERGES, basin
 from passym.walkers.io import load_walker
 from passym.walkers.model import Leg
+from passym.walkers.sweep import continue_cycle, sweep
 
 EX = files("passym") / "examples" / "walkers"
 CLASSIC = EX / "classic.toml"
@@ -123,7 +124,7 @@ def test_floquet_multipliers_describe_the_linearised_map(classic_search, classic
 
 def test_classic_first_period_doubling_near_4_4_deg(classic):
     """[G98]: the period-one gait period-doubles near 4.4° (ours: 4.391°)."""
-    cont = sweep.continue_cycle(classic, np.radians(np.linspace(4.0, 4.8, 9)))
+    cont = continue_cycle(classic, np.radians(np.linspace(4.0, 4.8, 9)))
     assert cont.ok.all(), cont.message
     pd = cont.period_doubling()
     assert pd is not None
@@ -161,7 +162,7 @@ def test_simplest_long_and_short_gaits(simplest_search, simplest):
 def test_simplest_period_doubling_near_0_0151(simplest):
     """[Ga98]: the long gait is stable for γ < 0.015 rad and period-doubles near 0.0151
     (ours: 0.01509)."""
-    cont = sweep.continue_cycle(simplest, np.linspace(0.013, 0.017, 9))
+    cont = continue_cycle(simplest, np.linspace(0.013, 0.017, 9))
     assert cont.ok.all(), cont.message
     pd = cont.period_doubling()
     assert pd == pytest.approx(0.0151, abs=2e-4)
@@ -207,18 +208,16 @@ def test_no_gait_uphill_says_why(classic):
 # -----------------------------------------------------------------------------------------
 def test_basin_on_a_small_grid(classic, classic_search):
     g = classic_search.stable[0]
-    bm = basin_mod.basin(classic, g, grid=(25, 21))
+    bm = basin(classic, g, grid=(25, 21))
     assert bm.label.shape == (21, 25)
     f = bm.fraction
     assert 0 < f["converges"] < 0.5 and f["falls"] > 0.5  # a thin basin
     # the grid point nearest the gait converges
     i = int(np.argmin(abs(bm.phi_st - g.x[0])))
     j = int(np.argmin(abs(bm.rate_st - g.x[1])))
-    assert bm.label[j, i] == basin_mod.CONVERGES
+    assert bm.label[j, i] == CONVERGES
     with pytest.raises(ValueError, match="unstable"):
-        basin_mod.basin(
-            classic, next(c for c in classic_search.cycles if not c.stable), grid=(3, 3)
-        )
+        basin(classic, next(c for c in classic_search.cycles if not c.stable), grid=(3, 3))
 
 
 # -----------------------------------------------------------------------------------------
@@ -227,7 +226,7 @@ def test_basin_on_a_small_grid(classic, classic_search):
 def test_bifurcation_diagram_classic_period_doubling_then_chaos(classic):
     """[G98]: period one below ~4.4°, period two just above, chaos and falls further up."""
     slopes = np.radians(np.linspace(0.5, 6.0, 200))
-    res = sweep.sweep(classic, slopes)
+    res = sweep(classic, slopes)
     assert math.degrees(res.period_doubling) == pytest.approx(4.4, abs=0.05)
     d = res.diagram
     n = d.distinct(1e-5)

@@ -30,7 +30,6 @@ from .app import console, handle_errors, print_json, walker_app
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-    from ..walkers.cycle import Cycle
     from ..walkers.model import Walker
 
 
@@ -125,31 +124,6 @@ def _png(fig: Figure) -> bytes:
 # =========================================================================================
 # cycle
 # =========================================================================================
-def cycle_json(c: Cycle) -> dict[str, Any]:
-    """JSON-ready description of a :class:`~passym.walkers.cycle.Cycle`."""
-    a = c.walker_angles
-    return {
-        "period": c.period,
-        "stance": c.stance,
-        "stable": c.stable,
-        "steps": [
-            {
-                "stance": s.stance,
-                "landing": getattr(s, "landing", None),
-                "length": s.length,
-                "time": s.time,
-                "energy_lost": s.energy_lost,
-            }
-            for s in c.steps
-        ],
-        "floquet": [[float(z.real), float(z.imag)] for z in c.floquet],
-        "floquet_abs": [float(abs(z)) for z in c.floquet],
-        "state": [float(v) for v in c.state],
-        "walker_angles": {"phi_st": a[0], "phi_sw": a[1], "phi_st_rate": a[2], "phi_sw_rate": a[3]},
-        "residual": c.residual,
-    }
-
-
 @walker_app.command()
 @handle_errors
 def cycle(
@@ -170,32 +144,12 @@ def cycle(
     if max_cycles < 1:
         raise InputError("--max-cycles", "", f"must be at least 1, got {max_cycles}")
     res = find_cycles(w, period=period, max_cycles=max_cycles)
-    cycles = [cycle_json(c) for c in res.cycles]
-    first = cycles[0] if cycles else {}
-    data = {
-        "file": str(file),
-        "name": w.name,
-        "slope_rad": w.slope,
-        "slope_deg": math.degrees(w.slope),
-        "found": bool(cycles),
-        "message": res.message,
-        **{
-            k: first.get(k)
-            for k in ("period", "steps", "floquet", "stable", "state", "walker_angles")
-        },
-        "cycles": cycles,
-        "units": {
-            "length": "m",
-            "time": "s",
-            "state": "[rad, rad, rad/s, rad/s] chain angles from the downward vertical, CCW",
-            "walker_angles": "rad and rad/s from the slope normal",
-        },
-    }
+    data = {"file": str(file), **res.to_dict()}
     if json_out:
         print_json(data)
         return
     console.print(f"{w.name or file}: {res.message}", highlight=False)
-    if not cycles:
+    if not res.cycles:
         raise typer.Exit(0)
     t = Table(box=box.SIMPLE)
     for col in (
@@ -277,27 +231,10 @@ def sweep(
         out / f"{stem}_sweep.png",
         _png(sweep_figure(res, title=f"{w.name or stem}: bifurcation diagram")),
     )
-    pd = res.period_doubling
     loss = res.loss_of_stability
     data = {
         "file": str(file),
-        "name": w.name,
-        "message": res.message,
-        "slopes": {
-            "from_deg": math.degrees(slopes[0]),
-            "to_deg": math.degrees(slopes[-1]),
-            "count": int(slopes.size),
-        },
-        "period": res.continuation.period,
-        "period_doubling_deg": math.degrees(pd) if pd is not None else None,
-        "period_doubling_rad": pd,
-        "loss_of_stability": (
-            {"slope_deg": math.degrees(loss[0]), "slope_rad": loss[0], "kind": loss[1]}
-            if loss
-            else None
-        ),
-        "followed_slopes": int(res.continuation.ok.sum()),
-        "diagram_fell_slopes": int(res.diagram.fell.sum()),
+        **res.to_dict(),
         "files": {
             "cycle_csv": str(p_cycle),
             "bifurcation_csv": str(p_diag),
@@ -343,7 +280,7 @@ def basin(
     """Basin of attraction of the stable gait on the (φ_st, φ̇_st) post-impact slice."""
     from ..plots.walker_maps import basin_figure
     from ..walkers.basin import basin as run_basin
-    from ..walkers.cycle import find_cycles
+    from ..walkers.basin import most_stable_gait
 
     w = _load(file)
     n1, n2 = parse_grid(grid)
@@ -355,11 +292,10 @@ def basin(
         raise InputError("--tol", "", f"must be positive, got {tol}")
     with _progress(json_out) as prog:
         task = prog.add_task("finding the gait", total=None)
-        search = find_cycles(w)
-        stable = search.stable
-        if not stable:
-            raise InputError(str(file), "", f"no stable gait to draw a basin for: {search.message}")
-        gait = min(stable, key=lambda c: c.max_multiplier)
+        try:
+            gait = most_stable_gait(w)
+        except ValueError as exc:
+            raise InputError(str(file), "", str(exc)) from None
         prog.update(task, description="walking the grid", total=n1 * n2, completed=0)
         bm = run_basin(
             w,
@@ -380,20 +316,7 @@ def basin(
     )
     data = {
         "file": str(file),
-        "name": w.name,
-        "grid": [n1, n2],
-        "phi_st_range_rad": [float(bm.phi_st[0]), float(bm.phi_st[-1])],
-        "phi_st_rate_range_rad_s": [float(bm.rate_st[0]), float(bm.rate_st[-1])],
-        "phi_sw_rate_rad_s": bm.rate_sw,
-        "max_steps": bm.max_steps,
-        "tol": bm.tol,
-        "fraction": bm.fraction,
-        "seconds": bm.seconds,
-        "gait": {
-            "state": [float(v) for v in gait.state],
-            "walker_angles": list(gait.walker_angles),
-            "floquet_abs": [float(abs(z)) for z in gait.floquet],
-        },
+        **bm.to_dict(),
         "files": {"csv": str(p_csv), "figure_png": str(p_png)},
     }
     if json_out:

@@ -50,15 +50,15 @@ from ..plots.walkers import (
     phase_portrait_figure,
     walker_frame,
 )
-from ..walkers import basin as basin_mod
 from ..walkers import cycle as cyc
 from ..walkers import kmc as wkmc
-from ..walkers import sweep as wsweep
+from ..walkers.basin import BasinMap, basin
 from ..walkers.compare import compare_walkers
 from ..walkers.gait import Step, StepTrajectory, Walk, sample_walk, walk, walker_angles
 from ..walkers.io import load_walker
 from ..walkers.match import matching_analysis
 from ..walkers.model import LEFT, RIGHT, Leg, Walker
+from ..walkers.sweep import Continuation, Diagram, SweepResult, continue_cycle, sweep
 from .files import Progress, WalkerChapterFiles, plain_value
 from .html import Cell, Chapter, Markup, Section, bullet_list, code, escape, para
 from .html import units as units_line
@@ -256,7 +256,7 @@ def section_published(
     simplest: Walker,
     searches: dict[str, cyc.CycleSearch],
     classic_pd: float | None,
-    simplest_cont: wsweep.Continuation,
+    simplest_cont: Continuation,
 ) -> tuple[Section, dict[str, Any]]:
     """The published gaits of the classic compass gait and the simplest walking model.
 
@@ -1593,8 +1593,8 @@ def section_sweep(
     out: Out,
     classic: Walker,
     gait: cyc.Cycle,
-    res: wsweep.SweepResult,
-    bm: basin_mod.BasinMap,
+    res: SweepResult,
+    bm: BasinMap,
     n_slopes: int,
     grid: tuple[int, int],
 ) -> tuple[Section, dict[str, Any]]:
@@ -1633,7 +1633,7 @@ def section_sweep(
         )
     )
     # the sweep records a diagram (n_record > 0)
-    cont, dia = res.continuation, cast(wsweep.Diagram, res.diagram)
+    cont, dia = res.continuation, cast(Diagram, res.diagram)
     pd = res.period_doubling
     loss = res.loss_of_stability
     sec.add(
@@ -1951,8 +1951,8 @@ def build(out_root: Path, progress: Progress | None = None, *, quick: bool = Fal
     t1 = time.perf_counter()
     out.progress(f"walkers: sweeping the classic walker over {n_slopes} slopes")
     slopes = np.radians(np.linspace(*SLOPES_DEG, n_slopes))
-    res = wsweep.sweep(classic, slopes, start=c_gait, n_transient=n_tr, n_record=n_rec)
-    simplest_cont = wsweep.continue_cycle(
+    res = sweep(classic, slopes, start=c_gait, n_transient=n_tr, n_record=n_rec)
+    simplest_cont = continue_cycle(
         simplest, np.linspace(*SIMPLEST_PD_SLOPES[:2], SIMPLEST_PD_SLOPES[2])
     )
     timings["sweep_s"] = time.perf_counter() - t1
@@ -1980,7 +1980,7 @@ def build(out_root: Path, progress: Progress | None = None, *, quick: bool = Fal
 
     t2 = time.perf_counter()
     out.progress(f"walkers: basin of attraction ({grid[0]}x{grid[1]})")
-    bm = basin_mod.basin(
+    bm = basin(
         classic,
         c_gait,
         grid=grid,

@@ -24,16 +24,29 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import override
 
+from ..core.results import Result
 from . import cycle as cyc
 from .batch import REACHED, run_batch
 from .model import Walker
 
-__all__ = ["CONVERGES", "FALLS", "INVALID", "NEITHER", "BasinMap", "basin"]
+if TYPE_CHECKING:
+    import pandas as pd
+
+__all__ = [
+    "CONVERGES",
+    "FALLS",
+    "INVALID",
+    "NEITHER",
+    "BasinMap",
+    "basin",
+    "most_stable_gait",
+]
 
 FALLS = 0
 CONVERGES = 1
@@ -42,8 +55,8 @@ INVALID = -1
 LABELS = {FALLS: "falls", CONVERGES: "converges", NEITHER: "neither", INVALID: "invalid"}
 
 
-@dataclass(frozen=True, eq=False)
-class BasinMap:
+@dataclass(frozen=True, eq=False, repr=False)
+class BasinMap(Result):
     """Basin on the grid ``phi_st`` (n1,) × ``rate_st`` (n2,); ``label`` (n2, n1) codes,
     ``steps`` (n2, n1) steps walked (to convergence or to the fall).
 
@@ -97,6 +110,55 @@ class BasinMap:
         n = self.label.size
         return {LABELS[k]: float(np.count_nonzero(self.label == k)) / n for k in LABELS}
 
+    @override
+    def summary(self) -> dict[str, Any]:
+        return {
+            "walker": self.walker.name,
+            "grid": f"{self.phi_st.size}x{self.rate_st.size}",
+            **self.fraction,
+            "seconds": self.seconds,
+        }
+
+    @override
+    def to_dict(self) -> dict[str, Any]:
+        """The map as ``passym walker basin --json`` prints it (without the file names).
+
+        Returns
+        -------
+        dict of str to Any
+            ``name, grid, phi_st_range_rad, phi_st_rate_range_rad_s, phi_sw_rate_rad_s,
+            max_steps, tol, fraction, seconds`` and ``gait`` (state, walker_angles,
+            floquet_abs).
+        """
+        return {
+            "name": self.walker.name,
+            "grid": [int(self.phi_st.size), int(self.rate_st.size)],
+            "phi_st_range_rad": [float(self.phi_st[0]), float(self.phi_st[-1])],
+            "phi_st_rate_range_rad_s": [float(self.rate_st[0]), float(self.rate_st[-1])],
+            "phi_sw_rate_rad_s": self.rate_sw,
+            "max_steps": self.max_steps,
+            "tol": self.tol,
+            "fraction": self.fraction,
+            "seconds": self.seconds,
+            "gait": {
+                "state": [float(v) for v in self.cycle.state],
+                "walker_angles": list(self.cycle.walker_angles),
+                "floquet_abs": [float(abs(z)) for z in self.cycle.floquet],
+            },
+        }
+
+    def to_frame(self) -> pd.DataFrame:
+        """:meth:`rows` as a table, one row per grid point.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``phi_st_rad, phi_st_rate_rad_s, phi_sw_rate_rad_s, label, steps``.
+        """
+        import pandas as pd
+
+        return pd.DataFrame(self.rows())
+
     def rows(self) -> list[dict[str, Any]]:
         """CSV rows, one per grid point (``phi_st`` varying fastest).
 
@@ -119,6 +181,31 @@ class BasinMap:
                     }
                 )
         return out
+
+
+def most_stable_gait(walker: Walker) -> cyc.Cycle:
+    """The stable gait with the smallest max |λ| that :func:`~passym.walkers.cycle.find_cycles`
+    finds: the gait a basin is drawn for.
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+
+    Returns
+    -------
+    passym.walkers.cycle.Cycle
+        The most stable gait.
+
+    Raises
+    ------
+    ValueError
+        If no stable gait is found (the message says why).
+    """
+    search = cyc.find_cycles(walker)
+    if not search.stable:
+        raise ValueError(f"no stable gait to draw a basin for: {search.message}")
+    return min(search.stable, key=lambda c: c.max_multiplier)
 
 
 def basin(
@@ -179,11 +266,7 @@ def basin(
 
     t0 = time.perf_counter()
     if gait is None:
-        search = cyc.find_cycles(walker)
-        stable = search.stable
-        if not stable:
-            raise ValueError(f"no stable gait to draw a basin for: {search.message}")
-        gait = min(stable, key=lambda c: c.max_multiplier)
+        gait = most_stable_gait(walker)
     if not gait.stable:
         raise ValueError("the gait is unstable: it has no basin of attraction")
     n1, n2 = (int(v) for v in grid)
@@ -214,7 +297,7 @@ def basin(
             rtol=rtol,
             targets=targets,
             target_tol=tol,
-            t_max=cyc._t_max(sec, None),
+            t_max=cyc.step_time_limit(sec),
         )
         reached = np.any(r.code == REACHED, axis=1)
         lab = np.where(reached, CONVERGES, np.where(r.fell, FALLS, NEITHER))

@@ -1,27 +1,10 @@
-"""Limit cycles (gaits) of a walker: Poincaré return map, Newton, Floquet multipliers, and a
-search that needs no hand-given guess.
+"""Limit cycles (gaits) of a walker, found from scratch: no hand-given guess.
+
+The section, its return map (:mod:`passym.walkers.section`) and Newton's method
+(:mod:`passym.walkers.newton`) are re-exported here.
 
 Notes
 -----
-**Section and coordinates.** The Poincaré section is the post-impact state, just after a
-heel strike. Both feet are then on the slope, so the swing leg's angle follows from the
-stance leg's (``L_st cos φ_st = L_sw cos φ_sw``, as in
-:func:`passym.walkers.gait.start_state`) and the section has three coordinates ``x = (φ_st, φ̇_st, φ̇_sw)`` (rad, rad/s; walker angles from the
-slope normal, see :mod:`passym.walkers.model`).
-
-The return map ``P`` is ``period`` steps, starting on the cycle's first stance leg:
-
-* a symmetric walker (identical legs): one step is a return, since the next stance chain is
-  the same chain with the legs' roles swapped; ``period = 1`` by default (``period = 2``
-  looks for period-doubled gaits);
-* an asymmetric walker: a stride (left step, then right step) is the shortest return;
-  ``period = 2`` by default and it must be even.
-
-A gait is a fixed point ``P(x*) = x*``, found by Newton's method on ``F(x) = P(x) − x`` with
-a central-difference Jacobian (step 1e-6 rad, 1e-6·√(g/L) rad/s) to ``max|F| ≤ 1e-11``,
-integrating at ``rtol = 1e-12``. Its Floquet multipliers are the eigenvalues of ``∂P/∂x`` at
-``x*``; the gait is stable when all ``|λ| < 1``.
-
 **Search** (:func:`find_cycles`):
 
 1. evaluate ``P`` on a coarse 3-D grid of post-impact states with the compiled batch kernel
@@ -38,399 +21,69 @@ integrating at ``rtol = 1e-12``. Its Floquet multipliers are the eigenvalues of 
 
 from __future__ import annotations
 
+import enum
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
+from typing_extensions import override
 
+from ..core.results import Result
 from . import gait
-from .batch import Packed, pack_walkers, run_batch
 from .gait import Step
-from .model import LEFT, Walker, other
+from .model import LEFT, Walker
+from .newton import FD_STEP, NEWTON_TOL, NewtonResult, NewtonStatus, floquet, newton
+from .section import (
+    CYCLE_RTOL,
+    Section,
+    is_distinct,
+    return_map,
+    section,
+    step_time_limit,
+)
+
+#: units of a cycle search's report (:meth:`CycleSearch.to_dict`)
+UNITS = {
+    "length": "m",
+    "time": "s",
+    "state": "[rad, rad, rad/s, rad/s] chain angles from the downward vertical, CCW",
+    "walker_angles": "rad and rad/s from the slope normal",
+}
 
 __all__ = [
+    "CYCLE_RTOL",
+    "FD_STEP",
     "NEWTON_TOL",
     "Cycle",
     "CycleSearch",
+    "CycleStatus",
+    "NewtonResult",
+    "NewtonStatus",
     "Section",
     "find_cycles",
     "floquet",
+    "make_cycle",
     "newton",
     "return_map",
+    "section",
+    "step_time_limit",
 ]
 
-NEWTON_TOL = 1e-11  #: max |P(x) − x| of a converged fixed point (rad, rad/s)
-CYCLE_RTOL = 1e-12  #: integration tolerance of the return map used by Newton
-FD_STEP = 1e-6  #: central-difference step (rad; times √(g/L) for rates)
+
+class CycleStatus(enum.StrEnum):
+    """What :func:`find_cycles` found."""
+
+    FOUND = "found"
+    ALL_FALL = "all starts fall"  # every grid start falls within a period
+    SHORTER_PERIOD = "shorter period"  # only fixed points of a smaller period
+    NEWTON_FAILED = "newton failed"
 
 
-# =========================================================================================
-# the section
-# =========================================================================================
-@dataclass(frozen=True, eq=False)
-class Section:
-    """Post-impact section of ``walker`` for a return map of ``period`` steps from ``stance``.
-
-    ``scale`` = (1, ω, ω) with ω = √(g/L) (L: mean leg length) makes the three coordinates
-    comparable (rad, and rad per natural time unit).
-
-    Attributes
-    ----------
-    walker : Walker
-        The walker.
-    period : int
-        Steps of the return map (even for an asymmetric walker).
-    stance : str
-        ``"left"`` or ``"right"``: the stance leg of the map's first step.
-    packed : passym.walkers.batch.Packed
-        The walker packed for the batch kernel.
-    scale : numpy.ndarray, shape (3,)
-        ``(1, ω, ω)`` with ω = √(g/L) (1/s).
-    """
-
-    walker: Walker
-    period: int
-    stance: str
-    packed: Packed
-    scale: NDArray[np.float64]
-
-    def to_state(self, x: ArrayLike, stance: str | None = None) -> NDArray[np.float64]:
-        """(M, 3) section points -> (M, 4) chain states ``[θ1, θ2, θ̇1, θ̇2]`` of ``stance``
-        (NaN rows where the swing leg cannot reach the slope).
-
-        Parameters
-        ----------
-        x : array_like, shape (M, 3) or (3,)
-            Section points ``(φ_st, φ̇_st, φ̇_sw)`` (rad, rad/s).
-        stance : str, optional
-            Stance leg of the chain; the section's :attr:`stance` by default.
-
-        Returns
-        -------
-        numpy.ndarray, shape (M, 4)
-            Chain states (rad, rad/s), the swing foot on the slope behind the stance foot.
-        """
-        x = np.atleast_2d(np.asarray(x, dtype=float))
-        side = stance or self.stance
-        w = self.walker
-        L_st, L_sw = w.leg(side).length, w.leg(other(side)).length
-        ratio = L_st * np.cos(x[:, 0]) / L_sw
-        with np.errstate(invalid="ignore"):
-            phi_sw = np.where(np.abs(ratio) <= 1.0, -np.arccos(np.clip(ratio, -1, 1)), np.nan)
-        return np.column_stack((x[:, 0] + math.pi - w.slope, phi_sw - w.slope, x[:, 1], x[:, 2]))
-
-    def to_x(self, y: ArrayLike) -> NDArray[np.float64]:
-        """(M, 4) chain states -> (M, 3) section points.
-
-        Parameters
-        ----------
-        y : array_like, shape (M, 4) or (4,)
-            Chain states ``[θ1, θ2, θ̇1, θ̇2]`` (rad, rad/s).
-
-        Returns
-        -------
-        numpy.ndarray, shape (M, 3)
-            Section points ``(φ_st, φ̇_st, φ̇_sw)``, ``φ_st`` wrapped to [−π, π) (rad, rad/s).
-        """
-        y = np.atleast_2d(np.asarray(y, dtype=float))
-        phi = np.mod(y[:, 0] - math.pi + self.walker.slope + math.pi, 2 * math.pi) - math.pi
-        return np.column_stack((phi, y[:, 2], y[:, 3]))
-
-
-def section(walker: Walker, period: int | None = None, stance: str = LEFT) -> Section:
-    """The :class:`Section` of ``walker`` (default period: 1 symmetric, 2 asymmetric).
-
-    Parameters
-    ----------
-    walker : Walker
-        The walker.
-    period : int, optional
-        Steps of the return map; 1 for a symmetric walker and 2 otherwise by default.
-    stance : str
-        ``"left"`` or ``"right"``: the stance leg of the map's first step.
-
-    Returns
-    -------
-    Section
-        The section, with the walker packed for the batch kernel and ω = √(g/L) from the
-        mean leg length.
-
-    Raises
-    ------
-    ValueError
-        If ``period`` is below 1, or odd for an asymmetric walker.
-    """
-    if period is None:
-        period = 1 if walker.is_symmetric else 2
-    period = int(period)
-    if period < 1:
-        raise ValueError(f"period must be at least 1, got {period}")
-    if not walker.is_symmetric and period % 2:
-        raise ValueError(
-            f"an asymmetric walker returns to its section only after a stride: "
-            f"period must be even, got {period}"
-        )
-    L = 0.5 * (walker.left.length + walker.right.length)
-    om = math.sqrt(walker.gravity / L)
-    return Section(walker, period, stance, pack_walkers(walker), np.array([1.0, om, om]))
-
-
-def return_map(
-    sec: Section,
-    x: ArrayLike,
-    *,
-    rtol: float = CYCLE_RTOL,
-    periods: int = 1,
-    t_max: float | None = None,
-    min_length: float = 0.0,
-) -> NDArray[np.float64]:
-    """``P^periods`` at the (M, 3) points ``x``; rows that fall, start off the section, or
-    take a step shorter than ``min_length`` (m) are NaN.
-
-    Parameters
-    ----------
-    sec : Section
-        The Poincaré section (walker, period, first stance leg).
-    x : array_like, shape (M, 3) or (3,)
-        Section points ``(φ_st, φ̇_st, φ̇_sw)`` (rad, rad/s).
-    rtol : float
-        Relative tolerance of the batch integrator.
-    periods : int
-        Number of applications of ``P`` (``sec.period · periods`` steps in all).
-    t_max : float, optional
-        Longest step before it counts as a fall (s); 20 natural time units √(L/g) by
-        default.
-    min_length : float
-        Shortest acceptable step (m).
-
-    Returns
-    -------
-    numpy.ndarray, shape (M, 3)
-        The section points after ``periods`` returns (rad, rad/s), NaN rows as above.
-    """
-    x = np.atleast_2d(np.asarray(x, dtype=float))
-    y0 = sec.to_state(x)
-    ok = np.all(np.isfinite(y0), axis=1)
-    out = np.full_like(x, np.nan)
-    if not ok.any():
-        return out
-    k = sec.period * periods
-    r = run_batch(
-        sec.packed, y0[ok], stance=sec.stance, steps=k, rtol=rtol, t_max=_t_max(sec, t_max)
-    )
-    done = r.n_done == k
-    if min_length > 0:
-        with np.errstate(invalid="ignore"):
-            done &= np.all(r.length >= min_length, axis=1)
-    out_ok = np.full((int(ok.sum()), 3), np.nan)
-    out_ok[done] = sec.to_x(r.y_next[done, k - 1])
-    out[ok] = out_ok
-    return out
-
-
-def _t_max(sec: Section, t_max: float | None) -> float:
-    """Default step time limit: 20 natural time units √(L/g) (the classic gait: 6.4 s)."""
-    return float(t_max) if t_max is not None else 20.0 / float(sec.scale[1])
-
-
-# =========================================================================================
-# Newton
-# =========================================================================================
-@dataclass(frozen=True, eq=False)
-class NewtonResult:
-    """Outcome of :func:`newton`.
-
-    Attributes
-    ----------
-    x : numpy.ndarray, shape (3,)
-        Last iterate, section coordinates ``(φ_st, φ̇_st, φ̇_sw)`` (rad, rad/s).
-    residual : float
-        Undeflated ``max|P(x) − x|`` at ``x`` (rad, rad/s); NaN if the walker fell there.
-    converged : bool
-        Whether ``residual <= tol``.
-    iterations : int
-        Newton iterations done.
-    jacobian : numpy.ndarray, shape (3, 3) or None
-        ``∂P/∂x`` at the fixed point when converged; None otherwise.
-    message : str
-        ``"converged"``, or why Newton stopped.
-    """
-
-    x: NDArray[np.float64]
-    residual: float
-    converged: bool
-    iterations: int
-    jacobian: NDArray[np.float64] | None
-    message: str
-
-
-def _jacobian(
-    sec: Section,
-    x: NDArray[np.float64],
-    rtol: float,
-    t_max: float | None,
-    deflate: Sequence[NDArray[np.float64]] = (),
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """(F(x), dF/dx) of F = (P(x) − x)·deflation by central differences (one batch call)."""
-    h = FD_STEP * sec.scale
-    pts = np.vstack([x] + [x + s * h[j] * np.eye(3)[j] for j in range(3) for s in (1.0, -1.0)])
-    val = return_map(sec, pts, rtol=rtol, t_max=t_max) - pts
-    if deflate:
-        val = val * _deflation(sec, pts, deflate)[:, None]
-    F = val[0]
-    J = np.empty((3, 3))
-    for j in range(3):
-        J[:, j] = (val[1 + 2 * j] - val[2 + 2 * j]) / (2.0 * h[j])
-    return F, J
-
-
-def _deflation(
-    sec: Section, pts: NDArray[np.float64], roots: Iterable[NDArray[np.float64]]
-) -> NDArray[np.float64]:
-    """Deflation factor Π (1 + 1/|x − r|²) in scaled coordinates, for each row of ``pts``."""
-    m = np.ones(pts.shape[0])
-    for r in roots:
-        d2 = np.sum(((pts - r) / sec.scale) ** 2, axis=1)
-        m *= 1.0 + 1.0 / np.maximum(d2, 1e-300)
-    return m
-
-
-def _merit(
-    sec: Section,
-    x: NDArray[np.float64],
-    rtol: float,
-    t_max: float | None,
-    deflate: Sequence[NDArray[np.float64]],
-) -> float:
-    """max |F(x)| (deflated if asked), inf when the walker falls."""
-    F = return_map(sec, x[None], rtol=rtol, t_max=t_max)[0] - x
-    if deflate:
-        F = F * _deflation(sec, x[None], deflate)[0]
-    return float(np.max(np.abs(F))) if np.all(np.isfinite(F)) else math.inf
-
-
-def newton(
-    sec: Section,
-    x0: ArrayLike,
-    *,
-    tol: float = NEWTON_TOL,
-    max_iter: int = 40,
-    rtol: float = CYCLE_RTOL,
-    t_max: float | None = None,
-    deflate: Iterable[ArrayLike] = (),
-    max_step: float = 0.2,
-    known: Sequence[NDArray[np.float64]] = (),
-    known_tol: float = 1e-4,
-    give_up: tuple[int, float] = (15, 1e-3),
-) -> NewtonResult:
-    """Newton's method for ``P(x) = x`` from ``x0``.
-
-    Steps are capped at ``max_step`` (scaled coordinates) and halved while the residual grows
-    by more than a factor 2 or the walker falls. Convergence is judged on the undeflated
-    residual ``max|P(x) − x| <= tol``; ``jacobian`` is then ``∂P/∂x`` at the fixed point.
-
-    Parameters
-    ----------
-    sec : Section
-        The Poincaré section (walker, period, first stance leg).
-    x0 : array_like, shape (3,)
-        Start, section coordinates ``(φ_st, φ̇_st, φ̇_sw)`` (rad, rad/s).
-    tol : float
-        Convergence threshold on ``max|P(x) − x|`` (rad, rad/s).
-    max_iter : int
-        Most Newton iterations.
-    rtol : float
-        Relative tolerance of the return map's integrator.
-    t_max : float, optional
-        Longest step before it counts as a fall (s); see :func:`return_map`.
-    deflate : iterable of array_like, each shape (3,)
-        Fixed points to steer away from (see the module docstring).
-    max_step : float
-        Largest Newton step, max norm in scaled coordinates (rad, rad per natural time
-        unit).
-    known : sequence of numpy.ndarray, each shape (3,)
-        Fixed points already found; an iterate within ``known_tol`` (scaled max norm) of
-        one stops the run (not converged, message "joined a known gait").
-    known_tol : float
-        Distance (scaled max norm) that counts as joining a known fixed point.
-    give_up : tuple of (int, float)
-        After ``give_up[0]`` iterations with the residual still above ``give_up[1]``, stop.
-
-    Returns
-    -------
-    NewtonResult
-        The last iterate, its residual, and whether (and why not) it converged.
-    """
-    x = np.asarray(x0, dtype=float).copy()
-    roots = tuple(np.asarray(r, dtype=float) for r in deflate)
-    res = math.nan
-    for it in range(max_iter + 1):
-        F, J = _jacobian(sec, x, rtol, t_max, roots)
-        if not (np.all(np.isfinite(F)) and np.all(np.isfinite(J))):
-            return NewtonResult(
-                x,
-                math.nan,
-                False,
-                it,
-                None,
-                "the walker falls next to the iterate (Newton left the gait's neighbourhood)",
-            )
-        merit = float(np.max(np.abs(F)))
-        res = merit / _deflation(sec, x[None], roots)[0] if roots else merit
-        if res <= tol:
-            if roots:  # the Jacobian of the plain map at the fixed point
-                _, J = _jacobian(sec, x, rtol, t_max)
-            return NewtonResult(x, res, True, it, J + np.eye(3), "converged")
-        if it == max_iter or (it >= give_up[0] and res > give_up[1]):
-            break
-        if known and not _distinct(sec, x, list(known), known_tol):
-            return NewtonResult(x, res, False, it, None, "joined a known gait")
-        try:
-            dx = np.linalg.solve(J, -F)
-        except np.linalg.LinAlgError:
-            return NewtonResult(x, res, False, it, None, "singular Jacobian (a multiplier is 1)")
-        if not np.all(np.isfinite(dx)):
-            return NewtonResult(x, res, False, it, None, "singular Jacobian (a multiplier is 1)")
-        lam = min(1.0, max_step / max(float(np.max(np.abs(dx / sec.scale))), 1e-300))
-        for _ in range(8):
-            trial = _merit(sec, x + lam * dx, rtol, t_max, roots)
-            if trial <= 2.0 * merit:
-                break
-            lam *= 0.5
-        else:
-            return NewtonResult(
-                x, res, False, it, None, "Newton diverged (no step reduces the residual)"
-            )
-        x = x + lam * dx
-    return NewtonResult(
-        x, res, False, it, None, f"Newton did not converge in {it} iterations (residual {res:.3g})"
-    )
-
-
-def floquet(jacobian: ArrayLike) -> NDArray[np.complex128]:
-    """Floquet multipliers (eigenvalues of ∂P/∂x), largest modulus first.
-
-    Parameters
-    ----------
-    jacobian : array_like, shape (3, 3)
-        Jacobian ``∂P/∂x`` of the return map at a fixed point (section coordinates).
-
-    Returns
-    -------
-    numpy.ndarray of complex, shape (3,)
-        The eigenvalues, sorted by decreasing modulus (stable sort).
-    """
-    lam = np.linalg.eigvals(np.asarray(jacobian, dtype=float)).astype(complex)
-    return lam[np.argsort(-np.abs(lam), kind="stable")]
-
-
-# =========================================================================================
-# cycles
-# =========================================================================================
-@dataclass(frozen=True, eq=False)
-class Cycle:
+@dataclass(frozen=True, eq=False, repr=False)
+class Cycle(Result):
     """A gait: fixed point of the ``period``-step return map.
 
     ``state``: post-impact chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the first step (of the
@@ -548,6 +201,55 @@ class Cycle:
                 return d
         return n
 
+    @override
+    def summary(self) -> dict[str, Any]:
+        return {
+            "period": self.period,
+            "stance": self.stance,
+            "stable": self.stable,
+            "max_multiplier": self.max_multiplier,
+            "step_length": float(np.mean(self.step_lengths)),
+            "residual": self.residual,
+        }
+
+    @override
+    def to_dict(self) -> dict[str, Any]:
+        """The gait as ``passym walker cycle --json`` lists it.
+
+        Returns
+        -------
+        dict of str to Any
+            ``period, stance, stable``, ``steps`` (stance, landing, length, time,
+            energy_lost), ``floquet`` ([re, im] pairs), ``floquet_abs``, ``state``,
+            ``walker_angles`` (phi_st, phi_sw, phi_st_rate, phi_sw_rate) and ``residual``.
+        """
+        a = self.walker_angles
+        return {
+            "period": self.period,
+            "stance": self.stance,
+            "stable": self.stable,
+            "steps": [
+                {
+                    "stance": s.stance,
+                    "landing": s.landing,
+                    "length": s.length,
+                    "time": s.time,
+                    "energy_lost": s.energy_lost,
+                }
+                for s in self.steps
+            ],
+            "floquet": [[float(z.real), float(z.imag)] for z in self.floquet],
+            "floquet_abs": [float(abs(z)) for z in self.floquet],
+            "state": [float(v) for v in self.state],
+            "walker_angles": {
+                "phi_st": a[0],
+                "phi_sw": a[1],
+                "phi_st_rate": a[2],
+                "phi_sw_rate": a[3],
+            },
+            "residual": self.residual,
+        }
+
 
 def make_cycle(sec: Section, nr: NewtonResult, *, rtol: float = CYCLE_RTOL) -> Cycle:
     """A :class:`Cycle` from a converged Newton result (walks its steps once more).
@@ -580,7 +282,7 @@ def make_cycle(sec: Section, nr: NewtonResult, *, rtol: float = CYCLE_RTOL) -> C
         stance=sec.stance,
         steps=sec.period,
         rtol=rtol,
-        t_max=_t_max(sec, None),
+        t_max=step_time_limit(sec),
         ph=sec.packed.phases[0],
     )
     return Cycle(
@@ -596,8 +298,8 @@ def make_cycle(sec: Section, nr: NewtonResult, *, rtol: float = CYCLE_RTOL) -> C
     )
 
 
-@dataclass(frozen=True, eq=False)
-class CycleSearch:
+@dataclass(frozen=True, eq=False, repr=False)
+class CycleSearch(Result):
     """Result of :func:`find_cycles`: ``cycles`` (stable ones first, then by step length)
     and a ``message`` saying what was found, or why nothing was.
 
@@ -610,6 +312,8 @@ class CycleSearch:
     cycles : list of Cycle
         Distinct gaits of minimal period ``period``: stable ones first, then by decreasing
         mean step length.
+    status : CycleStatus
+        Found, or why not.
     message : str
         What was found, or why nothing was.
     n_grid : int
@@ -623,6 +327,7 @@ class CycleSearch:
     walker: Walker
     period: int
     cycles: list[Cycle]
+    status: CycleStatus
     message: str
     n_grid: int = 0
     n_walking: int = 0
@@ -638,6 +343,44 @@ class CycleSearch:
             The :attr:`cycles` that are stable, in order.
         """
         return [c for c in self.cycles if c.stable]
+
+    @override
+    def summary(self) -> dict[str, Any]:
+        return {
+            "status": self.status,
+            "walker": self.walker.name,
+            "period": self.period,
+            "cycles": len(self.cycles),
+            "stable": len(self.stable),
+            "message": self.message,
+        }
+
+    @override
+    def to_dict(self) -> dict[str, Any]:
+        """The search as ``passym walker cycle --json`` prints it (without the file name).
+
+        Returns
+        -------
+        dict of str to Any
+            ``name, slope_rad, slope_deg, found, message``; the first gait's ``period,
+            steps, floquet, stable, state, walker_angles`` (None without a gait);
+            ``cycles`` (:meth:`Cycle.to_dict` each) and ``units``.
+        """
+        cycles = [c.to_dict() for c in self.cycles]
+        first = cycles[0] if cycles else {}
+        return {
+            "name": self.walker.name,
+            "slope_rad": self.walker.slope,
+            "slope_deg": math.degrees(self.walker.slope),
+            "found": bool(cycles),
+            "message": self.message,
+            **{
+                k: first.get(k)
+                for k in ("period", "steps", "floquet", "stable", "state", "walker_angles")
+            },
+            "cycles": cycles,
+            "units": UNITS,
+        }
 
 
 def _grid(sec: Section, n: tuple[int, int, int]) -> NDArray[np.float64]:
@@ -683,13 +426,7 @@ def _new_orbit(
     orbits: Iterable[NDArray[np.float64]],
     tol: float = 1e-6,
 ) -> bool:
-    return all(_distinct(sec, x, list(orb), tol) for orb in orbits)
-
-
-def _distinct(
-    sec: Section, x: NDArray[np.float64], found: list[NDArray[np.float64]], tol: float = 1e-6
-) -> bool:
-    return all(np.max(np.abs((x - f) / sec.scale)) > tol for f in found)
+    return all(is_distinct(sec, x, list(orb), tol) for orb in orbits)
 
 
 def find_cycles(
@@ -751,6 +488,7 @@ def find_cycles(
             walker,
             sec.period,
             [],
+            CycleStatus.ALL_FALL,
             f"no gait: every one of the {X.shape[0]} "
             f"starts on the search grid falls within {sec.period} step(s)",
             X.shape[0],
@@ -761,13 +499,13 @@ def find_cycles(
     order = np.argsort(res)
     cand: list[np.ndarray] = []
     for i in list(_local_minima(res, grid)[:n_candidates]) + list(order[:n_candidates]):
-        if _distinct(sec, X[i], cand, 1e-12):
+        if is_distinct(sec, X[i], cand, 1e-12):
             cand.append(X[i])
     top = X[order[: 4 * n_candidates]]
     if iterate_steps > 0:
         it = return_map(sec, top, rtol=1e-9, periods=iterate_steps, min_length=min_len)
         for xe in it[np.all(np.isfinite(it), axis=1)]:
-            if _distinct(sec, xe, cand, 1e-3):
+            if is_distinct(sec, xe, cand, 1e-3):
                 cand.insert(0, xe)
     found: list[NewtonResult] = []
     cycles: list[Cycle] = []
@@ -797,7 +535,7 @@ def find_cycles(
                 return
             found.append(nr)
             cycles.append(c)
-        elif not nr.converged and nr.message != "joined a known gait":
+        elif not nr.converged and nr.status is not NewtonStatus.JOINED_KNOWN:
             messages.append(nr.message)
 
     for x0 in cand:
@@ -810,6 +548,7 @@ def find_cycles(
                 break
             _try_from(x0, [o for orb in orbits for o in orb])
     cycles.sort(key=lambda c: (not c.stable, -float(np.mean(c.step_lengths))))
+    status = CycleStatus.FOUND if cycles else CycleStatus.NEWTON_FAILED
     if cycles:
         ns = sum(c.stable for c in cycles)
         msg = (
@@ -817,6 +556,7 @@ def find_cycles(
             f"{len(cycles) - ns} unstable)"
         )
     elif shorter:
+        status = CycleStatus.SHORTER_PERIOD
         msg = (
             f"no gait of minimal period {sec.period}: the {len(shorter)} fixed point(s) "
             f"found repeat after {sorted({c.minimal_period for c in shorter})} step(s)"
@@ -827,4 +567,4 @@ def find_cycles(
             f"no gait found: {n_walk} of {X.shape[0]} grid starts walk {sec.period} "
             f"step(s), but Newton from {n_newton} candidates failed (mostly: {why})"
         )
-    return CycleSearch(walker, sec.period, cycles, msg, X.shape[0], n_walk, n_newton)
+    return CycleSearch(walker, sec.period, cycles, status, msg, X.shape[0], n_walk, n_newton)

@@ -26,14 +26,19 @@ import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import override
 
+from ..core.results import Result
 from . import cycle as cyc
 from .batch import run_batch
 from .model import LEFT, RIGHT, Walker
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = [
     "Continuation",
@@ -482,7 +487,7 @@ def bifurcation_diagram(
             if not np.all(np.isfinite(y0)):
                 continue
             r = run_batch(
-                sec.packed, y0, stance=ss, steps=K, rtol=rtol, t_max=cyc._t_max(sec, None)
+                sec.packed, y0, stance=ss, steps=K, rtol=rtol, t_max=cyc.step_time_limit(sec)
             )
             if r.n_done[0] == K:
                 Ls[i] = r.length[0, n_transient:]
@@ -508,8 +513,8 @@ def bifurcation_diagram(
 # =========================================================================================
 # both
 # =========================================================================================
-@dataclass(frozen=True, eq=False)
-class SweepResult:
+@dataclass(frozen=True, eq=False, repr=False)
+class SweepResult(Result):
     """:func:`sweep`'s result: the continuation, the diagram and the detected slopes (rad).
 
     Attributes
@@ -546,6 +551,56 @@ class SweepResult:
             else "no period doubling in the range"
         )
         return f"{self.continuation.message}; {tail}"
+
+    @override
+    def summary(self) -> dict[str, Any]:
+        d = self.to_dict()
+        return {k: d[k] for k in ("name", "period", "period_doubling_deg", "followed_slopes")}
+
+    @override
+    def to_dict(self) -> dict[str, Any]:
+        """The sweep as ``passym walker sweep --json`` prints it (without the file names).
+
+        Returns
+        -------
+        dict of str to Any
+            ``name, message, slopes`` (from_deg, to_deg, count), ``period``,
+            ``period_doubling_deg/_rad``, ``loss_of_stability`` (slope_deg, slope_rad,
+            kind; or None), ``followed_slopes`` and ``diagram_fell_slopes`` (None without a
+            diagram).
+        """
+        c, doubling, loss = self.continuation, self.period_doubling, self.loss_of_stability
+        return {
+            "name": c.walker.name,
+            "message": self.message,
+            "slopes": {
+                "from_deg": math.degrees(c.slopes[0]),
+                "to_deg": math.degrees(c.slopes[-1]),
+                "count": int(c.slopes.size),
+            },
+            "period": c.period,
+            "period_doubling_deg": math.degrees(doubling) if doubling is not None else None,
+            "period_doubling_rad": doubling,
+            "loss_of_stability": (
+                {"slope_deg": math.degrees(loss[0]), "slope_rad": loss[0], "kind": loss[1]}
+                if loss
+                else None
+            ),
+            "followed_slopes": int(c.ok.sum()),
+            "diagram_fell_slopes": None if self.diagram is None else int(self.diagram.fell.sum()),
+        }
+
+    def to_frame(self) -> pd.DataFrame:
+        """The followed gait, one row per slope (:meth:`Continuation.rows`).
+
+        Returns
+        -------
+        pandas.DataFrame
+            The continuation's CSV columns.
+        """
+        import pandas as pd
+
+        return pd.DataFrame(self.continuation.rows())
 
 
 def sweep(

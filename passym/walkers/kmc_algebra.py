@@ -1,0 +1,417 @@
+"""The walker's KMCs written out: coefficients of both stance chains, the 7 (9 off axis)
+reduced quantities they are made of, their relations and counts, and the impact in
+coefficients. The derivation is in :mod:`passym.walkers.kmc`."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..chains.coefficients import coefficients
+from .model import LEFT, RIGHT, Leg, Walker, other
+
+SIDES = (LEFT, RIGHT)
+PREFIX = {LEFT: "L", RIGHT: "R"}
+CHAIN_NAMES = ("M1,1", "M1,2", "M2,2", "G1", "G2")
+PARTNER_NAMES = ("M1,2s", "G1c", "G2c")
+UNITS = {"M": "kg*m^2", "G": "kg*m"}
+REDUCED_UNITS = {
+    "M_tot": "kg",
+    "L_l": "m",
+    "L_r": "m",
+    "S1_l": "kg*m",
+    "S2_l": "kg*m^2",
+    "S1_r": "kg*m",
+    "S2_r": "kg*m^2",
+    "C_l": "kg*m",
+    "C_r": "kg*m",
+}
+
+
+# ---------------------------------------------------------------------------------------------
+# coefficients and reduced quantities
+# ---------------------------------------------------------------------------------------------
+def has_off_axis(walker: Walker) -> bool:
+    """Whether any leg mass sits off its leg's axis.
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+
+    Returns
+    -------
+    bool
+        True when some point mass of either leg has a non-zero ``across`` offset.
+    """
+    return any(p.across != 0 for side in SIDES for p in walker.leg(side).masses)
+
+
+def coefficient_names(off_axis: bool = False) -> list[str]:
+    """``L.M1,1 … R.G2`` (and the partners ``L.M1,2s, L.G1c, L.G2c, R.…`` off axis).
+
+    Parameters
+    ----------
+    off_axis : bool
+        Include the off-axis partners (``M1,2s``, ``G1c``, ``G2c``) and the across moments.
+
+    Returns
+    -------
+    list of str
+        The 10 (16 off axis) coefficient names, left-stance chain first.
+    """
+    names = [f"{PREFIX[s]}.{n}" for s in SIDES for n in CHAIN_NAMES]
+    if off_axis:
+        names += [f"{PREFIX[s]}.{n}" for s in SIDES for n in PARTNER_NAMES]
+    return names
+
+
+def kmc_values(walker: Walker, off_axis: bool | None = None) -> dict[str, float]:
+    """Both stance chains' coefficients (SI, G without g), computed from the swing chains.
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+    off_axis : bool, optional
+        Include the off-axis partners; by default only when a mass sits off its leg's axis
+        (:func:`has_off_axis`).
+
+    Returns
+    -------
+    dict of str to float
+        Coefficients by name (:func:`coefficient_names` order): M in kg·m², G in kg·m.
+    """
+    off = has_off_axis(walker) if off_axis is None else off_axis
+    out: dict[str, float] = {}
+    partners: dict[str, float] = {}
+    for side in SIDES:
+        c = coefficients(walker.swing_chain(side))
+        p = PREFIX[side]
+        out[f"{p}.M1,1"] = float(c.Mc[0, 0])
+        out[f"{p}.M1,2"] = float(c.Mc[0, 1])
+        out[f"{p}.M2,2"] = float(c.Mc[1, 1])
+        out[f"{p}.G1"] = float(c.Gs[0])
+        out[f"{p}.G2"] = float(c.Gs[1])
+        partners[f"{p}.M1,2s"] = float(c.Ms[0, 1])
+        partners[f"{p}.G1c"] = float(c.Gc[0])
+        partners[f"{p}.G2c"] = float(c.Gc[1])
+    if off:
+        for side in SIDES:
+            for n in PARTNER_NAMES:
+                out[f"{PREFIX[side]}.{n}"] = partners[f"{PREFIX[side]}.{n}"]
+    return out
+
+
+def leg_moments(leg: Leg) -> dict[str, float]:
+    """Length, mass, S1 = Σ m a, C = Σ m c and S2 = Σ m (a² + c²) of one leg about the hip.
+
+    Parameters
+    ----------
+    leg : Leg
+        The leg.
+
+    Returns
+    -------
+    dict of str to float
+        ``L`` (m), ``m`` (kg), ``S1`` (kg·m), ``C`` (kg·m) and ``S2`` (kg·m²).
+    """
+    s1, c1 = leg.first_moment
+    return {"L": leg.length, "m": leg.mass, "S1": s1, "C": c1, "S2": leg.second_moment}
+
+
+def reduced_quantities(walker: Walker, off_axis: bool | None = None) -> dict[str, float]:
+    """The 7 (9 off axis) quantities the walker's motion depends on (see the module docstring).
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+    off_axis : bool, optional
+        Include the off-axis partners; by default only when a mass sits off its leg's axis
+        (:func:`has_off_axis`).
+
+    Returns
+    -------
+    dict of str to float
+        ``M_tot``, ``L_l``, ``L_r``, ``S1_l``, ``S2_l``, ``S1_r``, ``S2_r`` (and ``C_l``,
+        ``C_r`` off axis), in the units of :data:`REDUCED_UNITS`.
+    """
+    off = has_off_axis(walker) if off_axis is None else off_axis
+    lm, rm = leg_moments(walker.left), leg_moments(walker.right)
+    out = {
+        "M_tot": walker.total_mass,
+        "L_l": lm["L"],
+        "L_r": rm["L"],
+        "S1_l": lm["S1"],
+        "S2_l": lm["S2"],
+        "S1_r": rm["S1"],
+        "S2_r": rm["S2"],
+    }
+    if off:
+        out["C_l"], out["C_r"] = lm["C"], rm["C"]
+    return out
+
+
+def kmc_from_reduced(q: dict[str, float]) -> dict[str, float]:
+    """The coefficients written out from the reduced quantities (the hand formulas).
+
+    Parameters
+    ----------
+    q : dict of str to float
+        Reduced quantities as from :func:`reduced_quantities` (units of
+        :data:`REDUCED_UNITS`); with ``C_l`` and ``C_r`` the partners are written too.
+
+    Returns
+    -------
+    dict of str to float
+        Both stance chains' coefficients (M in kg·m², G in kg·m, without g).
+    """
+    out: dict[str, float] = {}
+    for st, sw, p in (("l", "r", "L"), ("r", "l", "R")):
+        L = q[f"L_{st}"]
+        out[f"{p}.M1,1"] = q["M_tot"] * L**2 - 2 * L * q[f"S1_{st}"] + q[f"S2_{st}"]
+        out[f"{p}.M1,2"] = L * q[f"S1_{sw}"]
+        out[f"{p}.M2,2"] = q[f"S2_{sw}"]
+        out[f"{p}.G1"] = q["M_tot"] * L - q[f"S1_{st}"]
+        out[f"{p}.G2"] = q[f"S1_{sw}"]
+    if "C_l" in q:
+        for st, sw, p in (("l", "r", "L"), ("r", "l", "R")):
+            out[f"{p}.M1,2s"] = q[f"L_{st}"] * q[f"C_{sw}"]
+            out[f"{p}.G1c"] = -q[f"C_{st}"]
+            out[f"{p}.G2c"] = q[f"C_{sw}"]
+    return out
+
+
+def reduced_from_kmc(k: dict[str, float]) -> dict[str, float]:
+    """Invert :func:`kmc_from_reduced` from the independent coefficients.
+
+    Parameters
+    ----------
+    k : dict of str to float
+        Walker coefficients (M in kg·m², G in kg·m). Read: ``L.M1,2``, ``L.M2,2``,
+        ``L.G1``, ``L.G2``, ``R.M1,2``, ``R.M2,2``, ``R.G2`` (and ``L.G1c``, ``R.G1c`` when
+        present); the others are not used.
+
+    Returns
+    -------
+    dict of str to float
+        The reduced quantities (see :func:`reduced_quantities`; units of
+        :data:`REDUCED_UNITS`), with ``C_l``, ``C_r`` when ``k`` has the partners.
+    """
+    L_l = k["L.M1,2"] / k["L.G2"]
+    L_r = k["R.M1,2"] / k["R.G2"]
+    S1_l, S2_l, S1_r, S2_r = k["R.G2"], k["R.M2,2"], k["L.G2"], k["L.M2,2"]
+    q = {
+        "M_tot": (k["L.G1"] + S1_l) / L_l,
+        "L_l": L_l,
+        "L_r": L_r,
+        "S1_l": S1_l,
+        "S2_l": S2_l,
+        "S1_r": S1_r,
+        "S2_r": S2_r,
+    }
+    if "L.G1c" in k:
+        q["C_l"], q["C_r"] = -k["L.G1c"], -k["R.G1c"]
+    return q
+
+
+def independent_names(off_axis: bool = False) -> list[str]:
+    """One independent set: every left-stance coefficient plus R.M1,2, R.M2,2 (and L.G1c, R.G1c).
+
+    From them: S1_r = L.G2, S2_r = L.M2,2, L_l = L.M1,2/L.G2, S2_l = R.M2,2,
+    S1_l = (S2_l − L.M1,1 + L_l L.G1)/L_l, M_tot = (L.G1 + S1_l)/L_l, L_r = R.M1,2/S1_l.
+
+    Parameters
+    ----------
+    off_axis : bool
+        Include the off-axis partners (``M1,2s``, ``G1c``, ``G2c``) and the across moments.
+
+    Returns
+    -------
+    list of str
+        The 7 (9 off axis) coefficient names.
+    """
+    names = ["L.M1,1", "L.M1,2", "L.M2,2", "L.G1", "L.G2", "R.M1,2", "R.M2,2"]
+    if off_axis:
+        names += ["L.G1c", "R.G1c"]
+    return names
+
+
+def relations(off_axis: bool = False) -> list[str]:
+    """The identities the coefficients obey (L_l = L.M1,2/L.G2, L_r = R.M1,2/R.G2).
+
+    Parameters
+    ----------
+    off_axis : bool
+        Include the off-axis partners (``M1,2s``, ``G1c``, ``G2c``) and the across moments.
+
+    Returns
+    -------
+    list of str
+        3 (7 off axis) identities as readable text, each optionally followed by three spaces
+        and a comment in parentheses.
+    """
+    out = [
+        "L.M1,1 - L_l*L.G1 = R.M2,2 - L_l*R.G2   (= S2_l - L_l*S1_l, the trailing left leg)",
+        "R.M1,1 - L_r*R.G1 = L.M2,2 - L_r*L.G2   (= S2_r - L_r*S1_r, the trailing right leg)",
+        "(L.G1 + R.G2)/L_l = (R.G1 + L.G2)/L_r   (= M_tot)",
+    ]
+    if off_axis:
+        out += [
+            "L.M1,2s = L_l*L.G2c",
+            "R.M1,2s = L_r*R.G2c",
+            "L.G1c = -R.G2c   (= -C_l)",
+            "R.G1c = -L.G2c   (= -C_r)",
+        ]
+    return out
+
+
+def relation_residuals(k: dict[str, float]) -> dict[str, float]:
+    """Relative residual of each identity in :func:`relations` for the coefficients ``k``.
+
+    Parameters
+    ----------
+    k : dict of str to float
+        Walker coefficients (M in kg·m², G in kg·m); off axis when ``L.G1c`` is present.
+
+    Returns
+    -------
+    dict of str to float
+        Identity text (without its comment) to ``|a − b| / max(|a|, |b|, |s|)``
+        (dimensionless), with ``s`` the identity's reference magnitude: M1,1 for the
+        trailing-leg identities, the pair's magnitude for the partners, none for M_tot; 0
+        where the denominator vanishes.
+    """
+    off = "L.G1c" in k
+    L_l, L_r = k["L.M1,2"] / k["L.G2"], k["R.M1,2"] / k["R.G2"]
+    pairs = [
+        (k["L.M1,1"] - L_l * k["L.G1"], k["R.M2,2"] - L_l * k["R.G2"], k["L.M1,1"]),
+        (k["R.M1,1"] - L_r * k["R.G1"], k["L.M2,2"] - L_r * k["L.G2"], k["R.M1,1"]),
+        ((k["L.G1"] + k["R.G2"]) / L_l, (k["R.G1"] + k["L.G2"]) / L_r, None),
+    ]
+    if off:
+        pairs += [
+            (k["L.M1,2s"], L_l * k["L.G2c"], math.hypot(k["L.M1,2"], k["L.M1,2s"])),
+            (k["R.M1,2s"], L_r * k["R.G2c"], math.hypot(k["R.M1,2"], k["R.M1,2s"])),
+            (k["L.G1c"], -k["R.G2c"], math.hypot(k["L.G1"], k["L.G1c"])),
+            (k["R.G1c"], -k["L.G2c"], math.hypot(k["R.G1"], k["R.G1c"])),
+        ]
+    out = {}
+    for rel, (a, b, scale) in zip(relations(off), pairs, strict=True):
+        den = max(abs(a), abs(b)) if scale is None else max(abs(scale), abs(a), abs(b))
+        out[rel.split("   ")[0]] = 0.0 if den == 0 else abs(a - b) / den
+    return out
+
+
+def counts(off_axis: bool = False) -> dict[str, int]:
+    """Coefficients (both chains), independent quantities, and ratios for passive motion.
+
+    Parameters
+    ----------
+    off_axis : bool
+        Count for a walker with off-axis masses.
+
+    Returns
+    -------
+    dict of str to int
+        ``coefficients`` (10 or 16), ``n_relations`` (3 or 7), ``independent`` (7 or 9) and
+        ``passive_ratios`` (6 or 8: the common mass scale drops out).
+    """
+    n_coef = 16 if off_axis else 10
+    independent = 9 if off_axis else 7
+    return {
+        "coefficients": n_coef,
+        "n_relations": n_coef - independent,
+        "independent": independent,
+        "passive_ratios": independent - 1,
+    }
+
+
+# ---------------------------------------------------------------------------------------------
+# the impact written in coefficients
+# ---------------------------------------------------------------------------------------------
+def impact_matrices(
+    k: dict[str, float], stance: str, y_minus: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """``(Q_pre, Q_post, y_plus_angles)`` of the heel strike ending a ``stance`` step, from the
+    coefficients only: rows = [whole walker about the new contact, trailing leg about the hip],
+    so that ``Q_pre θ̇⁻ = Q_post θ̇⁺`` (chain rates of the old and new stance chains).
+
+    Parameters
+    ----------
+    k : dict of str to float
+        Walker coefficients (:func:`kmc_values`; M in kg·m², G in kg·m); missing partners
+        count as 0.
+    stance : str
+        ``"left"`` or ``"right"``: the stance leg of the step that ends.
+    y_minus : numpy.ndarray, shape (4,)
+        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the old stance chain just before the heel
+        strike (rad, rad/s); only the angles are used.
+
+    Returns
+    -------
+    Q_pre : numpy.ndarray, shape (2, 2)
+        Map from the old chain's rates to the two angular momenta (kg·m²).
+    Q_post : numpy.ndarray, shape (2, 2)
+        Map from the new chain's rates to the same momenta (kg·m²).
+    y_plus_angles : numpy.ndarray, shape (2,)
+        New chain angles ``θ1⁺`` in [0, 2π) and ``θ2⁺`` in [−π, π) (rad).
+    """
+    o, n = PREFIX[stance], PREFIX[other(stance)]
+
+    def _get(p: str, nm: str) -> float:
+        """Coefficient ``nm`` of chain ``p`` (``"L"`` or ``"R"``), 0.0 when absent."""
+        return k.get(f"{p}.{nm}", 0.0)
+
+    L1 = _get(o, "M1,2") / _get(o, "G2")  # old stance leg
+    L2 = _get(n, "M1,2") / _get(n, "G2")  # old swing leg = new stance leg
+    th1, th2 = float(y_minus[0]), float(y_minus[1])
+    d = th1 - th2
+    cd, sd = math.cos(d), math.sin(d)
+    trailing = _get(o, "M1,1") - L1 * _get(o, "G1")
+    q_pre = np.array(
+        [
+            [
+                trailing
+                + cd * (_get(o, "M1,2") - L2 * _get(o, "G1"))
+                + sd * (_get(o, "M1,2s") + L2 * _get(o, "G1c")),
+                _get(o, "M2,2") - L2 * _get(o, "G2"),
+            ],
+            [trailing, 0.0],
+        ]
+    )
+    n1 = (th2 + math.pi) % (2 * math.pi)
+    n2 = (th1 + 2 * math.pi) % (2 * math.pi) - math.pi
+    dp = n1 - n2
+    m12 = _get(n, "M1,2") * math.cos(dp) + _get(n, "M1,2s") * math.sin(dp)
+    q_post = np.array([[_get(n, "M1,1") + m12, m12 + _get(n, "M2,2")], [m12, _get(n, "M2,2")]])
+    return q_pre, q_post, np.array([n1, n2])
+
+
+def impact_from_kmc(
+    k: dict[str, float], stance: str, y_minus: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """Post-impact state of the new stance chain, computed from the coefficients alone.
+
+    Parameters
+    ----------
+    k : dict of str to float
+        Walker coefficients as from :func:`kmc_values` (M in kg·m², G in kg·m, without g).
+    stance : str
+        ``"left"`` or ``"right"``: the stance leg of the step that ends.
+    y_minus : numpy.ndarray, shape (4,)
+        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the old stance chain just before the heel
+        strike (rad, rad/s).
+
+    Returns
+    -------
+    numpy.ndarray, shape (4,)
+        Chain state of the new stance chain just after the impact (rad, rad/s); equals
+        :func:`passym.walkers.contact.impact` for a point-mass walker.
+    """
+    q_pre, q_post, ang = impact_matrices(k, stance, y_minus)
+    w = np.linalg.solve(q_post, q_pre @ np.asarray(y_minus[2:4], dtype=float))
+    return np.concatenate((ang, w))

@@ -1,0 +1,274 @@
+"""The numerical check of the KMC counts: the rank of a generic walker's stride map's
+sensitivity to its physical parameters (see :mod:`passym.walkers.kmc`)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from typing_extensions import override
+
+from ..chains.coefficients import coefficients
+from ..chains.model import PointMass
+from ..chains.simulate import pack as pack_chain
+from ..chains.torques import TorqueModel
+from ..core.results import Result
+from .gait import Phase, take_step
+from .kmc_algebra import SIDES, kmc_values
+from .model import LEFT, RIGHT, Leg, Walker, other
+
+
+# ---------------------------------------------------------------------------------------------
+# numerical check: rank of the stride map's sensitivity to the physical parameters
+# ---------------------------------------------------------------------------------------------
+@dataclass(frozen=True, repr=False)
+class WalkerRankCheck(Result):
+    """Numerical ranks at one generic walker (two masses per leg, hip mass, leg lengths).
+
+    Attributes
+    ----------
+    off_axis : bool
+        Whether the walker's masses sit off the leg axes (and the partners are counted).
+    parameters : int
+        Number of physical parameters varied (11, or 15 off axis).
+    outputs : int
+        Rows of the stride-map Jacobian (6 per start: two step times and the final state).
+    rank_coefficients : int
+        Rank of the coefficients' Jacobian with respect to the parameters.
+    rank_with_torque : int
+        Rank of the stride map's Jacobian with a known hip torque (expected 7, 9 off axis).
+    rank_passive : int
+        Rank of the passive stride map's Jacobian (expected 6, 8 off axis).
+    singular_values_with_torque, singular_values_passive : tuple of float
+        Singular values of those Jacobians relative to the largest, descending.
+    """
+
+    off_axis: bool
+    parameters: int
+    outputs: int
+    rank_coefficients: int
+    rank_with_torque: int
+    rank_passive: int
+    singular_values_with_torque: tuple[float, ...]
+    singular_values_passive: tuple[float, ...]
+
+    @override
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary (the singular values are left out).
+
+        Returns
+        -------
+        dict of str to Any
+            The counts and ranks by field name, and ``what``: a sentence saying what was
+            measured.
+        """
+        return {
+            "off_axis": self.off_axis,
+            "parameters": self.parameters,
+            "outputs": self.outputs,
+            "rank_coefficients": self.rank_coefficients,
+            "rank_with_torque": self.rank_with_torque,
+            "rank_passive": self.rank_passive,
+            "what": "rank of d(stride map)/d(physical parameters) of a generic walker: "
+            "post-impact state after a left+right stride and both step times, "
+            "from several starts; 'with torque' adds a known 0.3 N*m hip torque "
+            "so the common mass scale shows",
+        }
+
+
+def generic_walker(
+    x: NDArray[np.float64], off_axis: bool, slope: float = math.radians(3.0)
+) -> Walker:
+    """Walker from ``[hip, (m, a[, c]) × 2 left, × 2 right, L_l, L_r]``.
+
+    Parameters
+    ----------
+    x : numpy.ndarray, shape (11,) or (15,)
+        Hip mass (kg); for each leg (left, then right) two masses as ``(m, a)`` or, off axis,
+        ``(m, a, c)`` (kg, m along from the hip, m across); then the leg lengths (m).
+    off_axis : bool
+        Whether ``x`` holds the across offsets ``c`` (15 entries) or not (11).
+    slope : float
+        Slope angle (rad).
+
+    Returns
+    -------
+    Walker
+        The walker (standard gravity, no name).
+    """
+    per = 3 if off_axis else 2
+    legs = []
+    k = 1
+    for _side in SIDES:
+        ms = []
+        for _ in range(2):
+            ms.append(PointMass(float(x[k]), float(x[k + 1]), float(x[k + 2]) if off_axis else 0.0))
+            k += per
+        legs.append(ms)
+    L_l, L_r = float(x[k]), float(x[k + 1])
+    return Walker(slope, float(x[0]), Leg(L_l, tuple(legs[0])), Leg(L_r, tuple(legs[1])))
+
+
+def _phases(walker: Walker, hip_torque: float) -> dict[str, Phase]:
+    torque = TorqueModel(constant=(0.0, hip_torque))
+    out: dict[str, Phase] = {}
+    for side in SIDES:
+        c = coefficients(walker.swing_chain(side))
+        L_st, L_sw = walker.leg(side).length, walker.leg(other(side)).length
+        p = np.concatenate(
+            (pack_chain(c, torque), [L_st, L_sw, math.sin(walker.slope), math.cos(walker.slope)])
+        )
+        out[side] = Phase(side, p, walker.particles(side), L_st, L_sw, c)
+    return out
+
+
+def stride_map(
+    walker: Walker, y0: NDArray[np.float64], *, hip_torque: float = 0.0, rtol: float = 1e-12
+) -> NDArray[np.float64]:
+    """``[t_left, t_right, y⁺ (4)]``: a left step then a right step from left-stance ``y0``.
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+    y0 : numpy.ndarray, shape (4,)
+        Post-impact chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the left-stance chain (rad, rad/s).
+    hip_torque : float
+        Constant torque at the hip joint (N·m; on the swing leg, and its reaction on the
+        stance leg, see :class:`passym.chains.torques.TorqueModel`).
+    rtol : float
+        Relative tolerance of the integrator.
+
+    Returns
+    -------
+    numpy.ndarray, shape (6,)
+        Durations of the left-stance and right-stance steps (s), then the chain state of the
+        left-stance chain after the second impact (rad, rad/s).
+
+    Raises
+    ------
+    RuntimeError
+        If either step falls.
+    """
+    ph = _phases(walker, hip_torque)
+    a = take_step(ph[LEFT], ph[RIGHT], y0, rtol=rtol)
+    if a.fell:
+        raise RuntimeError(f"left step fell: {a.fall_reason}")
+    assert a.y_next is not None  # only a fall has no next state
+    b = take_step(ph[RIGHT], ph[LEFT], a.y_next, rtol=rtol)
+    if b.fell:
+        raise RuntimeError(f"right step fell: {b.fall_reason}")
+    assert b.y_next is not None
+    return np.concatenate(([a.time, b.time], b.y_next))
+
+
+def _svd_rank(J: NDArray[np.float64], gap: float = 1e-7) -> tuple[int, NDArray[np.float64]]:
+    # finite differences of strides integrated at rtol 1e-12 leave ~1e-11 relative noise in
+    # null directions; the true directions of a generic walker sit above 1e-5
+    s = np.linalg.svd(J, compute_uv=False)
+    s = s / s[0]
+    return int(np.sum(s > gap)), s
+
+
+@lru_cache(maxsize=8)
+def rank_check(
+    off_axis: bool = False, *, seed: int = 0, starts: int = 3, hip_torque: float = 0.3
+) -> WalkerRankCheck:
+    """Count how many combinations of physical parameters a walker's strides depend on.
+
+    A generic walker near the classic compass gait (2 masses per leg, random positions,
+    off the axis when asked; hip mass; unequal leg lengths) walks one left+right stride from
+    ``starts`` post-impact states; the Jacobian of [step times, final state] with respect to
+    every physical parameter (central differences, columns scaled by the parameter) has a
+    clear gap in its singular values. Expected: 7 with a known hip torque, 6 passive (9 and 8
+    off axis), equal to :func:`counts`.
+
+    Parameters
+    ----------
+    off_axis : bool
+        Use a walker with masses off the leg axes (15 parameters instead of 11).
+    seed : int
+        Seed of the random walker and starts.
+    starts : int
+        Number of post-impact starts whose strides make the Jacobian's rows.
+    hip_torque : float
+        Known constant hip torque (N·m) of the "with torque" rank.
+
+    Returns
+    -------
+    WalkerRankCheck
+        The ranks and singular values (cached per argument set).
+
+    Raises
+    ------
+    RuntimeError
+        If no start completes a stride for the generic walker.
+    """
+    rng = np.random.default_rng(seed)
+    x0_list = [rng.uniform(8.0, 12.0)]
+    for _side in SIDES:
+        for a_lo, a_hi in ((0.15, 0.4), (0.5, 0.8)):
+            x0_list += [rng.uniform(2.0, 3.0), rng.uniform(a_lo, a_hi)]
+            if off_axis:
+                x0_list.append(rng.uniform(-0.04, 0.04))
+    x0_list += [rng.uniform(0.97, 1.0), rng.uniform(0.97, 1.0)]
+    x0 = np.array(x0_list)
+    w0 = generic_walker(x0, off_axis)
+    y_starts: list[np.ndarray] = []
+    for _ in range(200 * starts):
+        if len(y_starts) == starts:
+            break
+        y = np.array(
+            [
+                math.pi + rng.uniform(0.23, 0.29) - math.radians(3.0),
+                -rng.uniform(0.23, 0.29) - math.radians(3.0),
+                rng.uniform(-1.15, -1.0),
+                rng.uniform(-0.5, -0.2),
+            ]
+        )
+        try:  # keep starts whose stride completes, with and without the torque
+            stride_map(w0, y, hip_torque=hip_torque, rtol=1e-9)
+            stride_map(w0, y, rtol=1e-9)
+        except RuntimeError:
+            continue
+        y_starts.append(y)
+    if len(y_starts) < starts:
+        raise RuntimeError("no start completes a stride for the generic walker; try another seed")
+
+    def _out(x: NDArray[np.float64], torque: float) -> NDArray[np.float64]:
+        w = generic_walker(x, off_axis)
+        return np.concatenate([stride_map(w, y, hip_torque=torque) for y in y_starts])
+
+    def _coef(x: NDArray[np.float64]) -> NDArray[np.float64]:
+        return np.array(list(kmc_values(generic_walker(x, off_axis), off_axis).values()))
+
+    def _jac(fn: Callable[[NDArray[np.float64]], NDArray[np.float64]]) -> NDArray[np.float64]:
+        cols = []
+        for i in range(x0.size):
+            h = 1e-5 * max(abs(x0[i]), 1e-2)
+            xp, xm = x0.copy(), x0.copy()
+            xp[i] += h
+            xm[i] -= h
+            cols.append((fn(xp) - fn(xm)) / (2 * h) * max(abs(x0[i]), 1e-2))
+        return np.array(cols).T
+
+    r_c, _ = _svd_rank(_jac(_coef), 1e-8)
+    J_t = _jac(lambda x: _out(x, hip_torque))
+    J_p = _jac(lambda x: _out(x, 0.0))
+    r_t, s_t = _svd_rank(J_t)
+    r_p, s_p = _svd_rank(J_p)
+    return WalkerRankCheck(
+        off_axis,
+        int(x0.size),
+        int(J_t.shape[0]),
+        r_c,
+        r_t,
+        r_p,
+        tuple(float(v) for v in s_t),
+        tuple(float(v) for v in s_p),
+    )
