@@ -13,6 +13,7 @@ import math
 import platform
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from importlib.resources import files
 from pathlib import Path
 from typing import TYPE_CHECKING, cast
@@ -21,8 +22,10 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
+from typing_extensions import override
 
 from ..chains.simulate import chain_rhs
+from ..core.results import Result
 from ..walkers import batch, gait
 from ..walkers.contact import MIDSTANCE_FRACTION, guard_heelstrike, guard_midstance, impact
 from ..walkers.io import load_walker
@@ -308,7 +311,24 @@ def timed(fn: Callable[[], object], min_seconds: float) -> tuple[float, int]:
     return best, calls
 
 
-def run(*, seconds: float = 2.0, starts: int = 128, steps: int = 20) -> dict[str, object]:
+@dataclass(frozen=True, repr=False)
+class WalkerBenchmark(Result):
+    """What :func:`run` measured: ``values`` by name (rates in walker-steps/s, differences in
+    s, m and rad/s), the JSON ``passym bench walker`` prints."""
+
+    values: dict[str, object]
+
+    @override
+    def to_dict(self) -> dict[str, object]:
+        return dict(self.values)
+
+    @override
+    def summary(self) -> dict[str, object]:
+        keys = ("kernel_steps_per_s", "solve_ivp_steps_per_s", "ratio", "max_error_vs_reference")
+        return {k: self.values[k] for k in keys}
+
+
+def run(*, seconds: float = 2.0, starts: int = 128, steps: int = 20) -> WalkerBenchmark:
     """Measure every route in one run; a JSON-ready dict.
 
     Routes, all on one core unless stated, all DOP853 at rtol 1e-9 with the same step rule:
@@ -387,37 +407,39 @@ def run(*, seconds: float = 2.0, starts: int = 128, steps: int = 20) -> dict[str
     d_scalar = float(np.max(np.abs(rs.y_next - r.y_next)))
     kernel_rate = N * K / t_lanes
     py_rate = K / t_py
-    return {
-        "benchmark": "walker",
-        "machine": platform.machine(),
-        "python": platform.python_version(),
-        "walker": w.name,
-        "rtol": RTOL,
-        "atol": RTOL * 1e-2,
-        "steps_per_walk": K,
-        "starts_per_batch": N,
-        "kernel": "lanes",
-        "lanes": DEFAULT_LANES,
-        "kernel_steps_per_s": kernel_rate,
-        "kernel_steps_per_s_2cores": N * K / t_lanes2,
-        "kernel_threads_2cores": two,
-        "scalar_kernel_steps_per_s": N * K / t_scalar,
-        "scalar_general_rhs_steps_per_s": N * K / t_general,
-        "solve_ivp_steps_per_s": py_rate,
-        "solve_ivp_route": "scipy solve_ivp DOP853 + Python events, scalar-math Python RHS",
-        "solve_ivp_numpy_rhs_steps_per_s": K / t_np,
-        "ratio": kernel_rate / py_rate,
-        "ratio_scalar": N * K / t_scalar / py_rate,
-        "lanes_over_scalar": t_scalar / t_lanes,
-        "two_cores_over_one": t_lanes / t_lanes2,
-        "c_reference_steps_per_s": 70_000,
-        "max_error_vs_reference": max(d_time, d_len, d_state),
-        "max_step_time_difference_s": d_time,
-        "max_step_length_difference_m": d_len,
-        "max_post_impact_state_difference": d_state,
-        "max_lanes_vs_scalar_difference": d_scalar,
-        "note": "one core unless stated; all routes use DOP853 at the same tolerances and "
-        "locate events on the dense output; the differences are the codes' rounding and "
-        "root-finding; c_reference is the issue's figure for a plain C implementation on "
-        "this machine, not measured here",
-    }
+    return WalkerBenchmark(
+        {
+            "benchmark": "walker",
+            "machine": platform.machine(),
+            "python": platform.python_version(),
+            "walker": w.name,
+            "rtol": RTOL,
+            "atol": RTOL * 1e-2,
+            "steps_per_walk": K,
+            "starts_per_batch": N,
+            "kernel": "lanes",
+            "lanes": DEFAULT_LANES,
+            "kernel_steps_per_s": kernel_rate,
+            "kernel_steps_per_s_2cores": N * K / t_lanes2,
+            "kernel_threads_2cores": two,
+            "scalar_kernel_steps_per_s": N * K / t_scalar,
+            "scalar_general_rhs_steps_per_s": N * K / t_general,
+            "solve_ivp_steps_per_s": py_rate,
+            "solve_ivp_route": "scipy solve_ivp DOP853 + Python events, scalar-math Python RHS",
+            "solve_ivp_numpy_rhs_steps_per_s": K / t_np,
+            "ratio": kernel_rate / py_rate,
+            "ratio_scalar": N * K / t_scalar / py_rate,
+            "lanes_over_scalar": t_scalar / t_lanes,
+            "two_cores_over_one": t_lanes / t_lanes2,
+            "c_reference_steps_per_s": 70_000,
+            "max_error_vs_reference": max(d_time, d_len, d_state),
+            "max_step_time_difference_s": d_time,
+            "max_step_length_difference_m": d_len,
+            "max_post_impact_state_difference": d_state,
+            "max_lanes_vs_scalar_difference": d_scalar,
+            "note": "one core unless stated; all routes use DOP853 at the same tolerances and "
+            "locate events on the dense output; the differences are the codes' rounding and "
+            "root-finding; c_reference is the issue's figure for a plain C implementation on "
+            "this machine, not measured here",
+        }
+    )

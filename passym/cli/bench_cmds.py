@@ -25,7 +25,7 @@ def walker(
 
     result = run(seconds=seconds)
     if json_out:
-        print_json(result)
+        print_json(result.to_dict())
         return
     for key in (
         "kernel_steps_per_s",
@@ -38,4 +38,4 @@ def walker(
         "rtol",
         "max_error_vs_reference",
     ):
-        console.print(f"{key:28s} {result[key]:.6g}", highlight=False)
+        console.print(f"{key:28s} {result.values[key]:.6g}", highlight=False)

@@ -15,8 +15,8 @@ Exported (loaded on first use):
   :func:`newton`, :class:`NewtonResult`, :class:`NewtonStatus`; over slopes :func:`sweep`
   (:class:`SweepResult`); basins of attraction :func:`basin` (:class:`BasinMap`);
 * coefficients: :func:`walker_kmc`, :func:`kmc_values`, :func:`rank_check`,
-  :func:`printed_formula_check`; step differences between walks :func:`step_asymmetry`,
-  :func:`state_differences`;
+  :func:`printed_formula_check`; between walks :func:`step_asymmetry` (eq. 3.29),
+  :func:`max_state_difference`, :func:`angle_differences`;
 * comparing and matching: :func:`compare_walkers`, :func:`matching_analysis`,
   :func:`design_matched_walker`, :func:`round_walker`;
 * symmetrizing and searching: :func:`symmetrize`, :func:`run_search`, :func:`load_results`.

@@ -40,6 +40,9 @@ from .sweep import SweepResult as SweepResult
 from .sweep import sweep as sweep
 from .symmetrize import SymmetrizeResult as SymmetrizeResult
 from .symmetrize import symmetrize as symmetrize
+from .walk_compare import angle_differences as angle_differences
+from .walk_compare import max_state_difference as max_state_difference
+from .walk_compare import step_asymmetry as step_asymmetry
 from .walk_result import Step as Step
 from .walk_result import StepOutcome as StepOutcome
 from .walk_result import Walk as Walk
