@@ -1,41 +1,13 @@
 """Numerical kernels: a compiled DOP853 integrator with dense output and event location.
 
-See :mod:`passym.numerics.dop853` for the calling convention and the caching pattern
-(right-hand sides are passed as first-class functions of type :data:`RHS_TYPE`).
+Exported: the integrators :func:`integrate_dense`, :func:`integrate_to_event` (compiled) and
+their coercing wrappers :func:`solve_dense`, :func:`solve_to_event`; the function types and
+signatures ``RHS_TYPE``, ``GUARD_TYPE``, ``RHS_SIG``, ``GUARD_SIG``, ``DENSE_SIG``,
+``EVENT_SIG``, ``VEC``; the ``STATUS_*`` codes. See :mod:`passym.numerics.dop853` for the
+calling convention and the caching pattern, and its kernel API for building other
+integrators on the same method.
 """
 
-from passym.numerics.dop853 import (
-    DENSE_SIG,
-    EVENT_SIG,
-    GUARD_SIG,
-    GUARD_TYPE,
-    RHS_SIG,
-    RHS_TYPE,
-    STATUS_EVENT,
-    STATUS_MAX_STEPS,
-    STATUS_STEP_UNDERFLOW,
-    STATUS_SUCCESS,
-    VEC,
-    integrate_dense,
-    integrate_to_event,
-    solve_dense,
-    solve_to_event,
-)
+import lazy_loader
 
-__all__ = [
-    "DENSE_SIG",
-    "EVENT_SIG",
-    "GUARD_SIG",
-    "GUARD_TYPE",
-    "RHS_SIG",
-    "RHS_TYPE",
-    "STATUS_EVENT",
-    "STATUS_MAX_STEPS",
-    "STATUS_STEP_UNDERFLOW",
-    "STATUS_SUCCESS",
-    "VEC",
-    "integrate_dense",
-    "integrate_to_event",
-    "solve_dense",
-    "solve_to_event",
-]
+__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)

@@ -97,7 +97,7 @@ Status codes
 Events
     ``integrate_to_event`` checks the sign of ``guard`` after every accepted step and, in
     the first step and in any step that starts exactly on ``guard == 0``, also at
-    ``_N_PROBE`` interior points of the dense output. A crossing is rising when the guard
+    ``N_PROBE`` interior points of the dense output. A crossing is rising when the guard
     goes from < 0 to >= 0 and falling when it goes from > 0 to <= 0; ``direction`` selects
     +1 rising, -1 falling, 0 either. It is located on the 7th-order interpolant with
     Brent's method to ``|Δt| <= t_tol + 4 eps |t|``. A crossing at the start is ignored:
@@ -106,6 +106,15 @@ Events
     restarting from a located event (e.g. after a heel-strike map, where the guard is 0 or
     a rounding error away from it) never re-detects that event. Two crossings between
     consecutive checks cancel and are not seen (as in scipy).
+
+Kernel API (for compiled integrators built on the same method, e.g. the SIMD-lane walker
+kernel :mod:`passym.walkers.lanes`)
+    The tableau ``A, B, E3, E5`` with ``N_STAGES`` (12) and ``N_STAGES_EXTENDED`` (16),
+    ``N_DENSE`` rows of dense-output coefficients; the controller's ``SAFETY``,
+    ``MIN_FACTOR``, ``MAX_FACTOR``, ``ERROR_EXPONENT``; ``N_PROBE`` guard samples; and the
+    compiled pieces :func:`select_initial_step`, :func:`dense_coefficients`,
+    :func:`dense_eval`, :func:`guard_on_interp`, :func:`brent_on_interp`, :func:`all_finite`
+    and :func:`sign`.
 """
 
 from __future__ import annotations
@@ -120,7 +129,26 @@ from scipy.integrate._ivp import dop853_coefficients as _coef
 from .first_class import by_address
 
 __all__ = [
+    "A",
+    "B",
     "DENSE_SIG",
+    "E3",
+    "E5",
+    "ERROR_EXPONENT",
+    "MAX_FACTOR",
+    "MIN_FACTOR",
+    "N_DENSE",
+    "N_PROBE",
+    "N_STAGES",
+    "N_STAGES_EXTENDED",
+    "SAFETY",
+    "all_finite",
+    "brent_on_interp",
+    "dense_coefficients",
+    "dense_eval",
+    "guard_on_interp",
+    "select_initial_step",
+    "sign",
     "EVENT_SIG",
     "GUARD_SIG",
     "GUARD_TYPE",
@@ -176,25 +204,25 @@ EVENT_SIG = types.Tuple(  # type: ignore[no-untyped-call]  # numba's types are p
 # --- Butcher tableau, taken from scipy at import time --------------------------------------
 # Arrays must be C-contiguous float64: numba freezes such globals into the compiled code as
 # constants (a non-contiguous global would become a "dynamic global" and disable caching).
-_N_STAGES = int(_coef.N_STAGES)  # 12 stages of the 8th-order step
-_N_STAGES_EXTENDED = int(_coef.N_STAGES_EXTENDED)  # 16 incl. f_new and 3 dense-output stages
-_A = np.ascontiguousarray(_coef.A[:_N_STAGES, :_N_STAGES], dtype=np.float64)
-_B = np.ascontiguousarray(_coef.B, dtype=np.float64)
-_C = np.ascontiguousarray(_coef.C[:_N_STAGES], dtype=np.float64)
-_E3 = np.ascontiguousarray(_coef.E3, dtype=np.float64)  # length N_STAGES + 1
-_E5 = np.ascontiguousarray(_coef.E5, dtype=np.float64)  # length N_STAGES + 1
+N_STAGES = int(_coef.N_STAGES)  # 12 stages of the 8th-order step
+N_STAGES_EXTENDED = int(_coef.N_STAGES_EXTENDED)  # 16 incl. f_new and 3 dense-output stages
+A = np.ascontiguousarray(_coef.A[:N_STAGES, :N_STAGES], dtype=np.float64)
+B = np.ascontiguousarray(_coef.B, dtype=np.float64)
+_C = np.ascontiguousarray(_coef.C[:N_STAGES], dtype=np.float64)
+E3 = np.ascontiguousarray(_coef.E3, dtype=np.float64)  # length N_STAGES + 1
+E5 = np.ascontiguousarray(_coef.E5, dtype=np.float64)  # length N_STAGES + 1
 _D = np.ascontiguousarray(_coef.D, dtype=np.float64)  # (INTERPOLATOR_POWER - 3, 16)
-_A_EXTRA = np.ascontiguousarray(_coef.A[_N_STAGES + 1 :], dtype=np.float64)  # (3, 16)
-_C_EXTRA = np.ascontiguousarray(_coef.C[_N_STAGES + 1 :], dtype=np.float64)  # (3,)
-_N_DENSE = int(_coef.INTERPOLATOR_POWER)  # 7 rows of dense-output coefficients
+_A_EXTRA = np.ascontiguousarray(_coef.A[N_STAGES + 1 :], dtype=np.float64)  # (3, 16)
+_C_EXTRA = np.ascontiguousarray(_coef.C[N_STAGES + 1 :], dtype=np.float64)  # (3,)
+N_DENSE = int(_coef.INTERPOLATOR_POWER)  # 7 rows of dense-output coefficients
 
 # --- controller constants, as in scipy's rk.py ---------------------------------------------
-_SAFETY = 0.9
-_MIN_FACTOR = 0.2
-_MAX_FACTOR = 10.0
-_ERROR_EXPONENT = -1.0 / 8.0  # -1 / (error_estimator_order + 1), error order 7
+SAFETY = 0.9
+MIN_FACTOR = 0.2
+MAX_FACTOR = 10.0
+ERROR_EXPONENT = -1.0 / 8.0  # -1 / (error_estimator_order + 1), error order 7
 
-_N_PROBE = 8  # interior guard samples in a step that starts on the guard (see Events)
+N_PROBE = 8  # interior guard samples in a step that starts on the guard (see Events)
 _BRENT_MAXITER = 200
 _EPS = float(np.finfo(np.float64).eps)
 
@@ -213,7 +241,7 @@ def _rms(x: Vec, scale: Vec) -> float:
 
 
 @njit(cache=True)
-def _select_initial_step(
+def select_initial_step(
     rhs: Any,
     t0: float,
     y0: Vec,
@@ -293,19 +321,19 @@ def _rk_step(
         Receives the 8th-order solution at ``t + h``.
     """
     n = y.shape[0]
-    for s in range(1, _N_STAGES):
+    for s in range(1, N_STAGES):
         for i in range(n):
             acc = 0.0
             for j in range(s):
-                acc += K[j, i] * _A[s, j]
+                acc += K[j, i] * A[s, j]
             y_stage[i] = y[i] + acc * h
         rhs(t + _C[s] * h, y_stage, p, K[s])
     for i in range(n):
         acc = 0.0
-        for j in range(_N_STAGES):
-            acc += K[j, i] * _B[j]
+        for j in range(N_STAGES):
+            acc += K[j, i] * B[j]
         y_new[i] = y[i] + h * acc
-    rhs(t + h, y_new, p, K[_N_STAGES])
+    rhs(t + h, y_new, p, K[N_STAGES])
 
 
 @njit(cache=True)
@@ -322,9 +350,9 @@ def _error_norm(K: Mat, h: float, y: Vec, y_new: Vec, rtol: float, atol: float) 
         scale = atol + max(abs(y[i]), abs(y_new[i])) * rtol
         e5 = 0.0
         e3 = 0.0
-        for j in range(_N_STAGES + 1):
-            e5 += K[j, i] * _E5[j]
-            e3 += K[j, i] * _E3[j]
+        for j in range(N_STAGES + 1):
+            e5 += K[j, i] * E5[j]
+            e3 += K[j, i] * E3[j]
         e5 /= scale
         e3 /= scale
         e5_sq += e5 * e5
@@ -335,8 +363,19 @@ def _error_norm(K: Mat, h: float, y: Vec, y_new: Vec, rtol: float, atol: float) 
 
 
 @njit(cache=True)
-def _all_finite(x: Vec) -> bool:
-    """True when every entry of the 1-D array ``x`` is finite."""
+def all_finite(x: Vec) -> bool:
+    """Whether every entry of ``x`` is finite.
+
+    Parameters
+    ----------
+    x : numpy.ndarray, shape (n,)
+        The array.
+
+    Returns
+    -------
+    bool
+        True when no entry is NaN or infinite.
+    """
     for i in range(x.shape[0]):
         if not np.isfinite(x[i]):
             return False
@@ -398,21 +437,21 @@ def _adaptive_step(
         h = t_new - t
         h_abs = abs(h)
         _rk_step(rhs, t, y, h, p, K, y_stage, y_new)
-        n_rhs += _N_STAGES
+        n_rhs += N_STAGES
         err = _error_norm(K, h, y, y_new, rtol, atol)
-        finite = np.isfinite(err) and _all_finite(y_new) and _all_finite(K[_N_STAGES])
+        finite = np.isfinite(err) and all_finite(y_new) and all_finite(K[N_STAGES])
         if finite and err < 1.0:
             if err == 0.0:
-                factor = _MAX_FACTOR
+                factor = MAX_FACTOR
             else:
-                factor = min(_MAX_FACTOR, _SAFETY * err**_ERROR_EXPONENT)
+                factor = min(MAX_FACTOR, SAFETY * err**ERROR_EXPONENT)
             if rejected:
                 factor = min(1.0, factor)
             return True, t_new, h_abs * factor, n_rhs
         if finite:
-            h_abs *= max(_MIN_FACTOR, _SAFETY * err**_ERROR_EXPONENT)
+            h_abs *= max(MIN_FACTOR, SAFETY * err**ERROR_EXPONENT)
         else:  # NaN/inf: shrink by the minimum factor (scipy: max(0.2, nan) is 0.2)
-            h_abs *= _MIN_FACTOR
+            h_abs *= MIN_FACTOR
         rejected = True
 
 
@@ -420,7 +459,7 @@ def _adaptive_step(
 # dense output
 # =========================================================================================
 @njit(cache=True)
-def _dense_coefficients(
+def dense_coefficients(
     rhs: Any,
     t_old: float,
     h: float,
@@ -435,6 +474,10 @@ def _dense_coefficients(
 
     Parameters
     ----------
+    rhs : RHS_TYPE
+        The right-hand side ``rhs(t, y, p, out)``, with its parameters ``p``.
+    p : numpy.ndarray
+        Parameters handed to ``rhs``.
     t_old, h : float
         Start and signed size of the accepted step.
     y_old, y_new : ndarray, shape (n,)
@@ -453,7 +496,7 @@ def _dense_coefficients(
     """
     n = y_old.shape[0]
     for k in range(_A_EXTRA.shape[0]):
-        s = _N_STAGES + 1 + k
+        s = N_STAGES + 1 + k
         for i in range(n):
             acc = 0.0
             for j in range(s):
@@ -464,23 +507,37 @@ def _dense_coefficients(
         dy = y_new[i] - y_old[i]
         F[0, i] = dy
         F[1, i] = h * K[0, i] - dy
-        F[2, i] = 2.0 * dy - h * (K[_N_STAGES, i] + K[0, i])
+        F[2, i] = 2.0 * dy - h * (K[N_STAGES, i] + K[0, i])
         for r in range(_D.shape[0]):
             acc = 0.0
-            for j in range(_N_STAGES_EXTENDED):
+            for j in range(N_STAGES_EXTENDED):
                 acc += _D[r, j] * K[j, i]
             F[3 + r, i] = h * acc
     return int(_A_EXTRA.shape[0])
 
 
 @njit(cache=True)
-def _dense_eval(F: Mat, y_old: Vec, t_old: float, h: float, t: float, out: Vec) -> None:
-    """Evaluate the continuous extension at time ``t`` into ``out`` (shape ``(n,)``)."""
+def dense_eval(F: Mat, y_old: Vec, t_old: float, h: float, t: float, out: Vec) -> None:
+    """Evaluate the continuous extension of a step at time ``t`` into ``out``.
+
+    Parameters
+    ----------
+    F : numpy.ndarray, shape (7, n)
+        The step's interpolation coefficients (:func:`dense_coefficients`).
+    y_old : numpy.ndarray, shape (n,)
+        State at the start of the step.
+    t_old, h : float
+        Start and signed size of the step.
+    t : float
+        Time within the step.
+    out : numpy.ndarray, shape (n,)
+        Receives ``y(t)``.
+    """
     x = (t - t_old) / h
     for i in range(y_old.shape[0]):
         acc = 0.0
-        for k in range(_N_DENSE):
-            acc += F[_N_DENSE - 1 - k, i]
+        for k in range(N_DENSE):
+            acc += F[N_DENSE - 1 - k, i]
             if k % 2 == 0:
                 acc *= x
             else:
@@ -546,8 +603,8 @@ def integrate_dense(
         ):
             raise ValueError("t_out must be monotone in the direction of integration from t0")
 
-    K = np.empty((_N_STAGES_EXTENDED, n))
-    F = np.empty((_N_DENSE, n))
+    K = np.empty((N_STAGES_EXTENDED, n))
+    F = np.empty((N_DENSE, n))
     y = y0.copy()
     y_new = np.empty(n)
     y_stage = np.empty(n)
@@ -562,9 +619,9 @@ def integrate_dense(
 
     rhs(t0, y, p, K[0])
     n_rhs = 1
-    if not _all_finite(K[0]):
+    if not all_finite(K[0]):
         return y_out, STATUS_STEP_UNDERFLOW, 0, n_rhs
-    h_abs = _select_initial_step(rhs, t0, y, K[0], p, t_end, direction, rtol, atol, y_stage, y_tmp)
+    h_abs = select_initial_step(rhs, t0, y, K[0], p, t_end, direction, rtol, atol, y_stage, y_tmp)
     n_rhs += 1
 
     t = t0
@@ -581,16 +638,16 @@ def integrate_dense(
         n_steps += 1
         h = t_new - t
         if direction * (t_out[k] - t_new) <= 0.0:  # this step covers output times
-            n_rhs += _dense_coefficients(rhs, t, h, y, y_new, p, K, F, y_stage)
+            n_rhs += dense_coefficients(rhs, t, h, y, y_new, p, K, F, y_stage)
             while k < m and direction * (t_out[k] - t_new) <= 0.0:
                 if t_out[k] == t_new:
                     y_out[k] = y_new
                 else:
-                    _dense_eval(F, y, t, h, t_out[k], y_out[k])
+                    dense_eval(F, y, t, h, t_out[k], y_out[k])
                 k += 1
         t = t_new
         y[:] = y_new
-        K[0] = K[_N_STAGES]  # FSAL: f(t_new, y_new)
+        K[0] = K[N_STAGES]  # FSAL: f(t_new, y_new)
     return y_out, STATUS_SUCCESS, n_steps, n_rhs
 
 
@@ -598,16 +655,39 @@ def integrate_dense(
 # events
 # =========================================================================================
 @njit(cache=True)
-def _guard_on_interp(
+def guard_on_interp(
     guard: Any, t: float, F: Mat, y_old: Vec, t_old: float, h: float, p: Vec, y_buf: Vec
 ) -> float:
-    """``guard(t, y(t), p)`` with ``y(t)`` from the continuous extension of the step."""
-    _dense_eval(F, y_old, t_old, h, t, y_buf)
+    """``guard(t, y(t), p)`` with ``y(t)`` from the continuous extension of the step.
+
+    Parameters
+    ----------
+    guard : GUARD_TYPE
+        The event guard, with its parameters ``p``.
+    t : float
+        Time within the step.
+    F : numpy.ndarray, shape (7, n)
+        The step's interpolation coefficients (:func:`dense_coefficients`).
+    y_old : numpy.ndarray, shape (n,)
+        State at the start of the step.
+    t_old, h : float
+        Start and signed size of the step.
+    p : numpy.ndarray
+        Parameters handed to ``guard``.
+    y_buf : numpy.ndarray, shape (n,)
+        Scratch buffer for ``y(t)``.
+
+    Returns
+    -------
+    float
+        The guard's value.
+    """
+    dense_eval(F, y_old, t_old, h, t, y_buf)
     return float(guard(t, y_buf, p))
 
 
 @njit(cache=True)
-def _brent_on_interp(
+def brent_on_interp(
     guard: Any,
     ta: float,
     ga: float,
@@ -626,6 +706,30 @@ def _brent_on_interp(
     Brent's method as in scipy's ``brentq`` (C implementation), with absolute tolerance
     ``t_tol`` and relative tolerance ``4 eps``: the returned time is within
     ``t_tol + 4 eps |t|`` of a sign change of the interpolated guard.
+
+    Parameters
+    ----------
+    guard : GUARD_TYPE
+        The event guard, with its parameters ``p``.
+    ta, ga, tb, gb : float
+        The bracket's ends and the guard's values there.
+    t_tol : float
+        Absolute time tolerance (s).
+    F : numpy.ndarray, shape (7, n)
+        The step's interpolation coefficients (:func:`dense_coefficients`).
+    y_old : numpy.ndarray, shape (n,)
+        State at the start of the step.
+    t_old, h : float
+        Start and signed size of the step.
+    p : numpy.ndarray
+        Parameters handed to ``guard``.
+    y_buf : numpy.ndarray, shape (n,)
+        Scratch buffer.
+
+    Returns
+    -------
+    float
+        The located crossing time.
     """
     rtol = 4.0 * _EPS
     xpre, xcur, fpre, fcur = ta, tb, ga, gb
@@ -663,13 +767,24 @@ def _brent_on_interp(
             xcur += scur
         else:
             xcur += delta if sbis > 0.0 else -delta
-        fcur = _guard_on_interp(guard, xcur, F, y_old, t_old, h, p, y_buf)
+        fcur = guard_on_interp(guard, xcur, F, y_old, t_old, h, p, y_buf)
     return xcur
 
 
 @njit(cache=True)
-def _sign(x: float) -> int:
-    """-1, 0 or +1 (0 only for an exact zero)."""
+def sign(x: float) -> int:
+    """The sign of ``x``.
+
+    Parameters
+    ----------
+    x : float
+        A number.
+
+    Returns
+    -------
+    int
+        -1, 0 or +1 (0 only for an exact zero).
+    """
     if x > 0.0:
         return 1
     if x < 0.0:
@@ -733,8 +848,8 @@ def integrate_to_event(
     """
     n = y0.shape[0]
     dir_t = 1.0 if t_max >= t0 else -1.0
-    K = np.empty((_N_STAGES_EXTENDED, n))
-    F = np.empty((_N_DENSE, n))
+    K = np.empty((N_STAGES_EXTENDED, n))
+    F = np.empty((N_DENSE, n))
     y = y0.copy()
     y_new = np.empty(n)
     y_stage = np.empty(n)
@@ -744,13 +859,13 @@ def integrate_to_event(
 
     rhs(t0, y, p, K[0])
     n_rhs = 1
-    if not _all_finite(K[0]):
+    if not all_finite(K[0]):
         return t0, y, STATUS_STEP_UNDERFLOW, 0, n_rhs
-    h_abs = _select_initial_step(rhs, t0, y, K[0], p, t_max, dir_t, rtol, atol, y_stage, y_buf)
+    h_abs = select_initial_step(rhs, t0, y, K[0], p, t_max, dir_t, rtol, atol, y_stage, y_buf)
     n_rhs += 1
 
     g_prev = guard(t0, y, p)
-    side = _sign(g_prev)  # last non-zero sign seen; 0 = not yet known
+    side = sign(g_prev)  # last non-zero sign seen; 0 = not yet known
     t = t0
     n_steps = 0
     while True:
@@ -767,20 +882,20 @@ def integrate_to_event(
         probe = n_steps == 1 or g_prev == 0.0
         dense_ready = False
         if probe:
-            n_rhs += _dense_coefficients(rhs, t, h, y, y_new, p, K, F, y_stage)
+            n_rhs += dense_coefficients(rhs, t, h, y, y_new, p, K, F, y_stage)
             dense_ready = True
         # scan the samples t_a < t_c of this step for the first qualifying sign change
         t_a = t
         g_a = g_prev
-        n_samples = _N_PROBE + 1 if probe else 1
+        n_samples = N_PROBE + 1 if probe else 1
         for i in range(1, n_samples + 1):
             if i == n_samples:
                 t_c = t_new
                 g_c = guard(t_new, y_new, p)
             else:
                 t_c = t + h * (i / n_samples)
-                g_c = _guard_on_interp(guard, t_c, F, y, t, h, p, y_buf)
-            s_c = _sign(g_c)
+                g_c = guard_on_interp(guard, t_c, F, y, t, h, p, y_buf)
+            s_c = sign(g_c)
             if side != 0 and s_c != side:  # crossed (or reached) zero
                 rising = side < 0
                 if direction == 0 or (direction > 0) == rising:
@@ -788,16 +903,16 @@ def integrate_to_event(
                         t_ev = t_c
                     else:
                         if not dense_ready:
-                            n_rhs += _dense_coefficients(rhs, t, h, y, y_new, p, K, F, y_stage)
+                            n_rhs += dense_coefficients(rhs, t, h, y, y_new, p, K, F, y_stage)
                             dense_ready = True
-                        t_ev = _brent_on_interp(
+                        t_ev = brent_on_interp(
                             guard, t_a, g_a, t_c, g_c, t_tol, F, y, t, h, p, y_buf
                         )
                     if dir_t * (t_ev - t0) > t_tol:  # a genuine crossing, not the start
                         if t_ev == t_new:
                             y_buf[:] = y_new
                         else:
-                            _dense_eval(F, y, t, h, t_ev, y_buf)
+                            dense_eval(F, y, t, h, t_ev, y_buf)
                         return t_ev, y_buf, STATUS_EVENT, n_steps, n_rhs
             if s_c != 0:
                 side = s_c
@@ -806,7 +921,7 @@ def integrate_to_event(
         g_prev = g_a
         t = t_new
         y[:] = y_new
-        K[0] = K[_N_STAGES]
+        K[0] = K[N_STAGES]
         if t == t_max:
             return t, y, STATUS_SUCCESS, n_steps, n_rhs
 

@@ -21,9 +21,35 @@ with :data:`REACHED` as soon as a post-impact state is within ``target_tol`` (ma
 the four components) of a target row of the stance about to start. Used by the basin scan;
 pass ``target_tol = 0`` for none.
 
+Kernels: ``batch_walk(rhs, g_mid, g_heel, g_emerge, P, parts, legs, walker, stance, y0,
+n_steps, t_max, rtol, targets, target_tol) -> (code, time, length, y_next, n_done)``, and
+``batch_walk_serial`` the same on the calling thread (no thread-pool start-up: for a few
+starts); both are compiled from one body. Arguments:
+
+* ``rhs`` (:data:`~passym.numerics.RHS_TYPE`): :func:`passym.chains.simulate.chain_rhs` (any
+  chain) or :func:`passym.chains.two_link.two_link_rhs` (passive two-link chains);
+  ``g_mid, g_heel, g_emerge`` (:data:`~passym.numerics.GUARD_TYPE`):
+  :func:`~passym.walkers.contact.guard_midstance`,
+  :func:`~passym.walkers.contact.guard_heelstrike`, :func:`passym.walkers.stepper.guard_emerge`;
+* ``P, parts, legs``: the packed walkers (layout above; :func:`pack_walkers`); ``walker,
+  stance`` (N,) int64: each start's walker and first stance; ``y0`` (N, 4): the starts;
+* ``n_steps`` (``K``) steps per walk at most; ``t_max`` (s): longest step, a step without a
+  heel strike by then is a fall; ``rtol`` (``atol = rtol·1e-2``); ``targets`` (W, T, 5) and
+  ``target_tol`` (0: none), see Targets.
+
+Outputs: ``code`` (N, K) int64: :data:`OK` for a completed step, a fall code
+(:data:`FALL_CODES`) for the step that fell, :data:`REACHED` for the step not taken because a
+target was reached, ``NOT_RUN`` after the end of a walk; ``time`` (N, K) step time (s; for a
+fall, when the step ended); ``length`` (N, K) step length along the slope (m; NaN for a
+fall); ``y_next`` (N, K, 4) post-impact chain state of the next stance (NaN for a fall);
+``n_done`` (N,) completed steps.
+
 Caching: the kernel has an explicit signature and takes ``chain_rhs`` and the two guards as
 first-class function arguments (see :mod:`passym.numerics.dop853`); use :func:`run_batch`
 from Python. Parallel over starts (``prange``); ``numba.set_num_threads`` controls it.
+
+A compiled-kernel module over 600 lines: the kernels, the packing they read and the result
+they fill belong together.
 """
 
 from __future__ import annotations
@@ -42,6 +68,7 @@ from ..chains.simulate import chain_rhs
 from ..chains.two_link import two_link_rhs
 from ..numerics import GUARD_SIG, GUARD_TYPE, RHS_SIG, RHS_TYPE
 from ..numerics.first_class import by_address
+from .batch_core import NOT_RUN, REACHED, near_target, new_outputs
 from .contact import foot_ahead, guard_heelstrike, guard_midstance, impact
 from .gait import RTOL, Phase, phase
 from .model import LEFT, RIGHT, Walker
@@ -58,9 +85,6 @@ __all__ = [
     "pack_walkers",
     "run_batch",
 ]
-
-REACHED = 6  # not a fall: the walk stopped on a target state before this step
-NOT_RUN = -1  # the walk had already ended
 
 _F8 = types.float64
 _I8 = types.int64
@@ -94,22 +118,6 @@ _BATCH_SIG = types.Tuple(  # type: ignore[no-untyped-call]  # numba's types are 
 
 
 @njit(cache=True)
-def _near_target(
-    targets: NDArray[np.float64], stance: int, y: NDArray[np.float64], tol: float
-) -> bool:
-    """Whether ``y`` is within ``tol`` (max norm) of a row of ``targets`` for ``stance``."""
-    for r in range(targets.shape[0]):
-        if int(targets[r, 0]) != stance:
-            continue
-        d = 0.0
-        for i in range(4):
-            d = max(d, abs(y[i] - targets[r, 1 + i]))
-        if d <= tol:
-            return True
-    return False
-
-
-@njit(cache=True)
 def _walk_one(
     rhs: Any,
     g_mid: Any,
@@ -136,7 +144,7 @@ def _walk_one(
     """Walk start ``i`` (walker ``w``, first stance ``side``), writing row ``i`` of the outputs."""
     y = y0.copy()
     for k in range(n_steps):
-        if target_tol > 0.0 and k > 0 and _near_target(targets[w], side, y, target_tol):
+        if target_tol > 0.0 and k > 0 and near_target(targets[w], side, y, target_tol):
             code[i, k] = REACHED
             return
         p = P[w, side]
@@ -154,197 +162,74 @@ def _walk_one(
         side = nxt
 
 
-@njit(cache=True)
-def _outputs(
-    N: int, K: int
-) -> tuple[
-    NDArray[np.int64],
-    NDArray[np.float64],
-    NDArray[np.float64],
-    NDArray[np.float64],
-    NDArray[np.int64],
-]:
-    """Outputs of :func:`batch_walk` for ``N`` walks of ``K`` steps: codes NOT_RUN, NaN, 0."""
-    return (
-        np.full((N, K), NOT_RUN, dtype=np.int64),
-        np.full((N, K), np.nan),
-        np.full((N, K), np.nan),
-        np.full((N, K, 4), np.nan),
-        np.zeros(N, dtype=np.int64),
-    )
+def _batch_kernel(parallel: bool) -> Any:
+    """``batch_walk`` (``parallel``: over starts, ``prange``) or ``batch_walk_serial`` (one
+    thread, no thread-pool start-up: for a few starts), compiled from one body.
 
-
-@njit(_BATCH_SIG, cache=True, parallel=True)
-def batch_walk(
-    rhs: Any,
-    g_mid: Any,
-    g_heel: Any,
-    g_emerge: Any,
-    P: NDArray[np.float64],
-    parts: NDArray[np.float64],
-    legs: NDArray[np.float64],
-    walker: NDArray[np.int64],
-    stance: NDArray[np.int64],
-    y0: NDArray[np.float64],
-    n_steps: int,
-    t_max: float,
-    rtol: float,
-    targets: NDArray[np.float64],
-    target_tol: float,
-) -> tuple[
-    NDArray[np.int64],
-    NDArray[np.float64],
-    NDArray[np.float64],
-    NDArray[np.float64],
-    NDArray[np.int64],
-]:
-    """Walk every start for up to ``n_steps`` steps (see the module docstring), in parallel.
-
-    Parameters
-    ----------
-    rhs : :data:`~passym.numerics.RHS_TYPE`
-        Swing-phase right-hand side ``rhs(t, y, p, out)``:
-        :func:`passym.chains.simulate.chain_rhs` (any chain) or
-        :func:`passym.chains.two_link.two_link_rhs` (passive two-link chains).
-    g_mid, g_heel, g_emerge : :data:`~passym.numerics.GUARD_TYPE`
-        :func:`~passym.walkers.contact.guard_midstance`,
-        :func:`~passym.walkers.contact.guard_heelstrike` and
-        :func:`passym.walkers.stepper.guard_emerge`, passed as first-class functions so that
-        the kernel is cached (see :mod:`passym.numerics.dop853`).
-    P : numpy.ndarray, shape (W, 2, n_p)
-        Packed chain parameters of each (walker, stance), each followed by
-        ``[L_stance, L_swing, sin γ, cos γ]`` (m; see :func:`pack_walkers`).
-    parts : numpy.ndarray, shape (W, 2, n_parts, 4)
-        Swing-chain particles of each (walker, stance), rows ``(link, along, across,
-        mass)`` (m, kg), padded with zero-mass rows.
-    legs : numpy.ndarray, shape (W, 2)
-        Leg lengths (m), left and right.
-    walker : numpy.ndarray of int64, shape (N,)
-        Each start's walker (index into the first axis of ``P``).
-    stance : numpy.ndarray of int64, shape (N,)
-        Each start's first stance (0 left, 1 right).
-    y0 : numpy.ndarray, shape (N, 4)
-        Post-impact chain states ``[θ1, θ2, θ̇1, θ̇2]`` (rad, rad/s) of the chain of each
-        start's first stance.
-    n_steps : int
-        Steps per walk at most (``K``).
-    t_max : float
-        Longest step (s); a step without a heel strike by then is a fall.
-    rtol : float
-        Relative tolerance of the integrator (``atol = rtol·1e-2``).
-    targets : numpy.ndarray, shape (W, T, 5)
-        Early-stop rows ``(stance 0/1, θ1, θ2, θ̇1, θ̇2)`` per walker (rad, rad/s; T may be 0).
-    target_tol : float
-        Max-norm distance to a target row that stops a walk (0: no early stop).
-
-    Returns
-    -------
-    code : numpy.ndarray of int64, shape (N, K)
-        :data:`OK` for a completed step, a fall code (:data:`FALL_CODES`) for the step that
-        fell, :data:`REACHED` for the step that was not taken because a target was reached,
-        :data:`NOT_RUN` after the end of a walk.
-    time : numpy.ndarray, shape (N, K)
-        Step time (s; for a fall, the time the step ended).
-    length : numpy.ndarray, shape (N, K)
-        Step length (m) along the slope, NaN for a fall.
-    y_next : numpy.ndarray, shape (N, K, 4)
-        Post-impact chain state of the next stance after the step (rad, rad/s; NaN for a
-        fall).
-    n_done : numpy.ndarray of int64, shape (N,)
-        Completed steps.
+    The two are distinct functions (own names, own closure cell) so that numba caches each
+    on disk under its own entry.
     """
-    code, time, length, y_next, n_done = _outputs(y0.shape[0], n_steps)
-    for i in prange(y0.shape[0]):
-        _walk_one(
-            rhs,
-            g_mid,
-            g_heel,
-            g_emerge,
-            P,
-            parts,
-            legs,
-            i,
-            walker[i],
-            stance[i],
-            y0[i],
-            n_steps,
-            t_max,
-            rtol,
-            targets,
-            target_tol,
-            code,
-            time,
-            length,
-            y_next,
-            n_done,
-        )
-    return code, time, length, y_next, n_done
+    loop = prange if parallel else range
+
+    def kernel(
+        rhs: Any,
+        g_mid: Any,
+        g_heel: Any,
+        g_emerge: Any,
+        P: NDArray[np.float64],
+        parts: NDArray[np.float64],
+        legs: NDArray[np.float64],
+        walker: NDArray[np.int64],
+        stance: NDArray[np.int64],
+        y0: NDArray[np.float64],
+        n_steps: int,
+        t_max: float,
+        rtol: float,
+        targets: NDArray[np.float64],
+        target_tol: float,
+    ) -> tuple[
+        NDArray[np.int64],
+        NDArray[np.float64],
+        NDArray[np.float64],
+        NDArray[np.float64],
+        NDArray[np.int64],
+    ]:
+        """Walk every start for up to ``n_steps`` steps (the module docstring)."""
+        code, time, length, y_next, n_done = new_outputs(y0.shape[0], n_steps)
+        for i in loop(y0.shape[0]):
+            _walk_one(
+                rhs,
+                g_mid,
+                g_heel,
+                g_emerge,
+                P,
+                parts,
+                legs,
+                i,
+                walker[i],
+                stance[i],
+                y0[i],
+                n_steps,
+                t_max,
+                rtol,
+                targets,
+                target_tol,
+                code,
+                time,
+                length,
+                y_next,
+                n_done,
+            )
+        return code, time, length, y_next, n_done
+
+    kernel.__name__ = kernel.__qualname__ = "batch_walk" if parallel else "batch_walk_serial"
+    return njit(_BATCH_SIG, cache=True, parallel=parallel)(kernel)
 
 
-@njit(_BATCH_SIG, cache=True)
-def batch_walk_serial(
-    rhs: Any,
-    g_mid: Any,
-    g_heel: Any,
-    g_emerge: Any,
-    P: NDArray[np.float64],
-    parts: NDArray[np.float64],
-    legs: NDArray[np.float64],
-    walker: NDArray[np.int64],
-    stance: NDArray[np.int64],
-    y0: NDArray[np.float64],
-    n_steps: int,
-    t_max: float,
-    rtol: float,
-    targets: NDArray[np.float64],
-    target_tol: float,
-) -> tuple[
-    NDArray[np.int64],
-    NDArray[np.float64],
-    NDArray[np.float64],
-    NDArray[np.float64],
-    NDArray[np.int64],
-]:
-    """:func:`batch_walk` on one thread (no thread-pool start-up: for a few starts).
-
-    Parameters
-    ----------
-    rhs, g_mid, g_heel, g_emerge, P, parts, legs, walker, stance, y0 : see batch_walk
-        As for :func:`batch_walk`.
-    n_steps, t_max, rtol, targets, target_tol : see batch_walk
-        As for :func:`batch_walk`.
-
-    Returns
-    -------
-    tuple of numpy.ndarray
-        ``(code, time, length, y_next, n_done)`` as :func:`batch_walk`.
-    """
-    code, time, length, y_next, n_done = _outputs(y0.shape[0], n_steps)
-    for i in range(y0.shape[0]):
-        _walk_one(
-            rhs,
-            g_mid,
-            g_heel,
-            g_emerge,
-            P,
-            parts,
-            legs,
-            i,
-            walker[i],
-            stance[i],
-            y0[i],
-            n_steps,
-            t_max,
-            rtol,
-            targets,
-            target_tol,
-            code,
-            time,
-            length,
-            y_next,
-            n_done,
-        )
-    return code, time, length, y_next, n_done
+#: parallel over starts; ``numba.set_num_threads`` controls it
+batch_walk = _batch_kernel(parallel=True)
+#: the same on the calling thread
+batch_walk_serial = _batch_kernel(parallel=False)
 
 
 # =========================================================================================
@@ -507,13 +392,8 @@ class BatchResult:
 
     @property
     def reached(self) -> NDArray[np.bool_]:
-        """(N,) True where the walk stopped on a target.
-
-        Returns
-        -------
-        numpy.ndarray of bool, shape (N,)
-            True where a step is marked :data:`REACHED`.
-        """
+        """(N,) True where the walk stopped on a target. True where a step is marked
+        :data:`REACHED`."""
         return np.any(self.code == REACHED, axis=1)  # type: ignore[no-any-return]  # numpy types == of arrays as Any
 
     def fall_reason(self, i: int) -> str:

@@ -1,8 +1,12 @@
 """Contact geometry and the heel-strike impact map (compiled).
 
-Parameters handed to the guards are the chain's packed parameters followed by four walker
-numbers: ``[..., L_stance, L_swing, sin γ, cos γ]`` (see :func:`passym.walkers.gait.pack`).
-All positions are relative to the stance foot, in the world frame (x forward, y up).
+Arguments, the same for every function here (the guards have the event-guard signature
+``guard(t, y, p)`` of :mod:`passym.numerics`): ``t`` time (s; unused); ``y`` chain state
+``[θ1, θ2, θ̇1, θ̇2]`` of the swing-phase chain (rad, rad/s; absolute angles from the
+downward vertical; only the angles are used); ``p`` the chain's packed parameters followed
+by four walker numbers ``[..., L_stance, L_swing, sin γ, cos γ]`` (leg lengths in m; see
+:attr:`passym.walkers.gait.Phase.p`). All positions are relative to the stance foot, in the
+world frame (x forward, y up).
 
 The impact (instantaneous, inelastic, no slip, no rebound): angular momentum of the whole
 walker about the new contact point, and of the trailing leg about the hip, are the same just
@@ -19,8 +23,19 @@ from numpy.typing import NDArray
 
 
 @njit(cache=True)
-def _geometry(p: NDArray[np.float64]) -> tuple[float, float, float, float]:
-    """``(L_stance, L_swing, sin γ, cos γ)``: the four walker numbers at the end of ``p``."""
+def walker_geometry(p: NDArray[np.float64]) -> tuple[float, float, float, float]:
+    """``(L_stance, L_swing, sin γ, cos γ)``: the four walker numbers at the end of ``p``.
+
+    Parameters
+    ----------
+    p : numpy.ndarray
+        Parameters (module docstring).
+
+    Returns
+    -------
+    tuple of float
+        Leg lengths (m), sine and cosine of the slope.
+    """
     k = p.shape[0]
     return p[k - 4], p[k - 3], p[k - 2], p[k - 1]
 
@@ -51,21 +66,15 @@ def foot_height(t: float, y: np.ndarray, p: np.ndarray) -> float:
 
     Parameters
     ----------
-    t : float
-        Time (s); unused (the event-guard signature of :mod:`passym.numerics`).
-    y : numpy.ndarray, shape (4,)
-        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the swing-phase chain (rad, rad/s; absolute
-        angles from the downward vertical); only the angles are used.
-    p : numpy.ndarray, shape (k,)
-        The chain's packed parameters followed by ``[L_stance, L_swing, sin γ, cos γ]``
-        (leg lengths in m; see the module docstring).
+    t, y, p : float, numpy.ndarray, numpy.ndarray
+        Time (unused), chain state and parameters: the guard arguments (module docstring).
 
     Returns
     -------
     float
         Distance of the swing foot from the slope line along its upward normal (m).
     """
-    L1, L2, sg, cg = _geometry(p)
+    L1, L2, sg, cg = walker_geometry(p)
     fx, fy = swing_foot(y, L1, L2)
     return fx * sg + fy * cg
 
@@ -76,12 +85,8 @@ def foot_ahead(y: np.ndarray, p: np.ndarray) -> float:
 
     Parameters
     ----------
-    y : numpy.ndarray, shape (4,)
-        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the swing-phase chain (rad, rad/s; absolute
-        angles from the downward vertical); only the angles are used.
-    p : numpy.ndarray, shape (k,)
-        The chain's packed parameters followed by ``[L_stance, L_swing, sin γ, cos γ]``
-        (leg lengths in m; see the module docstring).
+    y, p : numpy.ndarray
+        Chain state and parameters (module docstring).
 
     Returns
     -------
@@ -89,7 +94,7 @@ def foot_ahead(y: np.ndarray, p: np.ndarray) -> float:
         Component of the stance-foot→swing-foot vector along the downhill tangent (m);
         negative while the swing foot is behind.
     """
-    L1, L2, sg, cg = _geometry(p)
+    L1, L2, sg, cg = walker_geometry(p)
     fx, fy = swing_foot(y, L1, L2)
     return fx * cg - fy * sg
 
@@ -100,12 +105,8 @@ def hip_height(y: np.ndarray, p: np.ndarray) -> float:
 
     Parameters
     ----------
-    y : numpy.ndarray, shape (4,)
-        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the swing-phase chain (rad, rad/s; absolute
-        angles from the downward vertical); only the angles are used.
-    p : numpy.ndarray, shape (k,)
-        The chain's packed parameters followed by ``[L_stance, L_swing, sin γ, cos γ]``
-        (leg lengths in m; see the module docstring).
+    y, p : numpy.ndarray
+        Chain state and parameters (module docstring).
 
     Returns
     -------
@@ -113,7 +114,7 @@ def hip_height(y: np.ndarray, p: np.ndarray) -> float:
         Distance of the hip from the slope line along its upward normal (m), i.e.
         ``L_stance cos φ_st``.
     """
-    L1, L2, sg, cg = _geometry(p)
+    L1, L2, sg, cg = walker_geometry(p)
     return L1 * np.sin(y[0]) * sg - L1 * np.cos(y[0]) * cg  # type: ignore[no-any-return]  # numpy types ufuncs of array elements as Any
 
 
@@ -129,9 +130,8 @@ def midstance_margin(p: np.ndarray) -> float:
 
     Parameters
     ----------
-    p : numpy.ndarray, shape (k,)
-        The chain's packed parameters followed by ``[L_stance, L_swing, sin γ, cos γ]``
-        (leg lengths in m; see the module docstring).
+    p : numpy.ndarray
+        Parameters (module docstring).
 
     Returns
     -------
@@ -147,14 +147,8 @@ def guard_midstance(t: float, y: np.ndarray, p: np.ndarray) -> float:
 
     Parameters
     ----------
-    t : float
-        Time (s); unused (the event-guard signature of :mod:`passym.numerics`).
-    y : numpy.ndarray, shape (4,)
-        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the swing-phase chain (rad, rad/s; absolute
-        angles from the downward vertical); only the angles are used.
-    p : numpy.ndarray, shape (k,)
-        The chain's packed parameters followed by ``[L_stance, L_swing, sin γ, cos γ]``
-        (leg lengths in m; see the module docstring).
+    t, y, p : float, numpy.ndarray, numpy.ndarray
+        Time (unused), chain state and parameters: the guard arguments (module docstring).
 
     Returns
     -------
@@ -171,14 +165,8 @@ def guard_heelstrike(t: float, y: np.ndarray, p: np.ndarray) -> float:
 
     Parameters
     ----------
-    t : float
-        Time (s); unused (the event-guard signature of :mod:`passym.numerics`).
-    y : numpy.ndarray, shape (4,)
-        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the swing-phase chain (rad, rad/s; absolute
-        angles from the downward vertical); only the angles are used.
-    p : numpy.ndarray, shape (k,)
-        The chain's packed parameters followed by ``[L_stance, L_swing, sin γ, cos γ]``
-        (leg lengths in m; see the module docstring).
+    t, y, p : float, numpy.ndarray, numpy.ndarray
+        Time (unused), chain state and parameters: the guard arguments (module docstring).
 
     Returns
     -------

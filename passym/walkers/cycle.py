@@ -125,57 +125,30 @@ class Cycle(Result):
 
     @property
     def stable(self) -> bool:
-        """Whether the gait is stable.
-
-        Returns
-        -------
-        bool
-            True when every Floquet multiplier has modulus below 1.
-        """
+        """Whether the gait is stable. True when every Floquet multiplier has modulus below
+        1."""
         return bool(np.all(np.abs(self.floquet) < 1.0))
 
     @property
     def max_multiplier(self) -> float:
-        """The largest modulus of the Floquet multipliers.
-
-        Returns
-        -------
-        float
-            ``max |λ|`` (dimensionless; below 1 for a stable gait).
-        """
+        """The largest modulus of the Floquet multipliers. ``max |λ|`` (dimensionless; below 1
+        for a stable gait)."""
         return float(np.max(np.abs(self.floquet)))
 
     @property
     def walker_angles(self) -> tuple[float, float, float, float]:
-        """(φ_st, φ_sw, φ̇_st, φ̇_sw) of ``state``.
-
-        Returns
-        -------
-        tuple of (float, float, float, float)
-            Leg angles from the slope normal (rad) and their rates (rad/s).
-        """
+        """(φ_st, φ_sw, φ̇_st, φ̇_sw) of ``state``. Leg angles from the slope normal (rad) and
+        their rates (rad/s)."""
         return gait.walker_angles(self.walker, self.state)
 
     @property
     def step_lengths(self) -> list[float]:
-        """Lengths of the gait's steps.
-
-        Returns
-        -------
-        list of float
-            Step lengths along the slope (m), in order.
-        """
+        """Lengths of the gait's steps. Step lengths along the slope (m), in order."""
         return [s.length for s in self.steps]
 
     @property
     def step_times(self) -> list[float]:
-        """Durations of the gait's steps.
-
-        Returns
-        -------
-        list of float
-            Step times (s), in order.
-        """
+        """Durations of the gait's steps. Step times (s), in order."""
         return [s.time for s in self.steps]
 
     @property
@@ -335,13 +308,7 @@ class CycleSearch(Result):
 
     @property
     def stable(self) -> list[Cycle]:
-        """The stable gaits.
-
-        Returns
-        -------
-        list of Cycle
-            The :attr:`cycles` that are stable, in order.
-        """
+        """The stable gaits. The :attr:`cycles` that are stable, in order."""
         return [c for c in self.cycles if c.stable]
 
     @override

@@ -17,8 +17,16 @@ Same physics and same numerics as :mod:`passym.walkers.batch` (tested to 1e-9, m
 impact (:func:`passym.walkers.contact.impact`). Only passive two-link walkers (every walker
 passym builds) qualify; :func:`lanes_supported` says whether a pack does.
 
-Layout and outputs as :func:`passym.walkers.batch.batch_walk`; use
-:func:`passym.walkers.batch.run_batch` (``lanes=``) from Python.
+Kernels: ``lanes_walk(rhs, g_mid, g_heel, g_emerge, P, CT, parts, legs, walker, stance, y0,
+n_steps, t_max, rtol, targets, target_tol, lanes, chunks)``: the arguments, layout and
+outputs of :mod:`passym.walkers.batch` plus ``CT`` (:func:`lane_table` of ``P``), ``lanes``
+(walkers advanced together per chunk) and ``chunks`` (contiguous blocks of starts walked in
+parallel, one per thread is best); ``lanes_walk_serial`` walks one chunk on the calling
+thread. Both are compiled from one body. Use :func:`passym.walkers.batch.run_batch`
+(``lanes=``) from Python.
+
+A compiled-kernel module over 600 lines: the per-lane state machine of the step rule and the
+lane-wise Runge–Kutta step are one kernel, split only at the cost of numba call overhead.
 """
 
 from __future__ import annotations
@@ -36,27 +44,27 @@ from ..chains.two_link import (
 )
 from ..numerics import GUARD_TYPE, RHS_TYPE
 from ..numerics.dop853 import (
-    _A,
-    _B,
-    _E3,
-    _E5,
-    _ERROR_EXPONENT,
-    _MAX_FACTOR,
-    _MIN_FACTOR,
-    _N_DENSE,
-    _N_PROBE,
-    _N_STAGES,
-    _N_STAGES_EXTENDED,
-    _SAFETY,
-    _all_finite,
-    _brent_on_interp,
-    _dense_coefficients,
-    _dense_eval,
-    _guard_on_interp,
-    _select_initial_step,
-    _sign,
+    E3,
+    E5,
+    ERROR_EXPONENT,
+    MAX_FACTOR,
+    MIN_FACTOR,
+    N_DENSE,
+    N_PROBE,
+    N_STAGES,
+    N_STAGES_EXTENDED,
+    SAFETY,
+    A,
+    B,
+    all_finite,
+    brent_on_interp,
+    dense_coefficients,
+    dense_eval,
+    guard_on_interp,
+    select_initial_step,
+    sign,
 )
-from .batch import REACHED, _near_target, _outputs
+from .batch_core import REACHED, near_target, new_outputs
 from .contact import (
     foot_ahead,
     foot_height,
@@ -148,10 +156,10 @@ def _lane_dense(
 ) -> None:
     """Dense-output coefficients ``F`` of lane ``lane``'s accepted step (its stages copied
     from ``KS`` into the scalar buffer ``K``; see ``dop853._dense_coefficients``)."""
-    for s in range(_N_STAGES + 1):
+    for s in range(N_STAGES + 1):
         for c in range(4):
             K[s, c] = KS[s, c, lane]
-    _dense_coefficients(rhs, t, h, y_old, y_new, p, K, F, y_stage)
+    dense_coefficients(rhs, t, h, y_old, y_new, p, K, F, y_stage)
 
 
 @njit(cache=True, error_model="numpy")
@@ -173,12 +181,12 @@ def _rk_step_lanes(
     ``_error_norm``; loops over lanes innermost so that they vectorise.
     """
     W = Y.shape[1]
-    for s in range(1, _N_STAGES):
+    for s in range(1, N_STAGES):
         for i in range(4):
             for lane in range(W):
                 ACC[lane] = 0.0
             for j in range(s):
-                a = _A[s, j]
+                a = A[s, j]
                 for lane in range(W):
                     ACC[lane] += KS[j, i, lane] * a
             for lane in range(W):
@@ -187,13 +195,13 @@ def _rk_step_lanes(
     for i in range(4):
         for lane in range(W):
             ACC[lane] = 0.0
-        for j in range(_N_STAGES):
-            b = _B[j]
+        for j in range(N_STAGES):
+            b = B[j]
             for lane in range(W):
                 ACC[lane] += KS[j, i, lane] * b
         for lane in range(W):
             YN[i, lane] = Y[i, lane] + HS[lane] * ACC[lane]
-    two_link_rhs_lanes(YN, CL, KS[_N_STAGES])
+    two_link_rhs_lanes(YN, CL, KS[N_STAGES])
     # error norm (scipy's DOP853): ERR doubles as the e5² accumulator, ACC as e3²
     E5SQ = ERR
     E3SQ = YS[0]  # scratch (the stages are no longer needed)
@@ -204,9 +212,9 @@ def _rk_step_lanes(
         for lane in range(W):
             e5 = 0.0
             e3 = 0.0
-            for j in range(_N_STAGES + 1):
-                e5 += KS[j, i, lane] * _E5[j]
-                e3 += KS[j, i, lane] * _E3[j]
+            for j in range(N_STAGES + 1):
+                e5 += KS[j, i, lane] * E5[j]
+                e3 += KS[j, i, lane] * E3[j]
             scale = atol + max(abs(Y[i, lane]), abs(YN[i, lane])) * rtol
             e5 /= scale
             e3 /= scale
@@ -254,7 +262,7 @@ def _lanes_chunk(
     Y = np.zeros((4, W))
     YN = np.zeros((4, W))
     YS = np.zeros((4, W))
-    KS = np.zeros((_N_STAGES + 1, 4, W))
+    KS = np.zeros((N_STAGES + 1, 4, W))
     CL = np.zeros((8, W))
     CL[0, :] = 1.0  # harmless coefficients for idle lanes (M = identity)
     CL[3, :] = 1.0
@@ -285,8 +293,8 @@ def _lanes_chunk(
     yb = np.empty(4)
     ys = np.empty(4)
     f1 = np.empty(4)
-    Kl = np.empty((_N_STAGES_EXTENDED, 4))
-    Fl = np.empty((_N_DENSE, 4))
+    Kl = np.empty((N_STAGES_EXTENDED, 4))
+    Fl = np.empty((N_DENSE, 4))
     nxt_job = first
 
     while True:
@@ -311,11 +319,7 @@ def _lanes_chunk(
                     i, w, side, k = JOB[lane], LW[lane], LSIDE[lane], KSTEP[lane]
                     for c in range(4):
                         yl[c] = Y[c, lane]
-                    if (
-                        target_tol > 0.0
-                        and k > 0
-                        and _near_target(targets[w], side, yl, target_tol)
-                    ):
+                    if target_tol > 0.0 and k > 0 and near_target(targets[w], side, yl, target_tol):
                         code[i, k] = REACHED
                         e = _LOAD
                         continue
@@ -352,20 +356,20 @@ def _lanes_chunk(
                     for c in range(4):
                         yl[c] = Y[c, lane]
                     rhs(t, yl, p, Kl[0])
-                    if not _all_finite(Kl[0]):
+                    if not all_finite(Kl[0]):
                         OUTC[lane] = FAILED
                         e = _OUTCOME
                         continue
                     for c in range(4):
                         KS[0, c, lane] = Kl[0, c]
-                    H[lane] = _select_initial_step(
+                    H[lane] = select_initial_step(
                         rhs, t, yl, Kl[0], p, t_max, 1.0, rtol, atol, ys, f1
                     )
                     ph = PH[lane]
                     guard = g_mid if ph == _MID else (g_emerge if ph == _EMERGE else g_heel)
                     g = guard(t, yl, p)
                     GP[lane] = g
-                    SIDE[lane] = _sign(g)
+                    SIDE[lane] = sign(g)
                     T0[lane] = t
                     NST[lane] = 0
                     REJ[lane] = False
@@ -455,15 +459,15 @@ def _lanes_chunk(
             err = ERR[lane]
             finite = np.isfinite(err)
             for c in range(4):
-                finite = finite and np.isfinite(YN[c, lane]) and np.isfinite(KS[_N_STAGES, c, lane])
+                finite = finite and np.isfinite(YN[c, lane]) and np.isfinite(KS[N_STAGES, c, lane])
             if not (finite and err < 1.0):
                 if finite:
-                    H[lane] *= max(_MIN_FACTOR, _SAFETY * err**_ERROR_EXPONENT)
+                    H[lane] *= max(MIN_FACTOR, SAFETY * err**ERROR_EXPONENT)
                 else:
-                    H[lane] *= _MIN_FACTOR
+                    H[lane] *= MIN_FACTOR
                 REJ[lane] = True
                 continue
-            factor = _MAX_FACTOR if err == 0.0 else min(_MAX_FACTOR, _SAFETY * err**_ERROR_EXPONENT)
+            factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR, SAFETY * err**ERROR_EXPONENT)
             if REJ[lane]:
                 factor = min(1.0, factor)
             REJ[lane] = False
@@ -485,7 +489,7 @@ def _lanes_chunk(
             t_a = t
             g_a = GP[lane]
             side = SIDE[lane]
-            n_samples = _N_PROBE + 1 if probe else 1
+            n_samples = N_PROBE + 1 if probe else 1
             found = False
             t_ev = 0.0
             for si in range(1, n_samples + 1):
@@ -494,8 +498,8 @@ def _lanes_chunk(
                     g_c = guard(t_new, ynl, p)
                 else:
                     t_c = t + h * (si / n_samples)
-                    g_c = _guard_on_interp(guard, t_c, Fl, yl, t, h, p, yb)
-                s_c = _sign(g_c)
+                    g_c = guard_on_interp(guard, t_c, Fl, yl, t, h, p, yb)
+                s_c = sign(g_c)
                 if side != 0 and s_c != side and side > 0:  # a falling crossing (direction -1)
                     if s_c == 0:
                         t_ev = t_c
@@ -503,7 +507,7 @@ def _lanes_chunk(
                         if not dense_ready:
                             _lane_dense(rhs, KS, lane, t, h, yl, ynl, p, Kl, Fl, ys)
                             dense_ready = True
-                        t_ev = _brent_on_interp(
+                        t_ev = brent_on_interp(
                             guard, t_a, g_a, t_c, g_c, T_TOL, Fl, yl, t, h, p, yb
                         )
                     if t_ev - T0[lane] > T_TOL:
@@ -518,7 +522,7 @@ def _lanes_chunk(
                     for c in range(4):
                         Y[c, lane] = ynl[c]
                 else:
-                    _dense_eval(Fl, yl, t, h, t_ev, yb)
+                    dense_eval(Fl, yl, t, h, t_ev, yb)
                     for c in range(4):
                         Y[c, lane] = yb[c]
                 T[lane] = t_ev
@@ -530,7 +534,7 @@ def _lanes_chunk(
             T[lane] = t_new
             for c in range(4):
                 Y[c, lane] = ynl[c]
-                KS[0, c, lane] = KS[_N_STAGES, c, lane]
+                KS[0, c, lane] = KS[N_STAGES, c, lane]
             if t_new == t_max:
                 STATUS[lane] = 0
                 ACT[lane] = False
@@ -577,166 +581,57 @@ _LANES_SIG = types.Tuple(  # type: ignore[no-untyped-call]  # numba's types are 
 )
 
 
-@njit(_LANES_SIG, cache=True, parallel=True)
-def lanes_walk(
-    rhs: Any,
-    g_mid: Any,
-    g_heel: Any,
-    g_emerge: Any,
-    P: npt.NDArray[np.float64],
-    CT: npt.NDArray[np.float64],
-    parts: npt.NDArray[np.float64],
-    legs: npt.NDArray[np.float64],
-    walker: npt.NDArray[np.int64],
-    stance: npt.NDArray[np.int64],
-    y0: npt.NDArray[np.float64],
-    n_steps: int,
-    t_max: float,
-    rtol: float,
-    targets: npt.NDArray[np.float64],
-    target_tol: float,
-    lanes: int,
-    chunks: int,
-) -> tuple[
-    npt.NDArray[np.int64],
-    npt.NDArray[np.float64],
-    npt.NDArray[np.float64],
-    npt.NDArray[np.float64],
-    npt.NDArray[np.int64],
-]:
-    """Walk every start for up to ``n_steps`` steps on ``lanes`` lanes per chunk.
+def _lanes_kernel(parallel: bool) -> Any:
+    """``lanes_walk`` (``parallel``: chunks of starts over threads) or ``lanes_walk_serial``
+    (one chunk on the calling thread), compiled from one body as two distinct functions (own
+    names and closure cells: numba caches each under its own entry)."""
+    loop = prange if parallel else range
 
-    Parameters
-    ----------
-    rhs : RHS_TYPE
-        :func:`passym.chains.two_link.two_link_rhs` (scalar work: phase starts, dense output).
-    g_mid, g_heel, g_emerge : GUARD_TYPE
-        ``guard_midstance``, ``guard_heelstrike`` (:mod:`passym.walkers.contact`) and
-        :func:`passym.walkers.stepper.guard_emerge`, passed as first-class functions so that
-        the kernel is cached (see :mod:`passym.numerics.dop853`).
-    P : numpy.ndarray, shape (W, 2, n_p)
-        Packed stance-chain parameters (see :mod:`passym.walkers.batch`).
-    CT : numpy.ndarray, shape (W, 2, 8)
-        :func:`lane_table` of ``P``.
-    parts : numpy.ndarray, shape (W, 2, n_parts, 4)
-        Swing-chain particles of each (walker, stance), as packed.
-    legs : numpy.ndarray, shape (W, 2)
-        Leg lengths (m), left and right.
-    walker, stance : numpy.ndarray of int64, shape (N,)
-        Each start's walker and first stance (0 left, 1 right).
-    y0 : numpy.ndarray, shape (N, 4)
-        Post-impact chain states (rad, rad/s).
-    n_steps : int
-        Steps per walk at most.
-    t_max : float
-        Longest step (s).
-    rtol : float
-        Relative tolerance (``atol = rtol·1e-2``).
-    targets : numpy.ndarray, shape (W, T, 5)
-        Early-stop targets (see :mod:`passym.walkers.batch`).
-    target_tol : float
-        Target tolerance (0: none).
-    lanes : int
-        Walkers advanced together per chunk.
-    chunks : int
-        Contiguous blocks of starts, walked in parallel (one per thread is best).
+    def kernel(
+        rhs: Any,
+        g_mid: Any,
+        g_heel: Any,
+        g_emerge: Any,
+        P: npt.NDArray[np.float64],
+        CT: npt.NDArray[np.float64],
+        parts: npt.NDArray[np.float64],
+        legs: npt.NDArray[np.float64],
+        walker: npt.NDArray[np.int64],
+        stance: npt.NDArray[np.int64],
+        y0: npt.NDArray[np.float64],
+        n_steps: int,
+        t_max: float,
+        rtol: float,
+        targets: npt.NDArray[np.float64],
+        target_tol: float,
+        lanes: int,
+        chunks: int,
+    ) -> tuple[
+        npt.NDArray[np.int64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.int64],
+    ]:
+        """Walk every start for up to ``n_steps`` steps on ``lanes`` lanes per chunk."""
+        N = y0.shape[0]
+        code, time, length, y_next, n_done = new_outputs(N, n_steps)
+        n_chunks = max(1, min(chunks, N)) if parallel else 1
+        for c in loop(n_chunks):
+            first = c * N // n_chunks
+            last = (c + 1) * N // n_chunks
+            _lanes_chunk(
+                rhs, g_mid, g_heel, g_emerge, P, CT, parts, legs, walker, stance, y0, first,
+                last, n_steps, t_max, rtol, targets, target_tol, code, time, length, y_next,
+                n_done, lanes,
+            )  # fmt: skip
+        return code, time, length, y_next, n_done
 
-    Returns
-    -------
-    code : numpy.ndarray of int64, shape (N, n_steps)
-        Step outcome codes, as :func:`passym.walkers.batch.batch_walk`.
-    time : numpy.ndarray, shape (N, n_steps)
-        Step times (s; for a fall, the time the step ended).
-    length : numpy.ndarray, shape (N, n_steps)
-        Step lengths (m) along the slope, NaN for a fall.
-    y_next : numpy.ndarray, shape (N, n_steps, 4)
-        Post-impact chain state of the next stance after each step (rad, rad/s).
-    n_done : numpy.ndarray of int64, shape (N,)
-        Completed steps.
-    """
-    N = y0.shape[0]
-    code, time, length, y_next, n_done = _outputs(N, n_steps)
-    n_chunks = max(1, min(chunks, N))
-    for c in prange(n_chunks):
-        first = c * N // n_chunks
-        last = (c + 1) * N // n_chunks
-        _lanes_chunk(
-            rhs,
-            g_mid,
-            g_heel,
-            g_emerge,
-            P,
-            CT,
-            parts,
-            legs,
-            walker,
-            stance,
-            y0,
-            first,
-            last,
-            n_steps,
-            t_max,
-            rtol,
-            targets,
-            target_tol,
-            code,
-            time,
-            length,
-            y_next,
-            n_done,
-            lanes,
-        )
-    return code, time, length, y_next, n_done
+    kernel.__name__ = kernel.__qualname__ = "lanes_walk" if parallel else "lanes_walk_serial"
+    return njit(_LANES_SIG, cache=True, parallel=parallel)(kernel)
 
 
-@njit(_LANES_SIG, cache=True)
-def lanes_walk_serial(
-    rhs: Any,
-    g_mid: Any,
-    g_heel: Any,
-    g_emerge: Any,
-    P: npt.NDArray[np.float64],
-    CT: npt.NDArray[np.float64],
-    parts: npt.NDArray[np.float64],
-    legs: npt.NDArray[np.float64],
-    walker: npt.NDArray[np.int64],
-    stance: npt.NDArray[np.int64],
-    y0: npt.NDArray[np.float64],
-    n_steps: int,
-    t_max: float,
-    rtol: float,
-    targets: npt.NDArray[np.float64],
-    target_tol: float,
-    lanes: int,
-    chunks: int,
-) -> tuple[
-    npt.NDArray[np.int64],
-    npt.NDArray[np.float64],
-    npt.NDArray[np.float64],
-    npt.NDArray[np.float64],
-    npt.NDArray[np.int64],
-]:
-    """:func:`lanes_walk` on the calling thread (no thread-pool start: for small batches and
-    for Dask workers, which run one task per core).
-
-    Parameters
-    ----------
-    rhs, g_mid, g_heel, g_emerge, P, CT, parts, legs, walker, stance, y0 : see lanes_walk
-        As for :func:`lanes_walk`.
-    n_steps, t_max, rtol, targets, target_tol, lanes : see lanes_walk
-        As for :func:`lanes_walk`.
-    chunks : int
-        Ignored (one chunk); kept so that both kernels share a signature.
-
-    Returns
-    -------
-    tuple of numpy.ndarray
-        ``(code, time, length, y_next, n_done)`` as :func:`lanes_walk`.
-    """
-    N = y0.shape[0]
-    code, time, length, y_next, n_done = _outputs(N, n_steps)
-    _lanes_chunk(
-        rhs, g_mid, g_heel, g_emerge, P, CT, parts, legs, walker, stance, y0, 0, N, n_steps,
-        t_max, rtol, targets, target_tol, code, time, length, y_next, n_done, lanes,
-    )  # fmt: skip
-    return code, time, length, y_next, n_done
+#: chunks of starts in parallel (one per thread is best)
+lanes_walk = _lanes_kernel(parallel=True)
+#: one chunk on the calling thread: for small batches and for Dask workers (one task per core)
+lanes_walk_serial = _lanes_kernel(parallel=False)

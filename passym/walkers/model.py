@@ -77,24 +77,13 @@ class Leg:
 
     @property
     def mass(self) -> float:
-        """Total leg mass.
-
-        Returns
-        -------
-        float
-            Sum of the point masses (kg).
-        """
+        """Total leg mass. Sum of the point masses (kg)."""
         return sum(p.mass for p in self.masses)
 
     @property
     def first_moment(self) -> tuple[float, float]:
-        """(along, across) first moment about the hip.
-
-        Returns
-        -------
-        tuple of (float, float)
-            ``(Σ m a, Σ m c)`` (kg·m), with ``a`` along and ``c`` across the leg.
-        """
+        """(along, across) first moment about the hip. ``(Σ m a, Σ m c)`` (kg·m), with ``a``
+        along and ``c`` across the leg."""
         return (
             sum(p.mass * p.along for p in self.masses),
             sum(p.mass * p.across for p in self.masses),
@@ -102,13 +91,7 @@ class Leg:
 
     @property
     def second_moment(self) -> float:
-        """Moment of inertia about the hip.
-
-        Returns
-        -------
-        float
-            ``Σ m (a² + c²)`` (kg·m²).
-        """
+        """Moment of inertia about the hip. ``Σ m (a² + c²)`` (kg·m²)."""
         return sum(p.mass * (p.along**2 + p.across**2) for p in self.masses)
 
 
@@ -186,24 +169,13 @@ class Walker:
 
     @property
     def total_mass(self) -> float:
-        """Total mass of the walker.
-
-        Returns
-        -------
-        float
-            Hip mass plus both legs' masses (kg).
-        """
+        """Total mass of the walker. Hip mass plus both legs' masses (kg)."""
         return self.hip_mass + self.left.mass + self.right.mass
 
     @property
     def is_symmetric(self) -> bool:
-        """Same leg on both sides (exactly).
-
-        Returns
-        -------
-        bool
-            True when the left and right :class:`Leg` compare equal (length and masses).
-        """
+        """Same leg on both sides (exactly). True when the left and right :class:`Leg` compare
+        equal (length and masses)."""
         return self.left == self.right
 
     def swing_chain(self, stance: str) -> Chain:

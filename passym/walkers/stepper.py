@@ -25,7 +25,7 @@ from numba import njit, types
 from numpy.typing import NDArray
 
 from ..numerics import GUARD_TYPE, RHS_TYPE, STATUS_EVENT, integrate_to_event
-from .contact import foot_ahead, foot_height, hip_height, midstance_margin
+from .contact import foot_ahead, foot_height, hip_height, midstance_margin, walker_geometry
 
 #: step outcome codes; 0 = a completed step (heel strike past mid-stance)
 OK = 0
@@ -55,12 +55,8 @@ def foot_height_rate(y: NDArray[np.float64], p: NDArray[np.float64]) -> float:
 
     Parameters
     ----------
-    y : numpy.ndarray, shape (4,)
-        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the swing-phase chain (rad, rad/s; absolute
-        angles from the downward vertical).
-    p : numpy.ndarray, shape (k,)
-        The chain's packed parameters followed by ``[L_stance, L_swing, sin γ, cos γ]``
-        (leg lengths in m; see :mod:`passym.walkers.contact`).
+    y, p : numpy.ndarray
+        Chain state and parameters, as for the guards of :mod:`passym.walkers.contact`.
 
     Returns
     -------
@@ -68,8 +64,7 @@ def foot_height_rate(y: NDArray[np.float64], p: NDArray[np.float64]) -> float:
         Rate of change of :func:`~passym.walkers.contact.foot_height` (m/s); positive while
         the swing foot rises away from the slope.
     """
-    k = p.shape[0]
-    L1, L2, sg, cg = p[k - 4], p[k - 3], p[k - 2], p[k - 1]
+    L1, L2, sg, cg = walker_geometry(p)
     vx = L1 * np.cos(y[0]) * y[2] + L2 * np.cos(y[1]) * y[3]
     vy = L1 * np.sin(y[0]) * y[2] + L2 * np.sin(y[1]) * y[3]
     return vx * sg + vy * cg  # type: ignore[no-any-return]  # numpy types array elements as Any
@@ -81,14 +76,8 @@ def guard_emerge(t: float, y: NDArray[np.float64], p: NDArray[np.float64]) -> fl
 
     Parameters
     ----------
-    t : float
-        Time (s); unused (the event-guard signature of :mod:`passym.numerics`).
-    y : numpy.ndarray, shape (4,)
-        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the swing-phase chain (rad, rad/s; absolute
-        angles from the downward vertical); only the angles are used.
-    p : numpy.ndarray, shape (k,)
-        The chain's packed parameters followed by ``[L_stance, L_swing, sin γ, cos γ]``
-        (leg lengths in m; see :mod:`passym.walkers.contact`).
+    t, y, p : float, numpy.ndarray, numpy.ndarray
+        The guard arguments of :mod:`passym.walkers.contact`.
 
     Returns
     -------

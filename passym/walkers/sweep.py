@@ -139,13 +139,7 @@ class Continuation:
 
     @property
     def stable(self) -> npt.NDArray[np.bool_]:
-        """Slopes where the gait is stable.
-
-        Returns
-        -------
-        numpy.ndarray of bool, shape (n,)
-            True where the gait was found and all |λ| < 1.
-        """
+        """Slopes where the gait is stable. True where the gait was found and all |λ| < 1."""
         return self.ok & (self.max_multiplier < 1.0)
 
     def period_doubling(self) -> float | None:

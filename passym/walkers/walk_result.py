@@ -195,13 +195,8 @@ class Step(Result):
 
     @property
     def landing(self) -> str:
-        """The leg whose heel strike ends this step (the swing leg): names the step.
-
-        Returns
-        -------
-        str
-            ``"left"`` or ``"right"``: the other leg than :attr:`stance`.
-        """
+        """The leg whose heel strike ends this step (the swing leg): names the step. ``"left"``
+        or ``"right"``: the other leg than :attr:`stance`."""
         return other(self.stance)
 
     @property
@@ -288,8 +283,9 @@ class Walk(Result):
         """Whether the walk took every step or fell."""
         return WalkStatus.FELL if self.fell else WalkStatus.COMPLETED
 
-    def lengths(self, side: str) -> list[float]:
-        """Lengths (m) of the ``side`` steps: those ending with the ``side`` foot landing.
+    def completed(self, side: str) -> list[Step]:
+        """The completed ``side`` steps, in order: those ending with the ``side`` foot
+        landing (falls left out).
 
         Parameters
         ----------
@@ -298,25 +294,40 @@ class Walk(Result):
 
         Returns
         -------
-        list of float
-            Step lengths (m) of the completed ``side`` steps, in order (falls left out).
+        list of Step
+            The steps; :meth:`lengths` (m) and :meth:`times` (s) give their values.
         """
-        return [s.length for s in self.steps if s.landing == side and not s.fell]
+        return [s for s in self.steps if s.landing == side and not s.fell]
+
+    def lengths(self, side: str) -> list[float]:
+        """Lengths of the :meth:`completed` ``side`` steps.
+
+        Parameters
+        ----------
+        side : str
+            The landing foot.
+
+        Returns
+        -------
+        list of float
+            Step lengths along the slope (m).
+        """
+        return [s.length for s in self.completed(side)]
 
     def times(self, side: str) -> list[float]:
-        """Times (s) of the ``side`` steps: those ending with the ``side`` foot landing.
+        """Durations of the :meth:`completed` ``side`` steps (in s): see :meth:`lengths`.
 
         Parameters
         ----------
         side : str
-            ``"left"`` or ``"right"``: the landing foot.
+            The landing foot.
 
         Returns
         -------
         list of float
-            Step durations (s) of the completed ``side`` steps, in order (falls left out).
+            Step times (s).
         """
-        return [s.time for s in self.steps if s.landing == side and not s.fell]
+        return [s.time for s in self.completed(side)]
 
     def asymmetry(self) -> dict[str, float | None]:
         """Thesis eq. 3.29, (L − R)/(0.5 (L + R)), of mean step lengths and times (fractions).

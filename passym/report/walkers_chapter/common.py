@@ -141,7 +141,20 @@ class Out(WalkerChapterFiles):
 
 
 def complex_text(z: complex, digits: int = 4) -> str:
-    """A Floquet multiplier: ``0.1234`` or ``-0.21 ± 0.55i`` style (one of a pair)."""
+    """A Floquet multiplier as text: ``0.1234``, or ``-0.21 + 0.55i`` (one of a pair).
+
+    Parameters
+    ----------
+    z : complex
+        The multiplier.
+    digits : int
+        Significant digits.
+
+    Returns
+    -------
+    str
+        The text (real when the imaginary part is below 1e-9 of the modulus).
+    """
     z = complex(z)
     if abs(z.imag) <= 1e-9 * max(1.0, abs(z)):
         return f"{z.real:.{digits}g}"
@@ -150,31 +163,123 @@ def complex_text(z: complex, digits: int = 4) -> str:
 
 
 def multipliers_text(lam: Iterable[complex]) -> str:
+    """Floquet multipliers as comma-separated :func:`complex_text`.
+
+    Parameters
+    ----------
+    lam : iterable of complex
+        The multipliers.
+
+    Returns
+    -------
+    str
+        The text.
+    """
     return ", ".join(complex_text(z) for z in lam)
 
 
 def published_cell(v: object) -> Cell:
+    """A table cell styled as printed.
+
+    Parameters
+    ----------
+    v : object
+        The value.
+
+    Returns
+    -------
+    Cell
+        The cell (class ``"printed"``).
+    """
     return Cell(v, "printed")
 
 
 def computed_cell(v: object) -> Cell:
+    """A table cell styled as computed.
+
+    Parameters
+    ----------
+    v : object
+        The value.
+
+    Returns
+    -------
+    Cell
+        The cell (class ``"computed"``).
+    """
     return Cell(v, "computed")
 
 
 def verdict_cell(ok: bool, yes: str = "agrees", no: str = "does not agree") -> Cell:
+    """A verdict cell: ``yes`` styled ok, or ``no`` styled bad.
+
+    Parameters
+    ----------
+    ok : bool
+        The verdict.
+    yes, no : str
+        The words for either.
+
+    Returns
+    -------
+    Cell
+        The cell.
+    """
     return Cell(yes if ok else no, "ok" if ok else "bad")
 
 
 def percent_text(x: float | None, digits: int = 3) -> str:
+    """A fraction as signed percent text; a dash when undefined.
+
+    Parameters
+    ----------
+    x : float or None
+        The fraction.
+    digits : int
+        Significant digits.
+
+    Returns
+    -------
+    str
+        E.g. ``+2.51 %``, or ``—`` for None/NaN.
+    """
     return "—" if x is None or not math.isfinite(x) else f"{100 * x:+.{digits}g} %"
 
 
 def y_next_state(step: Step) -> NDArray[np.float64]:
-    """Post-impact state of a step that did not fall (only a fall leaves ``y_next`` None)."""
+    """Post-impact state of a step that did not fall (only a fall leaves ``y_next`` None).
+
+    Parameters
+    ----------
+    step : passym.walkers.gait.Step
+        A completed step.
+
+    Returns
+    -------
+    numpy.ndarray, shape (4,)
+        Its ``y_next``.
+    """
     return cast(NDArray[np.float64], step.y_next)
 
 
 def stable_gait(search: cyc.CycleSearch) -> cyc.Cycle:
+    """The most stable gait (smallest max |λ|) of a search.
+
+    Parameters
+    ----------
+    search : passym.walkers.cycle.CycleSearch
+        The search.
+
+    Returns
+    -------
+    passym.walkers.cycle.Cycle
+        The gait.
+
+    Raises
+    ------
+    RuntimeError
+        If the search found no stable gait.
+    """
     stable = search.stable
     if not stable:
         raise RuntimeError(f"{search.walker.name}: no stable gait ({search.message})")
@@ -182,6 +287,18 @@ def stable_gait(search: cyc.CycleSearch) -> cyc.Cycle:
 
 
 def walker_rows(w: Walker) -> list[list[object]]:
+    """Rows of :data:`WALKER_HEADER`: the hip, then each point mass of each leg.
+
+    Parameters
+    ----------
+    w : Walker
+        The walker.
+
+    Returns
+    -------
+    list of list
+        One row per body.
+    """
     rows = [[w.name, "hip", "", w.hip_mass, 0.0, 0.0, ""]]
     for side in (LEFT, RIGHT):
         leg = w.leg(side)

@@ -1,0 +1,15 @@
+from .dop853 import DENSE_SIG as DENSE_SIG
+from .dop853 import EVENT_SIG as EVENT_SIG
+from .dop853 import GUARD_SIG as GUARD_SIG
+from .dop853 import GUARD_TYPE as GUARD_TYPE
+from .dop853 import RHS_SIG as RHS_SIG
+from .dop853 import RHS_TYPE as RHS_TYPE
+from .dop853 import STATUS_EVENT as STATUS_EVENT
+from .dop853 import STATUS_MAX_STEPS as STATUS_MAX_STEPS
+from .dop853 import STATUS_STEP_UNDERFLOW as STATUS_STEP_UNDERFLOW
+from .dop853 import STATUS_SUCCESS as STATUS_SUCCESS
+from .dop853 import VEC as VEC
+from .dop853 import integrate_dense as integrate_dense
+from .dop853 import integrate_to_event as integrate_to_event
+from .dop853 import solve_dense as solve_dense
+from .dop853 import solve_to_event as solve_to_event
