@@ -203,9 +203,10 @@ def most_stable_gait(walker: Walker) -> cyc.Cycle:
         If no stable gait is found (the message says why).
     """
     search = cyc.find_cycles(walker)
-    if not search.stable:
+    gait = search.most_stable()
+    if gait is None:
         raise ValueError(f"no stable gait to draw a basin for: {search.message}")
-    return min(search.stable, key=lambda c: c.max_multiplier)
+    return gait
 
 
 def basin(

@@ -311,6 +311,22 @@ class CycleSearch(Result):
         """The stable gaits. The :attr:`cycles` that are stable, in order."""
         return [c for c in self.cycles if c.stable]
 
+    def most_stable(self, *, stable_only: bool = True) -> Cycle | None:
+        """The gait with the smallest max |λ| (the first such, in :attr:`cycles` order).
+
+        Parameters
+        ----------
+        stable_only : bool
+            Choose among the stable gaits only (else among all).
+
+        Returns
+        -------
+        Cycle or None
+            The gait; None when there is none to choose from.
+        """
+        pool = self.stable if stable_only else self.cycles
+        return min(pool, key=lambda c: c.max_multiplier) if pool else None
+
     @override
     def summary(self) -> dict[str, Any]:
         return {

@@ -280,10 +280,10 @@ def stable_gait(search: cyc.CycleSearch) -> cyc.Cycle:
     RuntimeError
         If the search found no stable gait.
     """
-    stable = search.stable
-    if not stable:
+    gait = search.most_stable()
+    if gait is None:
         raise RuntimeError(f"{search.walker.name}: no stable gait ({search.message})")
-    return min(stable, key=lambda c: c.max_multiplier)
+    return gait
 
 
 def walker_rows(w: Walker) -> list[list[object]]:
