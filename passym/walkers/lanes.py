@@ -43,7 +43,7 @@ from ..chains.two_link import (
     two_link_rhs_lanes,
 )
 from ..numerics import GUARD_TYPE, RHS_TYPE
-from ..numerics.dop853 import (
+from ..numerics.dop853_kernel import (
     E3,
     E5,
     ERROR_EXPONENT,
