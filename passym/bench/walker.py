@@ -16,7 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from importlib.resources import files
 from pathlib import Path
-from typing import TYPE_CHECKING, cast
+from typing import TYPE_CHECKING, Any, cast
 
 import numba
 import numpy as np
@@ -215,36 +215,37 @@ def python_stepper(
 
     geo = {s: _geometry(s) for s in ph}
 
+    def _to_event(
+        side: str, t: float, y: NDArray[np.float64], guard: Any, hip: Any, t_max: float
+    ) -> tuple[float, NDArray[np.float64]] | None:
+        """Integrate to ``guard``'s event; None if the hip lands first or no event."""
+        sol = solve_ivp(
+            rhs[side],
+            (t, t_max),
+            y,
+            method="DOP853",
+            rtol=RTOL,
+            atol=RTOL * 1e-2,
+            events=[guard, hip],
+        )
+        if sol.status != 1 or sol.t_events[1].size:
+            return None
+        return float(sol.t_events[0][0]), sol.y_events[0][0]
+
     def _step(side: str, y0: NDArray[np.float64], t_max: float = 5.0) -> PyStep | None:
         """One step from post-impact state ``y0`` on ``side``; None for a fall."""
         ahead, height, hip, mid, margin = geo[side]
         t, y = 0.0, np.asarray(y0, float)
         while True:
             if ahead(t, y) < margin:
-                sol = solve_ivp(
-                    rhs[side],
-                    (t, t_max),
-                    y,
-                    method="DOP853",
-                    rtol=RTOL,
-                    atol=RTOL * 1e-2,
-                    events=[mid, hip],
-                )
-                if sol.status != 1 or sol.t_events[1].size:
+                got = _to_event(side, t, y, mid, hip, t_max)
+                if got is None:
                     return None
-                t, y = float(sol.t_events[0][0]), sol.y_events[0][0]
-            sol = solve_ivp(
-                rhs[side],
-                (t, t_max),
-                y,
-                method="DOP853",
-                rtol=RTOL,
-                atol=RTOL * 1e-2,
-                events=[height, hip],
-            )
-            if sol.status != 1 or sol.t_events[1].size:
+                t, y = got
+            got = _to_event(side, t, y, height, hip, t_max)
+            if got is None:
                 return None
-            t, y = float(sol.t_events[0][0]), sol.y_events[0][0]
+            t, y = got
             if ahead(t, y) >= margin:
                 break
         nxt = other(side)

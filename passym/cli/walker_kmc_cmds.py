@@ -9,13 +9,12 @@ import typer
 from rich.table import Table
 
 from ..core.errors import InputError
+from ..walkers.constants import KMC_UNITS
 from .app import console, handle_errors, print_json, walker_app
-
-_UNIT = {"M": "kg*m^2", "G": "kg*m"}
 
 
 def _unit(name: str) -> str:
-    return _UNIT[name.split(".")[1][0]]
+    return KMC_UNITS[name.split(".")[1][0]]
 
 
 @walker_app.command("kmc")

@@ -7,3 +7,6 @@ RTOL = 1e-10
 #: compass gait, rounded, ``(φ_st rad, φ̇_st rad/s, φ̇_sw rad/s)`` for L = 1 m and standard
 #: gravity (the rates scale with the pendulum rate ``sqrt(g / L)``)
 GENERIC_START = (0.25, -1.1, -0.4)
+
+#: units of the walker KMCs by the letter their name starts with (M: inertia, G: gravity)
+KMC_UNITS = {"M": "kg*m^2", "G": "kg*m"}

@@ -10,13 +10,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..chains.coefficients import coefficients
+from .constants import KMC_UNITS
 from .model import LEFT, RIGHT, Leg, Walker, other
 
 SIDES = (LEFT, RIGHT)
 PREFIX = {LEFT: "L", RIGHT: "R"}
 CHAIN_NAMES = ("M1,1", "M1,2", "M2,2", "G1", "G2")
 PARTNER_NAMES = ("M1,2s", "G1c", "G2c")
-UNITS = {"M": "kg*m^2", "G": "kg*m"}
+UNITS = KMC_UNITS
 REDUCED_UNITS = {
     "M_tot": "kg",
     "L_l": "m",
