@@ -88,8 +88,12 @@ def packages() -> list[str]:
 
 
 def modules(package: str) -> list[str]:
-    """The modules of ``passym.<package>``, in reading order."""
-    found = sorted(p.stem for p in (SRC / package).glob("*.py") if not p.stem.startswith("_"))
+    """The modules (and subpackages) of ``passym.<package>``, in reading order."""
+    base = SRC / package
+    found = sorted(
+        {p.stem for p in base.glob("*.py")} | {p.parent.name for p in base.glob("*/__init__.py")}
+    )
+    found = [m for m in found if not m.startswith("_")]
     first = [m for m in ORDER.get(package, ()) if m in found]
     return first + [m for m in found if m not in first]
 
