@@ -32,9 +32,8 @@ def kmc(
     w = load_walker(file)
     data = walker_kmc(w)
     ma = matching_analysis(w)
-    data["matching"] = ma.as_dict()
     if json_out:
-        print_json({"file": str(file), **data})
+        print_json({"file": str(file), **data.to_dict(), "matching": ma.as_dict()})
         return
     table = Table(
         title=f"KMCs of {w.name or file} (slope {data['slope_deg']:g} deg, g {w.gravity:g} m/s^2)"

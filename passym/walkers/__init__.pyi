@@ -14,6 +14,7 @@ from .io import load_walker as load_walker
 from .io import save_walker as save_walker
 from .io import walker_from_dict as walker_from_dict
 from .io import walker_to_dict as walker_to_dict
+from .kmc import WalkerKmc as WalkerKmc
 from .kmc import WalkerRankCheck as WalkerRankCheck
 from .kmc import kmc_values as kmc_values
 from .kmc import printed_formula_check as printed_formula_check

@@ -68,8 +68,12 @@ on the printed formulas calls the exact pair base.toml / asymmetric.toml up to 2
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
+from typing_extensions import override
+
+from ..core.results import Result
 from .kmc_algebra import (
     CHAIN_NAMES,
     PARTNER_NAMES,
@@ -138,14 +142,36 @@ __all__ = [
     "relations",
     "stride_map",
     "thesis_table_3_4",
+    "WalkerKmc",
     "walker_kmc",
 ]
+
+
+@dataclass(frozen=True, repr=False)
+class WalkerKmc(Result):
+    """What decides a walker's motion (:func:`walker_kmc`): ``values`` by key, also read as
+    ``result[key]``; ``to_dict()`` is what ``passym walker kmc --json`` prints (without the
+    file and the matching analysis)."""
+
+    values: dict[str, Any]
+
+    def __getitem__(self, key: str) -> Any:
+        return self.values[key]
+
+    @override
+    def to_dict(self) -> dict[str, Any]:
+        return dict(self.values)
+
+    @override
+    def summary(self) -> dict[str, Any]:
+        keys = ("name", "off_axis", "coefficients", "independent", "passive_ratios")
+        return {k: self.values[k] for k in keys}
 
 
 # ---------------------------------------------------------------------------------------------
 # the complete set
 # ---------------------------------------------------------------------------------------------
-def walker_kmc(walker: Walker, *, check: bool = True) -> dict[str, Any]:
+def walker_kmc(walker: Walker, *, check: bool = True) -> WalkerKmc:
     """Everything that decides the walker's motion, as one JSON-ready dict (SI units).
 
     Keys: ``kmc`` (both stance chains, G without g; partners when a mass is off axis),
@@ -163,9 +189,10 @@ def walker_kmc(walker: Walker, *, check: bool = True) -> dict[str, Any]:
 
     Returns
     -------
-    dict of str to Any
-        The keys above, plus ``name``, ``off_axis``, ``leg_masses`` (hip, left, right; kg),
-        ``reduced_units``, ``n_relations`` and ``notes``.
+    WalkerKmc
+        The keys above (``result[key]``, ``to_dict()``), plus ``name``, ``off_axis``,
+        ``leg_masses`` (hip, left, right; kg), ``reduced_units``, ``n_relations`` and
+        ``notes``.
     """
     off = has_off_axis(walker)
     k = kmc_values(walker, off)
@@ -200,4 +227,4 @@ def walker_kmc(walker: Walker, *, check: bool = True) -> dict[str, Any]:
     }
     if check:
         data["numerical_check"] = rank_check(off).to_dict()
-    return data
+    return WalkerKmc(data)
