@@ -44,6 +44,9 @@ def test_the_snippet_runs_as_written(monkeypatch) -> None:
     cycles = ps.walkers.find_cycles(walker)  # stable and unstable gaits
     walk = ps.walkers.walk(walker, steps=10)  # starts on its stable gait by default
     assert [c.stable for c in cycles.cycles] == [True, False]
+    assert list(cycles.to_frame()["stable"]) == [True, False]
+    assert cycles.status == ps.walkers.CycleStatus.FOUND
+    assert repr(cycles).startswith("CycleSearch(status=found") and len(repr(cycles)) < 300
     assert walk.start is not None and walk.start.source == "limit cycle"
     assert walk.status == ps.walkers.WalkStatus.COMPLETED == "completed"
     assert len(walk.to_frame()) == 10

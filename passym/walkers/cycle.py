@@ -25,7 +25,7 @@ import enum
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -44,6 +44,9 @@ from .section import (
     section,
     step_time_limit,
 )
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 #: units of a cycle search's report (:meth:`CycleSearch.to_dict`)
 UNITS = {
@@ -310,6 +313,41 @@ class CycleSearch(Result):
     def stable(self) -> list[Cycle]:
         """The stable gaits. The :attr:`cycles` that are stable, in order."""
         return [c for c in self.cycles if c.stable]
+
+    def to_frame(self) -> pd.DataFrame:
+        """One row per gait: ``period, stance, stable, max_multiplier, step_length_m,
+        step_time_s`` (means over the gait's steps), ``residual``.
+
+        Returns
+        -------
+        pandas.DataFrame
+            The gaits in :attr:`cycles` order.
+        """
+        import pandas as pd
+
+        return pd.DataFrame(
+            [
+                {
+                    "period": c.period,
+                    "stance": c.stance,
+                    "stable": c.stable,
+                    "max_multiplier": c.max_multiplier,
+                    "step_length_m": float(np.mean(c.step_lengths)),
+                    "step_time_s": float(np.mean(c.step_times)),
+                    "residual": c.residual,
+                }
+                for c in self.cycles
+            ],
+            columns=[
+                "period",
+                "stance",
+                "stable",
+                "max_multiplier",
+                "step_length_m",
+                "step_time_s",
+                "residual",
+            ],
+        )
 
     def most_stable(self, *, stable_only: bool = True) -> Cycle | None:
         """The gait with the smallest max |λ| (the first such, in :attr:`cycles` order).
