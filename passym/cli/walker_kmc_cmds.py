@@ -9,13 +9,12 @@ import typer
 from rich.table import Table
 
 from ..core.errors import InputError
+from ..walkers.constants import KMC_UNITS
 from .app import console, handle_errors, print_json, walker_app
-
-_UNIT = {"M": "kg*m^2", "G": "kg*m"}
 
 
 def _unit(name: str) -> str:
-    return _UNIT[name.split(".")[1][0]]
+    return KMC_UNITS[name.split(".")[1][0]]
 
 
 @walker_app.command("kmc")
@@ -33,9 +32,8 @@ def kmc(
     w = load_walker(file)
     data = walker_kmc(w)
     ma = matching_analysis(w)
-    data["matching"] = ma.to_dict()
     if json_out:
-        print_json({"file": str(file), **data})
+        print_json({"file": str(file), **data.to_dict(), "matching": ma.to_dict()})
         return
     table = Table(
         title=f"KMCs of {w.name or file} (slope {data['slope_deg']:g} deg, g {w.gravity:g} m/s^2)"
