@@ -133,7 +133,7 @@ def recovered(tmp_path_factory):
     study = write_synthetic_study(
         folder / "study", 3, seed=11, effects=RECOVERY, population=Population(left_dominant_every=3)
     )
-    result = run_study(study.manifest, folder / "out", window=study.window, figures=False)
+    result = run_study(study.manifest, folder / "out", window=study.window)
     return study, result
 
 

@@ -15,6 +15,7 @@ from passym.cli.main import app
 from passym.core.errors import InputError
 from passym.gait.protocol import plan_frame, session_plan
 from passym.gait.study import asymmetry, outcomes_from_trial, read_manifest, run_study, to_dominance
+from passym.plots.study import write_figures
 
 runner = CliRunner()
 
@@ -64,7 +65,7 @@ def write_summary_study(folder, seed: int = 1, subjects: int = 3, left_dominant=
 def summary_study(tmp_path_factory):
     folder = tmp_path_factory.mktemp("study")
     manifest = write_summary_study(folder)
-    return manifest, run_study(manifest, folder / "out")
+    return manifest, run_study(manifest, folder / "out", figures=write_figures)
 
 
 # ----------------------------------------------------------------------------- pieces
@@ -264,7 +265,7 @@ def test_a_refused_trial_names_its_manifest_row(tmp_path) -> None:
     manifest = write_summary_study(tmp_path, seed=2, subjects=1, left_dominant=())
     (tmp_path / "s1_session05.csv").write_text("measure,left,right,unit\nstep_length,a,1,m\n")
     with pytest.raises(InputError, match=r"manifest.csv: row 5, column file: .*s1_session05"):
-        run_study(manifest, tmp_path / "o", figures=False)
+        run_study(manifest, tmp_path / "o")
 
 
 def test_cli_study_json(tmp_path) -> None:
@@ -334,7 +335,7 @@ def test_synthetic_c3d_study(tmp_path) -> None:
     pytest.importorskip("passym.gait.trial")
     pytest.importorskip("passym.gait.synthetic")
     manifest = write_c3d_study(tmp_path)
-    result = run_study(manifest, tmp_path / "out", window="all", figures=False)
+    result = run_study(manifest, tmp_path / "out", window="all")
     sl = result.anovas["step_length_asym"]
     assert [r.df for r in sl.rows] == [2, 2, 1, 2, 34, 41]
     assert sl.row("leg_length").p < 0.01  # the built-in effect is found

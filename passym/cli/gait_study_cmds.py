@@ -94,10 +94,14 @@ def study_cmd(
 ) -> None:
     """Walking study (chapter 4): asymmetries, ANOVA (appendix C), post hoc, Figs 4.5-4.8."""
     from ..gait.study import MEASURES, run_study
+    from ..plots.study import write_figures
 
     if not (0 < alpha < 1):
         raise InputError("--alpha", "", f"must be between 0 and 1, got {alpha}")
-    result = run_study(manifest, out, alpha=alpha, window=window, figures=not no_figures)
+
+    result = run_study(
+        manifest, out, alpha=alpha, window=window, figures=None if no_figures else write_figures
+    )
     if json_out:
         print_json({"manifest": str(manifest), "out": str(out), **result.as_dict()})
         return

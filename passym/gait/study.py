@@ -1,10 +1,11 @@
-"""The walking study of thesis chapter 4: a manifest of trials to outcomes, ANOVA and figures.
+"""The walking study of thesis chapter 4: a manifest of trials to outcomes and ANOVA.
 
 :func:`run_study` reads a **manifest** (CSV, one row per walking session), analyses each
 session's trial, mirrors left-dominant subjects so that every subject's dominant side plays
 the same role, tabulates the per-session outcomes, runs the N-way ANOVA of every asymmetry
 outcome over leg length, weight, distraction device and subject (Type III, as thesis
-appendix C) with Tukey–Kramer post-hoc comparisons, and draws figures like Figs 4.5–4.8.
+appendix C) with Tukey–Kramer post-hoc comparisons; a caller's figure writer (e.g.
+:func:`passym.plots.study.write_figures`, Figs 4.5–4.8) draws from the data.
 
 Notes
 -----
@@ -115,6 +116,10 @@ _DISTRACTION_WORDS = {
 _SIDE_WORDS = {"left": "left", "l": "left", "right": "right", "r": "right"}
 
 TrialReader = Callable[[Path, float, str], Mapping[str, Any]]
+#: ``figures(outcomes, curves, out_dir) -> (files written, notes)``: draws a study's figures.
+FigureWriter = Callable[
+    [pd.DataFrame, Mapping[int, Mapping[str, np.ndarray]], Path], tuple[list[Path], list[str]]
+]
 
 
 def asymmetry(nondominant: float, dominant: float) -> float:
@@ -796,7 +801,7 @@ def run_study(
     *,
     alpha: float = 0.05,
     window: str | None = DEFAULT_WINDOW,
-    figures: bool = True,
+    figures: FigureWriter | None = None,
     reader: TrialReader | None = None,
 ) -> StudyResult:
     """Run the chapter-4 analysis of the sessions listed in ``manifest_csv``.
@@ -808,17 +813,16 @@ def run_study(
     out_dir : str or pathlib.Path
         Folder for the outputs (created): ``outcomes.csv`` (one row per session),
         ``anova.txt`` (every table as in appendix C), ``anova_<outcome>.csv`` and
-        ``posthoc_<outcome>.csv`` per asymmetry outcome, ``summary.json``, and with
-        ``figures`` the PNGs ``combinations.png`` (Fig 4.5), ``distraction.png`` (4.6),
-        ``leg_weight_3d.png`` (4.7) and ``force_curves.png`` (4.8, when the trials give
-        force curves).
+        ``posthoc_<outcome>.csv`` per asymmetry outcome, ``summary.json``, and what
+        ``figures`` draws.
     alpha : float, optional
         Family-wise level of the post-hoc intervals.
     window : str or None, optional
         Part of each C3D trial analysed (default the last 30 s, §4.1.1); ``None`` or
         ``"all"`` for the whole file.
-    figures : bool, optional
-        Draw the figures.
+    figures : callable or None, optional
+        Draws the figures, ``figures(outcomes, curves, out_dir) -> (files, notes)`` (e.g.
+        :func:`passym.plots.study.write_figures`); ``None`` draws none.
     reader : callable or None, optional
         The trial analysis, ``reader(path, body_mass, dominant_side) -> dict``; default
         :func:`outcomes_from_trial`.
@@ -860,8 +864,10 @@ def run_study(
         written.append(write_atomic(out / f"posthoc_{col}.csv", _csv(frame)))
     if texts:
         written.append(write_atomic(out / "anova.txt", "\n\n".join(texts) + "\n"))
-    if figures:
-        written.extend(_figures(table, curves, out, notes))
+    if figures is not None:
+        drawn, figure_notes = figures(table, curves, out)
+        written.extend(drawn)
+        notes.extend(figure_notes)
     study = StudyResult(table, anovas, posthocs, used, tuple(written), tuple(notes), curves)
     summary = study.as_dict()
     summary["files"].append(str(out / "summary.json"))
@@ -869,26 +875,3 @@ def run_study(
         write_atomic(out / "summary.json", json.dumps(summary, indent=2, default=float) + "\n")
     )
     return StudyResult(table, anovas, posthocs, used, tuple(written), tuple(notes), curves)
-
-
-def _figures(
-    table: pd.DataFrame, curves: Mapping[int, Mapping[str, np.ndarray]], out: Path, notes: list[str]
-) -> list[Path]:
-    from ..plots import study as plots
-    from ..plots.chains import to_png
-
-    written = [
-        write_atomic(out / "combinations.png", to_png(plots.combination_bars(table))),
-        write_atomic(out / "leg_weight_3d.png", to_png(plots.leg_weight_3d(table))),
-    ]
-    if (table["distraction"] == "included").any():
-        written.append(write_atomic(out / "distraction.png", to_png(plots.distraction_bars(table))))
-    else:
-        notes.append("no session with the distraction device: no distraction figure")
-    if curves:
-        written.append(
-            write_atomic(out / "force_curves.png", to_png(plots.force_curves(table, curves)))
-        )
-    else:
-        notes.append("the trials give no force curves: no force-curve figure")
-    return written

@@ -10,13 +10,15 @@ percent, positive when the non-dominant side's value is larger.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 
 import matplotlib
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from .chains import new_figure
+from ..core.files import write_atomic
+from .chains import new_figure, to_png
 
 _LEVELS = ("none", "small", "large")
 _MEASURE_LABELS = {
@@ -310,3 +312,44 @@ def force_curves(
         fontsize="small",
     )
     return fig
+
+
+def write_figures(
+    table: pd.DataFrame, curves: Mapping[int, Mapping[str, np.ndarray]], out: Path
+) -> tuple[list[Path], list[str]]:
+    """Write the study's figures into ``out``; the ``figures`` of :func:`~passym.gait.study.run_study`.
+
+    ``combinations.png`` (Fig 4.5), ``leg_weight_3d.png`` (4.7), ``distraction.png`` (4.6,
+    when a session has the device) and ``force_curves.png`` (4.8, when the trials give
+    force curves).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Per-session outcomes.
+    curves : mapping of int to mapping of str to numpy.ndarray
+        The sessions' mean vertical-force curves, as :func:`force_curves` takes them.
+    out : pathlib.Path
+        The folder (exists).
+
+    Returns
+    -------
+    files : list of pathlib.Path
+        The PNGs written.
+    notes : list of str
+        The figures not drawn and why.
+    """
+    written = [
+        write_atomic(out / "combinations.png", to_png(combination_bars(table))),
+        write_atomic(out / "leg_weight_3d.png", to_png(leg_weight_3d(table))),
+    ]
+    notes: list[str] = []
+    if (table["distraction"] == "included").any():
+        written.append(write_atomic(out / "distraction.png", to_png(distraction_bars(table))))
+    else:
+        notes.append("no session with the distraction device: no distraction figure")
+    if curves:
+        written.append(write_atomic(out / "force_curves.png", to_png(force_curves(table, curves))))
+    else:
+        notes.append("the trials give no force curves: no force-curve figure")
+    return written, notes

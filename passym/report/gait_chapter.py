@@ -38,6 +38,7 @@ from ..gait.synthetic_study import (
     SyntheticStudy,
     write_synthetic_study,
 )
+from ..plots.study import write_figures
 from .files import ChapterFiles, Progress
 from .html import Cell, Chapter, Markup, Section, bullet_list, code, para, table
 from .html import units as units_line
@@ -983,7 +984,9 @@ def build(
         out.progress("gait: analysing the trials, ANOVA, post hoc and figures")
         t1 = time.perf_counter()
         study_dir = out.dir / "study"
-        result = run_study(study.manifest, study_dir, alpha=ALPHA, window=study.window)
+        result = run_study(
+            study.manifest, study_dir, alpha=ALPHA, window=study.window, figures=write_figures
+        )
         timings["study_s"] = time.perf_counter() - t1
         # the table names the temporary trial files: keep their names relative to the study
         rel = [os.path.relpath(f, study.out_dir) for f in result.outcomes["file"]]
