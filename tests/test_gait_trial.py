@@ -18,7 +18,7 @@ from typer.testing import CliRunner
 
 from passym.cli.main import app
 from passym.core.errors import InputError
-from passym.gait.c3d import G0, read_c3d
+from passym.gait.c3d import G0, read_trial
 from passym.gait.markers import fill_gaps, load_marker_map, lowpass
 from passym.gait.synthetic import TrialTruth, write_synthetic_trial
 from passym.gait.trial import STEP_KEY, analyse_trial, parse_window, symmetry_metrics
@@ -31,6 +31,7 @@ def _data_dir() -> Path | None:
     for cand in (
         here.parents[2] / "shared" / "data" / "gait",
         here.parents[1].parent / "shared" / "data" / "gait",
+        here.parents[3] / "shared" / "data" / "gait",  # a worktree under /work/wt
     ):
         if cand.is_dir():
             return cand
@@ -366,7 +367,7 @@ def test_real_overground_plates_and_events() -> None:
 
 
 def test_real_type4_plates() -> None:
-    tr = read_c3d(real(BTK))
+    tr = read_trial(real(BTK))
     assert [p.type for p in tr.plates] == [4, 4]
     assert all(p.cal_matrix is not None and p.cal_matrix.shape == (6, 6) for p in tr.plates)
     assert all(p.zero_baseline for p in tr.plates)  # FORCE_PLATFORM:ZERO 1..10 applied
@@ -378,7 +379,7 @@ def test_real_type4_plates() -> None:
 
 
 def test_real_reader_units_and_clock() -> None:
-    tr = read_c3d(real(SMALL))
+    tr = read_trial(real(SMALL))
     assert tr.point_units == "mm" and tr.first_frame == 248
     heel = tr.marker("LHEE")
     assert 0.02 < np.nanmin(heel[:, 2]) < 0.05 and np.nanmax(heel[:, 2]) < 0.3  # metres
@@ -394,7 +395,7 @@ def test_truncated_real_file_clean_error(tmp_path) -> None:
         cut = tmp_path / f"cut{n}.c3d"
         cut.write_bytes(blob[:n])
         with pytest.raises(InputError) as exc:
-            read_c3d(cut)
+            read_trial(cut)
         msg = str(exc.value)
         assert str(cut) in msg and "truncated" in msg and "\n" not in msg
     r = runner.invoke(app, ["gait", "trial", str(tmp_path / f"cut{len(blob) // 2}.c3d")])
@@ -402,13 +403,13 @@ def test_truncated_real_file_clean_error(tmp_path) -> None:
     junk = tmp_path / "junk.c3d"
     junk.write_bytes(b"\x02\x51" + bytes(2000))
     with pytest.raises(InputError, match="not a C3D file"):
-        read_c3d(junk)
+        read_trial(junk)
     damaged = bytearray(blob)
     start = (damaged[0] - 1) * 512
     damaged[start + 4 : start + 64] = b"\xff" * 60  # scribble over the first parameters
     (tmp_path / "damaged.c3d").write_bytes(bytes(damaged))
     with pytest.raises(InputError, match="damaged C3D"):
-        read_c3d(tmp_path / "damaged.c3d")
+        read_trial(tmp_path / "damaged.c3d")
 
 
 # ----------------------------------------------------------------------------- CLI
@@ -467,3 +468,26 @@ def test_cli_json_fields_and_exit_codes(synthetic, tmp_path) -> None:
         assert text in bad.output and "Traceback" not in bad.output
     table = runner.invoke(app, ["gait", "trial", truth.path])
     assert table.exit_code == 0 and "step_length" in table.output
+
+
+# ----------------------------------------------------------------------------- public API
+
+
+def test_public_api_analyse_trial_as_written(tmp_path, monkeypatch) -> None:
+    import passym as ps
+
+    truth = write_synthetic_trial(tmp_path / "trial.c3d", ASYM, np.random.default_rng(3))
+    monkeypatch.chdir(tmp_path)
+    trial = ps.gait.analyse_trial("trial.c3d")
+    assert isinstance(trial, ps.gait.TrialAnalysis)
+    steps = trial.to_frame()
+    assert len(steps) == len(trial.to_dict()["steps"]) > 20
+    for side in ("left", "right"):
+        lengths = steps.loc[steps["side"] == side, "length"].dropna()
+        assert lengths.mean() == pytest.approx(truth.mean("length", side), abs=0.002)
+    assert repr(trial).startswith("TrialAnalysis(file=") and len(repr(trial)) < 200
+    json.dumps(trial.to_dict())  # plain JSON types
+    assert set(ps.gait.__all__) >= {"read_trial", "analyse_trial", "run_study", "session_plan"}
+    for name in ps.gait.__all__:
+        assert getattr(ps.gait, name) is not None
+    assert ps.gait.read_trial("trial.c3d").duration == pytest.approx(ASYM.duration, abs=0.05)

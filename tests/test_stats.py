@@ -528,3 +528,43 @@ def test_cli_anova_table_and_errors(tmp_path) -> None:
         app, ["stats", "anova", str(tmp_path / "none.csv"), "-y", "y", "--factors", "g1"]
     )
     assert missing.exit_code == 2 and "no such file" in missing.output
+
+
+# ----------------------------------------------------------------------------- public API
+
+
+def test_public_api_anova_as_written() -> None:
+    import passym as ps
+
+    frame = MATLAB.assign(a=MATLAB["g2"], b=MATLAB["g3"])
+    table = ps.stats.anova(frame, response="y", factors=["a", "b"]).to_frame()
+    assert list(table.columns) == ["Source", "Sum Sq.", "d.f.", "Mean Sq.", "F", "Prob>F"]
+    assert list(table["Source"]) == ["a", "b", "Error", "Total"]
+    # g2 (hi/lo) and g3 (may/june) alone, by hand: balanced 2x2, so SS of a main effect is
+    # n_per_level * Σ (level mean − grand mean)²
+    y = np.array(MATLAB_Y)
+    hi, may = (MATLAB["g2"] == "hi").to_numpy(), (MATLAB["g3"] == "may").to_numpy()
+    grand = y.mean()
+    ss_a = 4 * ((y[hi].mean() - grand) ** 2 + (y[~hi].mean() - grand) ** 2)
+    ss_b = 4 * ((y[may].mean() - grand) ** 2 + (y[~may].mean() - grand) ** 2)
+    assert table["Sum Sq."].tolist()[:2] == pytest.approx([ss_a, ss_b], rel=1e-12)
+    assert table["Sum Sq."].iloc[3] == pytest.approx(((y - grand) ** 2).sum(), rel=1e-12)
+
+
+def test_public_api_names_and_results() -> None:
+    import subprocess
+    import sys
+
+    import passym.stats as stats
+
+    assert {"anova", "tukey_kramer", "Anova", "Posthoc"} <= set(stats.__all__)
+    for name in stats.__all__:
+        assert getattr(stats, name) is not None
+    result = stats.anova(battery(), "life", ["material", "temperature"])
+    ph = stats.tukey_kramer(result, "material")
+    assert repr(result).startswith("Anova(") and len(repr(result)) < 300
+    assert ph.to_frame().to_dict("records") == ph.rows()
+    assert result.to_dict()["table"][0]["source"] == "material"
+    code = "import sys, passym.stats, passym.gait; print('numba' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"

@@ -66,7 +66,7 @@ def trial_cmd(
 
         assert fmt is not None  # set from the suffix with --plot above
         write_atomic(plot, figure_bytes(trial_figure(res), fmt))
-    rep = res.report
+    rep = res.to_dict()
     if json_out:
         print_json(rep)
         return

@@ -103,7 +103,7 @@ def study_cmd(
         manifest, out, alpha=alpha, window=window, figures=None if no_figures else write_figures
     )
     if json_out:
-        print_json({"manifest": str(manifest), "out": str(out), **result.as_dict()})
+        print_json({"manifest": str(manifest), "out": str(out), **result.to_dict()})
         return
     table = Table(
         title=f"{len(result.outcomes)} sessions, "

@@ -58,7 +58,7 @@ def synth_cmd(
         raise InputError("--duration", "", f"must be at least 3 s, got {duration:g}")
     study = write_synthetic_study(out, subjects, seed, duration=duration, window=window)
     if json_out:
-        print_json({"out": str(out), **study.as_dict()})
+        print_json({"out": str(out), **study.to_dict()})
         return
     eff = study.effects
     table = Table(

@@ -99,7 +99,7 @@ def posthoc_json(results: list[Posthoc]) -> dict[str, Any]:
     return {
         "posthoc": [row for ph in results for row in ph.rows()],
         "marginal_means": [
-            {"factors": "*".join(ph.factors), **m.as_dict()} for ph in results for m in ph.means
+            {"factors": "*".join(ph.factors), **m.to_dict()} for ph in results for m in ph.means
         ],
     }
 
@@ -174,7 +174,7 @@ def anova_cmd(
                 )
     comparisons = [tukey_kramer(result, g, alpha=alpha) for g in groups if g]
     if json_out:
-        print_json({"file": str(data), **result.as_dict(), **posthoc_json(comparisons)})
+        print_json({"file": str(data), **result.to_dict(), **posthoc_json(comparisons)})
         return
     console.print(anova_table(result, f"Analysis of Variance: {response}"))
     for ph in comparisons:

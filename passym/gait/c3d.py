@@ -492,7 +492,7 @@ def _unit_factor(unit: str, target: str, path: str, fld: str) -> float:
 # --------------------------------------------------------------------------- reader
 
 
-def read_c3d(path: str | os.PathLike[str], *, plates: bool = True) -> C3DTrial:
+def read_trial(path: str | os.PathLike[str], *, plates: bool = True) -> C3DTrial:
     """Read a C3D file into a :class:`C3DTrial` (markers m, forces N, lab frame, file clock).
 
     Parameters

@@ -126,7 +126,7 @@ class Settings:
     event_tolerance: float = 0.2  # s
     environment: str = "auto"
 
-    def as_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> dict[str, Any]:
         """The settings as a JSON-ready mapping, with units in the key names.
 
         Returns

@@ -62,9 +62,11 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
+from typing_extensions import override
 
 from ..core.errors import InputError
 from ..core.files import write_atomic
+from ..core.results import Result
 from ..core.units import to_si, ureg
 from ..stats.anova import Anova, anova
 from ..stats.posthoc import Posthoc, tukey_kramer
@@ -571,8 +573,8 @@ def read_manifest(path: str | Path) -> list[ManifestRow]:
 # ---------------------------------------------------------------------------- the study
 
 
-@dataclass(frozen=True)
-class StudyResult:
+@dataclass(frozen=True, repr=False)
+class StudyResult(Result):
     """Everything :func:`run_study` computed and wrote.
 
     ``outcomes`` has one row per session; ``anovas`` and ``posthocs`` are keyed by outcome
@@ -608,7 +610,27 @@ class StudyResult:
     notes: tuple[str, ...]
     curves: Mapping[int, Mapping[str, np.ndarray]] = field(repr=False, default_factory=dict)
 
-    def as_dict(self) -> dict[str, Any]:
+    def to_frame(self) -> pd.DataFrame:
+        """The outcomes table, one row per session.
+
+        Returns
+        -------
+        pandas.DataFrame
+            :attr:`outcomes`.
+        """
+        return self.outcomes
+
+    @override
+    def summary(self) -> dict[str, Any]:
+        return {
+            "sessions": int(len(self.outcomes)),
+            "subjects": int(self.outcomes["subject"].nunique()),
+            "outcomes": len(self.anovas),
+            "notes": len(self.notes),
+        }
+
+    @override
+    def to_dict(self) -> dict[str, Any]:
         """The result as a JSON-ready summary.
 
         Returns
@@ -621,7 +643,7 @@ class StudyResult:
             "sessions": int(len(self.outcomes)),
             "subjects": int(self.outcomes["subject"].nunique()),
             "factors": list(self.factors),
-            "anova": {k: a.as_dict() for k, a in self.anovas.items()},
+            "anova": {k: a.to_dict() for k, a in self.anovas.items()},
             "posthoc": {
                 k: [row for ph in v for row in ph.rows()] for k, v in self.posthocs.items()
             },
@@ -869,7 +891,7 @@ def run_study(
         written.extend(drawn)
         notes.extend(figure_notes)
     study = StudyResult(table, anovas, posthocs, used, tuple(written), tuple(notes), curves)
-    summary = study.as_dict()
+    summary = study.to_dict()
     summary["files"].append(str(out / "summary.json"))
     written.append(
         write_atomic(out / "summary.json", json.dumps(summary, indent=2, default=float) + "\n")

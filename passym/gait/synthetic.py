@@ -46,6 +46,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..core.files import publish, temp_beside
+from ..core.results import Result
 
 SIDES = ("left", "right")
 MARKERS = ("LHEE", "RHEE", "LTOE", "RTOE", "LASI", "RASI", "LPSI", "RPSI", "LKNE", "RKNE")
@@ -201,8 +202,8 @@ class TrialTruth:
             raise ValueError("duration must be positive and first_frame >= 0")
 
 
-@dataclass
-class SyntheticTruth:
+@dataclass(frozen=True, repr=False)
+class SyntheticTruth(Result):
     """The realised truth of one written trial (file clock, SI).
 
     Attributes
@@ -272,7 +273,7 @@ class SyntheticTruth:
         """
         return float(self.values(key, side).mean())
 
-    def as_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> dict[str, Any]:
         """The truth as a JSON-ready mapping.
 
         Returns

@@ -53,6 +53,7 @@ import pandas as pd
 
 from ..core.errors import InputError
 from ..core.files import write_atomic
+from ..core.results import Result
 from .protocol import DISTRACTION, LEVELS, plan_frame, session_plan
 from .study import MEASURES
 from .synthetic import SyntheticTruth, TrialTruth, write_synthetic_trial
@@ -288,7 +289,7 @@ class Effects:
             return lv[0] > 0
         return max(lv) - min(lv) > 0
 
-    def as_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> dict[str, Any]:
         """The effects as a JSON-ready mapping.
 
         Returns
@@ -405,7 +406,7 @@ class SubjectTruth:
         """
         return float(getattr(self, measure))
 
-    def as_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> dict[str, Any]:
         """The subject as a JSON-ready mapping.
 
         Returns
@@ -418,8 +419,8 @@ class SubjectTruth:
         return d
 
 
-@dataclass(frozen=True)
-class SyntheticStudy:
+@dataclass(frozen=True, repr=False)
+class SyntheticStudy(Result):
     """What :func:`write_synthetic_study` wrote and the truth behind it.
 
     ``sessions`` has one row per session: the plan's columns, ``dominant_side``,
@@ -482,7 +483,7 @@ class SyntheticStudy:
         """
         return self.effects.built_in(measure, factor)
 
-    def as_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> dict[str, Any]:
         """The truth as a JSON-ready mapping (what ``truth.json`` holds).
 
         Returns
@@ -500,9 +501,9 @@ class SyntheticStudy:
             "duration_s": self.duration,
             "manifest": self.manifest.name,
             "truth": self.truth_file.name,
-            "effects": self.effects.as_dict(),
+            "effects": self.effects.to_dict(),
             "population": asdict(self.population),
-            "subject_truth": [s.as_dict() for s in self.subjects],
+            "subject_truth": [s.to_dict() for s in self.subjects],
             "note": "invented effects for demonstration (loosely shaped on thesis §4.3); "
             "asymmetries are eq. 3.29 in %, non-dominant minus dominant",
         }
@@ -752,7 +753,7 @@ def write_synthetic_study(
         people,
         sessions,
     )
-    truth_file = write_atomic(out / "truth.json", json.dumps(result.as_dict(), indent=2) + "\n")
+    truth_file = write_atomic(out / "truth.json", json.dumps(result.to_dict(), indent=2) + "\n")
     return SyntheticStudy(
         out,
         manifest,

@@ -34,13 +34,15 @@ import re
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from typing_extensions import override
 
 from ..core.errors import InputError
+from ..core.results import Result
 from ..core.units import to_si
-from .c3d import G0, C3DTrial, ForcePlate, read_c3d
+from .c3d import G0, C3DTrial, ForcePlate, read_trial
 from .events import (
     KINDS,
     SIDES,
@@ -58,6 +60,9 @@ from .events import (
     zeni_events,
 )
 from .markers import MarkerMap, fill_gaps, load_marker_map, lowpass
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 #: ``flag(code, message)``: records a warning in the report's ``flags``.
 _Flag = Callable[[str, str], None]
@@ -118,8 +123,8 @@ UNITS = {
 }
 
 
-@dataclass
-class TrialAnalysis:
+@dataclass(frozen=True, repr=False)
+class TrialAnalysis(Result):
     """The JSON-ready report plus the series the figure needs.
 
     Attributes
@@ -135,6 +140,31 @@ class TrialAnalysis:
 
     report: dict[str, Any]
     series: dict[str, Any] = field(default_factory=dict)
+
+    @override
+    def to_dict(self) -> dict[str, Any]:
+        return self.report
+
+    @override
+    def summary(self) -> dict[str, Any]:
+        return {
+            "file": self.report["file"],
+            "environment": self.report["environment"],
+            "steps": len(self.report["steps"]),
+            "flags": len(self.report["flags"]),
+        }
+
+    def to_frame(self) -> pd.DataFrame:
+        """The steps in the window, one row per step (``report["steps"]``).
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``side, heel_strike, length, time, ...`` (s, m, N; NaN where missing).
+        """
+        import pandas as pd
+
+        return pd.DataFrame(self.report["steps"])
 
 
 # --------------------------------------------------------------------------- windows
@@ -300,7 +330,7 @@ def analyse_trial(
     """
     mm = markers if isinstance(markers, MarkerMap) else load_marker_map(markers)
     st = mm.settings
-    tr = trial if trial is not None else read_c3d(path)
+    tr = trial if trial is not None else read_trial(path)
     flags: list[dict[str, str]] = []
 
     def flag(code: str, message: str) -> None:
@@ -673,7 +703,7 @@ def analyse_trial(
         "symmetry": symmetry,
         "symmetry_definitions": SYMMETRY_DEFINITIONS,
         "definitions": DEFINITIONS,
-        "settings": st.as_dict(),
+        "settings": st.to_dict(),
         "flags": flags,
     }
     series = {

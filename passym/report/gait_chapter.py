@@ -1030,7 +1030,7 @@ def build(
         "window": study.window,
         "trial_duration_s": study.duration,
         "alpha": ALPHA,
-        "effects": study.effects.as_dict(),
+        "effects": study.effects.to_dict(),
         "dominant_sides": [s.dominant_side for s in study.subjects],
         "anova": anova_summary,
         "truth_vs_recovered": records,

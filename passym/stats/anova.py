@@ -31,6 +31,7 @@ import statsmodels.formula.api as smf
 from statsmodels.stats.anova import anova_lm
 
 from ..core.errors import InputError
+from ..core.results import Result
 
 MODELS: tuple[str, ...] = ("linear", "interaction")
 SSTYPES: tuple[int, ...] = (1, 2, 3)
@@ -43,8 +44,8 @@ _SSTYPE_NOTE = {
 }
 
 
-@dataclass(frozen=True)
-class AnovaRow:
+@dataclass(frozen=True, repr=False)
+class AnovaRow(Result):
     """One line of the table. ``ms``, ``f`` and ``p`` are ``None`` where anovan leaves them
     blank (``f`` and ``p`` on Error, all three on Total).
 
@@ -71,7 +72,7 @@ class AnovaRow:
     f: float | None
     p: float | None
 
-    def as_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> dict[str, Any]:
         """Plain JSON-ready values; a non-finite number becomes ``None``.
 
         Returns
@@ -93,8 +94,8 @@ class AnovaRow:
         }
 
 
-@dataclass(frozen=True)
-class Anova:
+@dataclass(frozen=True, repr=False)
+class Anova(Result):
     """An N-way ANOVA table and the fitted model behind it.
 
     Attributes
@@ -214,14 +215,14 @@ class Anova:
             {"Sum Sq.": float, "d.f.": int, "Mean Sq.": float, "F": float, "Prob>F": float}
         )
 
-    def as_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> dict[str, Any]:
         """JSON-ready form of the table (the fitted model is left out).
 
         Returns
         -------
         dict of str to Any
             ``response``, ``factors``, ``model``, ``sstype``, ``nobs``, ``dropped``,
-            ``levels`` and ``table`` (the rows as :meth:`AnovaRow.as_dict`).
+            ``levels`` and ``table`` (the rows as :meth:`AnovaRow.to_dict`).
         """
         return {
             "response": self.response,
@@ -231,7 +232,7 @@ class Anova:
             "nobs": self.nobs,
             "dropped": self.dropped,
             "levels": {k: list(v) for k, v in self.levels.items()},
-            "table": [r.as_dict() for r in self.rows],
+            "table": [r.to_dict() for r in self.rows],
         }
 
     def format(self, title: str = "Analysis of Variance") -> str:

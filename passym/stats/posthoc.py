@@ -21,11 +21,12 @@ import pandas as pd
 from scipy.stats import studentized_range
 
 from ..core.errors import InputError
+from ..core.results import Result
 from .anova import Anova
 
 
-@dataclass(frozen=True)
-class MarginalMean:
+@dataclass(frozen=True, repr=False)
+class MarginalMean(Result):
     """Population marginal mean of one group: the model's prediction averaged with equal
     weights over the levels of the factors not in the group (an "LS-mean").
 
@@ -49,7 +50,7 @@ class MarginalMean:
     se: float
     n: int
 
-    def as_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> dict[str, Any]:
         """JSON-ready form.
 
         Returns
@@ -66,8 +67,8 @@ class MarginalMean:
         }
 
 
-@dataclass(frozen=True)
-class Comparison:
+@dataclass(frozen=True, repr=False)
+class Comparison(Result):
     """``diff = mean(group1) − mean(group2)`` with its simultaneous confidence interval and
     Tukey–Kramer adjusted p-value.
 
@@ -90,7 +91,7 @@ class Comparison:
     upper: float
     p: float
 
-    def as_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> dict[str, Any]:
         """JSON-ready form.
 
         Returns
@@ -108,8 +109,8 @@ class Comparison:
         }
 
 
-@dataclass(frozen=True)
-class Posthoc:
+@dataclass(frozen=True, repr=False)
+class Posthoc(Result):
     """All pairwise comparisons over the groups of ``factors``.
 
     ``q_crit`` is the upper-``alpha`` point of the studentized range for ``len(means)``
@@ -147,13 +148,13 @@ class Posthoc:
     comparisons: tuple[Comparison, ...]
     method: str = "tukey-kramer"
 
-    def as_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> dict[str, Any]:
         """JSON-ready form.
 
         Returns
         -------
         dict of str to Any
-            The scalar fields, ``means`` and ``comparisons`` (as their ``as_dict``).
+            The scalar fields, ``means`` and ``comparisons`` (as their ``to_dict``).
         """
         return {
             "response": self.response,
@@ -163,8 +164,8 @@ class Posthoc:
             "df_error": self.df_error,
             "mse": self.mse,
             "q_crit": self.q_crit,
-            "means": [m.as_dict() for m in self.means],
-            "comparisons": [c.as_dict() for c in self.comparisons],
+            "means": [m.to_dict() for m in self.means],
+            "comparisons": [c.to_dict() for c in self.comparisons],
         }
 
     def rows(self) -> list[dict[str, Any]]:
@@ -174,10 +175,10 @@ class Posthoc:
         -------
         list of dict of str to Any
             One record per comparison: ``factors`` (joined by ``*``) and the fields of
-            :meth:`Comparison.as_dict`.
+            :meth:`Comparison.to_dict`.
         """
         name = "*".join(self.factors)
-        return [{"factors": name, **c.as_dict()} for c in self.comparisons]
+        return [{"factors": name, **c.to_dict()} for c in self.comparisons]
 
     def to_frame(self) -> pd.DataFrame:
         """The comparisons as a table.
