@@ -13,8 +13,9 @@ from typer.testing import CliRunner
 
 from passym.cli.main import app
 from passym.core.errors import InputError
+from passym.core.symmetry import asymmetry as core_asymmetry
 from passym.gait.protocol import plan_frame, session_plan
-from passym.gait.study import asymmetry, outcomes_from_trial, read_manifest, run_study, to_dominance
+from passym.gait.study import outcomes_from_trial, read_manifest, run_study, to_dominance
 from passym.plots.study import write_figures
 
 runner = CliRunner()
@@ -69,6 +70,11 @@ def summary_study(tmp_path_factory):
 
 
 # ----------------------------------------------------------------------------- pieces
+
+
+def asymmetry(nondominant: float, dominant: float) -> float:
+    """The study's eq. 3.29, as :func:`passym.gait.study.tabulate` calls it."""
+    return core_asymmetry(nondominant, dominant, percent=True, zero_when_equal=False)
 
 
 def test_asymmetry_is_eq_3_29_in_percent() -> None:

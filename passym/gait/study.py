@@ -39,9 +39,10 @@ numbered from 1 after the header in error messages.
 **Outcomes.** For each measure — step length (m), step time (s), and the peak vertical, push-off
 (propulsive) and braking ground-reaction forces (N, magnitudes) — the table holds the
 non-dominant and dominant values, their difference ``_diff = non-dominant − dominant`` and
-the asymmetry by thesis eq. 3.29,
+the asymmetry by thesis eq. 3.29 (:func:`passym.core.symmetry.asymmetry`),
 
-    ``_asym = 100 · (L − R) / (0.5 (L + R))``  (percent),
+    ``_asym = 100 · (L − R) / (0.5 (L + R))``  (percent; NaN when a side has no value or
+    the mean is zero, also for two zeros: a session without that measure),
 
 with L the non-dominant and R the dominant side: for the nine right-dominant subjects of
 §4.2 that is exactly (left − right), and the left-dominant subject is mirrored. The
@@ -67,6 +68,7 @@ from typing_extensions import override
 from ..core.errors import InputError
 from ..core.files import write_atomic
 from ..core.results import Result
+from ..core.symmetry import asymmetry
 from ..core.units import to_si, ureg
 from ..stats.anova import Anova, anova
 from ..stats.posthoc import Posthoc, tukey_kramer
@@ -122,27 +124,6 @@ TrialReader = Callable[[Path, float, str], Mapping[str, Any]]
 FigureWriter = Callable[
     [pd.DataFrame, Mapping[int, Mapping[str, np.ndarray]], Path], tuple[list[Path], list[str]]
 ]
-
-
-def asymmetry(nondominant: float, dominant: float) -> float:
-    """Eq. 3.29 in percent: ``100 (L − R) / (0.5 (L + R))``; NaN when the mean is zero.
-
-    Parameters
-    ----------
-    nondominant : float
-        Non-dominant side value L (any unit, the same for both).
-    dominant : float
-        Dominant side value R.
-
-    Returns
-    -------
-    float
-        Asymmetry (%); NaN when the mean is zero or not finite.
-    """
-    mean = 0.5 * (nondominant + dominant)
-    if not math.isfinite(mean) or mean == 0:
-        return math.nan
-    return 100.0 * (nondominant - dominant) / mean
 
 
 def to_dominance(values: Mapping[str, Any], dominant_side: str) -> dict[str, Any]:
@@ -727,7 +708,7 @@ def tabulate(
             d = float(values.get(f"{m}_dominant", math.nan))
             rec[f"{m}_nondominant"], rec[f"{m}_dominant"] = nd, d
             rec[f"{m}_diff"] = nd - d
-            rec[f"{m}_asym"] = asymmetry(nd, d)
+            rec[f"{m}_asym"] = asymmetry(nd, d, percent=True, zero_when_equal=False)
         for side in SIDES:
             for count in ("steps", "contacts"):
                 if f"{count}_{side}" in values:

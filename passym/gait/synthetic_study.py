@@ -54,6 +54,7 @@ import pandas as pd
 from ..core.errors import InputError
 from ..core.files import write_atomic
 from ..core.results import Result
+from ..core.symmetry import asymmetry
 from .protocol import DISTRACTION, LEVELS, plan_frame, session_plan
 from .study import MEASURES
 from .synthetic import SyntheticTruth, TrialTruth, write_synthetic_trial
@@ -715,7 +716,7 @@ def write_synthetic_study(
             row[f"{m}_true_asym"] = true_asym[m]
             left, right = real[f"{m}_left"], real[f"{m}_right"]
             nd, d = (left, right) if person.dominant_side == "right" else (right, left)
-            row[f"{m}_realised_asym"] = 100.0 * (nd - d) / (0.5 * (nd + d))
+            row[f"{m}_realised_asym"] = asymmetry(nd, d, percent=True, zero_when_equal=False)
         rows.append(row)
     sessions = pd.DataFrame(rows)
     manifest_cols = [

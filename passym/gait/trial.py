@@ -41,6 +41,7 @@ from typing_extensions import override
 
 from ..core.errors import InputError
 from ..core.results import Result
+from ..core.symmetry import asymmetry
 from ..core.units import to_si
 from .c3d import G0, C3DTrial, ForcePlate, read_trial
 from .events import (
@@ -267,10 +268,9 @@ def symmetry_metrics(left: float | None, right: float | None) -> dict[str, float
     out: dict[str, float | None] = {k: None for k in SYMMETRY_DEFINITIONS}
     if left is None or right is None or not (math.isfinite(left) and math.isfinite(right)):
         return out
-    half = 0.5 * (left + right)
-    if half != 0:
-        out["percent_asymmetry"] = 100.0 * (left - right) / half
-        out["robinson_si"] = 100.0 * (right - left) / half
+    if left + right != 0:
+        out["percent_asymmetry"] = asymmetry(left, right, percent=True)
+        out["robinson_si"] = asymmetry(right, left, percent=True)
     if right != 0:
         out["symmetry_ratio"] = left / right
     if left > 0 and right > 0:
