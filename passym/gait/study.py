@@ -9,32 +9,8 @@ appendix C) with Tukey–Kramer post-hoc comparisons; a caller's figure writer (
 
 Notes
 -----
-**Manifest columns.**
-
-``subject``
-    Subject label (any text; the ANOVA treats subjects as a factor).
-``session``
-    Session number, a positive integer, unique per subject (1–14 in Table 4.1).
-``leg_length``
-    Leg-length change on the non-dominant side: ``none``, ``small`` or ``large``, or a length
-    such as ``"27 mm"`` matched to the nearest of 0, 0.027 and 0.052 m within 5 mm (a bare
-    number is read in metres).
-``weight``
-    Ankle weight on the dominant side: ``none``, ``small``, ``large``, or a mass matched to
-    0, 2.3 or 4.6 kg within 0.3 kg (bare numbers in kg).
-``distraction``
-    ``none`` or ``included`` (also accepted: no/yes, false/true, 0/1, off/on).
-``file``
-    The session's trial, relative to the manifest's folder: a C3D file (analysed by
-    :mod:`passym.gait.trial`) or a *trial summary* CSV (see :func:`read_trial_summary`).
-``dominant_side``
-    ``left`` or ``right`` (``L``/``R``); the same on all of a subject's rows.
-``body_mass``
-    Body mass, e.g. ``"82.8 kg"`` (a bare number is kg); the same on all of a subject's rows.
-
-Other columns (e.g. ``combination`` from :func:`passym.gait.protocol.write_plan`) are kept;
-a non-blank ``combination`` must agree with the settings of that Table 4.1 row. Rows are
-numbered from 1 after the header in error messages.
+The manifest's columns are in :mod:`passym.gait.manifest`; a session's outcomes come from
+:mod:`passym.gait.outcomes`.
 
 **Outcomes.** For each measure — step length (m), step time (s), and the peak vertical, push-off
 (propulsive) and braking ground-reaction forces (N, magnitudes) — the table holds the
@@ -69,489 +45,53 @@ from ..core.errors import InputError
 from ..core.files import write_atomic
 from ..core.results import Result
 from ..core.symmetry import asymmetry
-from ..core.units import to_si, ureg
 from ..stats.anova import Anova, anova
 from ..stats.posthoc import Posthoc, tukey_kramer
-from .protocol import DISTRACTION, LEG_LENGTH_M, LEVELS, TABLE_4_1, WEIGHT_KG, find_combination
-
-MANIFEST_COLUMNS: tuple[str, ...] = (
-    "subject",
-    "session",
-    "leg_length",
-    "weight",
-    "distraction",
-    "file",
-    "dominant_side",
-    "body_mass",
+from .manifest import MANIFEST_COLUMNS, ManifestRow, cell, read_manifest
+from .outcomes import (
+    CURVE_POINTS,
+    DEFAULT_WINDOW,
+    MEASURES,
+    SIDES,
+    TRIAL_PARAMETERS,
+    TrialReader,
+    outcomes_from_trial,
+    read_trial_summary,
+    to_dominance,
 )
-#: Measures, their SI unit and a label for tables and figures.
-MEASURES: dict[str, tuple[str, str]] = {
-    "step_length": ("m", "step length"),
-    "step_time": ("s", "step time"),
-    "vertical": ("N", "vertical force"),
-    "push_off": ("N", "push-off force"),
-    "braking": ("N", "braking force"),
-}
-SIDES: tuple[str, ...] = ("nondominant", "dominant")
+from .protocol import DISTRACTION, LEG_LENGTH_M, LEVELS, WEIGHT_KG
+
+__all__ = [
+    "CURVE_POINTS",
+    "DEFAULT_WINDOW",
+    "MANIFEST_COLUMNS",
+    "MEASURES",
+    "POSTHOC_FACTORS",
+    "SIDES",
+    "STUDY_FACTORS",
+    "TRIAL_PARAMETERS",
+    "FigureWriter",
+    "ManifestRow",
+    "StudyResult",
+    "TrialReader",
+    "analyse",
+    "outcome_columns",
+    "outcomes_from_trial",
+    "read_manifest",
+    "read_trial_summary",
+    "run_study",
+    "tabulate",
+    "to_dominance",
+]
+
 #: Factors of the study ANOVA (appendix C: Leg Length, Weight, Device, Subject).
 STUDY_FACTORS: tuple[str, ...] = ("leg_length", "weight", "distraction", "subject")
 #: Factors compared post hoc.
 POSTHOC_FACTORS: tuple[str, ...] = ("leg_length", "weight", "distraction")
-
-#: The part of each session analysed (§4.1.1: the last thirty seconds).
-DEFAULT_WINDOW = "last 30 s"
-_LEG_TOL_M = 0.005
-_WEIGHT_TOL_KG = 0.3
-_DISTRACTION_WORDS = {
-    "none": "none",
-    "no": "none",
-    "false": "none",
-    "0": "none",
-    "off": "none",
-    "without": "none",
-    "included": "included",
-    "yes": "included",
-    "true": "included",
-    "1": "included",
-    "on": "included",
-    "with": "included",
-    "device": "included",
-}
-_SIDE_WORDS = {"left": "left", "l": "left", "right": "right", "r": "right"}
-
-TrialReader = Callable[[Path, float, str], Mapping[str, Any]]
 #: ``figures(outcomes, curves, out_dir) -> (files written, notes)``: draws a study's figures.
 FigureWriter = Callable[
     [pd.DataFrame, Mapping[int, Mapping[str, np.ndarray]], Path], tuple[list[Path], list[str]]
 ]
-
-
-def to_dominance(values: Mapping[str, Any], dominant_side: str) -> dict[str, Any]:
-    """Rename ``X_left``/``X_right`` to ``X_nondominant``/``X_dominant``.
-
-    For a right-dominant subject left is the non-dominant side; a left-dominant subject is
-    mirrored (his left side is the dominant one), as §4.2 does with the one left-footed
-    participant. Keys without a side suffix are kept.
-
-    Parameters
-    ----------
-    values : mapping of str to object
-        Per-side values keyed ``<name>_left`` / ``<name>_right`` (and any others).
-    dominant_side : str
-        ``"left"`` or ``"right"``.
-
-    Returns
-    -------
-    dict of str to object
-        The same values keyed ``<name>_nondominant`` / ``<name>_dominant``.
-
-    Raises
-    ------
-    ValueError
-        If ``dominant_side`` is neither ``"left"`` nor ``"right"``.
-    """
-    if dominant_side not in ("left", "right"):
-        raise ValueError(f"dominant_side must be 'left' or 'right', got {dominant_side!r}")
-    role = (
-        {"left": "nondominant", "right": "dominant"}
-        if dominant_side == "right"
-        else {"left": "dominant", "right": "nondominant"}
-    )
-    out: dict[str, Any] = {}
-    for key, value in values.items():
-        base, _, side = key.rpartition("_")
-        out[f"{base}_{role[side]}" if base and side in role else key] = value
-    return out
-
-
-# ---------------------------------------------------------------------------- trial input
-
-
-def read_trial_summary(path: Path) -> dict[str, float]:
-    """A trial already reduced to per-side values.
-
-    The CSV has columns ``measure, left, right, unit`` and one row per measure of
-    :data:`MEASURES` (any unit of the right dimension, e.g. ``cm`` or ``ms``; converted to
-    m, s, N).
-
-    Parameters
-    ----------
-    path : pathlib.Path
-        The trial summary CSV.
-
-    Returns
-    -------
-    dict of str to float
-        ``{"step_length_left": ..., "step_length_right": ..., ...}`` for every measure
-        (m, s, N; forces as magnitudes; NaN for a blank cell).
-
-    Raises
-    ------
-    InputError
-        If the file cannot be read, or a column, measure, number or unit is wrong.
-    """
-    try:
-        table = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
-    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise InputError(str(path), "", f"not a readable trial summary CSV ({exc})") from None
-    need = ["measure", "left", "right", "unit"]
-    for col in need:
-        if col not in table.columns:
-            raise InputError(
-                str(path), col, "required column is missing (columns: measure, left, right, unit)"
-            )
-    out: dict[str, float] = {}
-    for i, rec in enumerate(table.to_dict("records"), start=1):
-        measure = rec["measure"].strip()
-        if measure not in MEASURES:
-            raise InputError(
-                str(path),
-                f"row {i}, column measure",
-                f"unknown measure {measure!r} (known: {', '.join(MEASURES)})",
-            )
-        unit = MEASURES[measure][0]
-        for side in ("left", "right"):
-            text = rec[side].strip()
-            if text == "" or text.lower() == "nan":
-                out[f"{measure}_{side}"] = math.nan
-                continue
-            try:
-                q = ureg.Quantity(float(text), ureg.Unit(rec["unit"].strip() or unit))
-                value = float(q.to(unit).magnitude)
-            except ValueError:
-                raise InputError(
-                    str(path), f"row {i}, column {side}", f"{text!r} is not a number"
-                ) from None
-            except Exception:  # pint: unknown unit or wrong dimension
-                raise InputError(
-                    str(path),
-                    f"row {i}, column unit",
-                    f"{rec['unit']!r} is not a unit of {MEASURES[measure][1]} "
-                    f"(expected units like {unit})",
-                ) from None
-            out[f"{measure}_{side}"] = abs(value) if unit == "N" else value
-    missing = [m for m in MEASURES if f"{m}_left" not in out]
-    if missing:
-        raise InputError(str(path), "measure", f"missing rows for {', '.join(missing)}")
-    return out
-
-
-def _trial_module() -> Any | None:
-    try:
-        from . import trial
-    except ImportError:
-        return None
-    return trial
-
-
-def outcomes_from_trial(
-    path: str | Path, body_mass: float, dominant_side: str, *, window: str | None = DEFAULT_WINDOW
-) -> dict[str, Any]:
-    """Per-session outcomes of one trial, by dominance.
-
-    Parameters
-    ----------
-    path : str or pathlib.Path
-        A trial summary CSV (:func:`read_trial_summary`) or a C3D trial (analysed by
-        :mod:`passym.gait.trial`).
-    body_mass : float
-        Subject body mass (kg), passed to the trial analysis.
-    dominant_side : str
-        ``"left"`` or ``"right"``.
-    window : str or None, optional
-        Part of a C3D trial to analyse (default the last 30 s, as §4.1.1 evaluates only the
-        last thirty seconds of each session to avoid adaptation; a shorter file is used
-        whole and flagged ``short_window``). Trial summaries are taken as they are.
-
-    Returns
-    -------
-    dict
-        ``{measure}_nondominant`` and ``{measure}_dominant`` for every measure of
-        :data:`MEASURES` (m, s, N; forces as magnitudes), and optionally
-        ``vertical_curve_nondominant``/``_dominant``: the mean vertical force over stance,
-        sampled at 0–100 % of stance (N); from C3D trials also ``steps_*`` and
-        ``contacts_*`` (how many steps and clean plate contacts the means use) and
-        ``flags`` (the trial analysis's flag codes, ``;``-separated).
-    """
-    p = Path(path)
-    if p.suffix.lower() == ".csv":
-        return to_dominance(read_trial_summary(p), dominant_side)
-    trial = _trial_module()
-    if trial is None:
-        raise InputError(
-            str(p),
-            "",
-            "C3D trials need passym.gait.trial, which is not "
-            "available; give a trial summary CSV instead",
-        )
-    return to_dominance(_from_trial_module(trial, p, body_mass, window), dominant_side)
-
-
-#: Study measure -> parameter of :func:`passym.gait.trial.analyse_trial`'s summary.
-TRIAL_PARAMETERS: dict[str, str] = {
-    "step_length": "step_length",
-    "step_time": "step_time",
-    "vertical": "peak_vertical",
-    "push_off": "peak_propulsive",
-    "braking": "peak_braking",
-}
-#: Samples of the stance-normalised force curves (0, 1, ..., 100 % of stance).
-CURVE_POINTS = 101
-
-
-def _from_trial_module(
-    trial: Any, path: Path, body_mass: float, window: str | None
-) -> dict[str, Any]:
-    """Adapter to :func:`passym.gait.trial.analyse_trial`: per-side means (left/right keys),
-    the mean stance curve of the vertical force per side, the step counts and the flags."""
-    analysis = trial.analyse_trial(
-        path, window=window, body_mass=body_mass, allow_short_window=True
-    )
-    summary = analysis.report["summary"]
-    out: dict[str, Any] = {}
-    for measure, param in TRIAL_PARAMETERS.items():
-        for side in ("left", "right"):
-            mean = summary[side][param]["mean"]
-            out[f"{measure}_{side}"] = math.nan if mean is None else float(mean)
-            if measure in ("step_length", "vertical"):
-                out[f"{'steps' if measure == 'step_length' else 'contacts'}_{side}"] = int(
-                    summary[side][param]["n"]
-                )
-    out.update(_stance_curves(analysis.series))
-    out["flags"] = ";".join(sorted({f["code"] for f in analysis.report.get("flags", [])}))
-    return out
-
-
-def _stance_curves(series: Mapping[str, Any]) -> dict[str, np.ndarray]:
-    """Mean vertical force (N) over the clean plate contacts of each side, resampled to
-    :data:`CURVE_POINTS` points from heel strike to toe-off."""
-    t = np.asarray(series.get("t_analog", []), dtype=float)
-    forces = series.get("plate_forces", {})
-    curves: dict[str, list[np.ndarray]] = {"left": [], "right": []}
-    for step in series.get("steps", []):
-        plate, hs, to = step.get("plate"), step.get("heel_strike"), step.get("toe_off")
-        if plate is None or hs is None or to is None or plate not in forces:
-            continue
-        sel = (t >= hs) & (t <= to)
-        if sel.sum() < 3:
-            continue
-        fz = np.asarray(forces[plate])[sel, 2]
-        grid = np.linspace(hs, to, CURVE_POINTS)
-        curves[step["side"]].append(np.interp(grid, t[sel], fz))
-    return {f"vertical_curve_{side}": np.mean(c, axis=0) for side, c in curves.items() if c}
-
-
-# ---------------------------------------------------------------------------- manifest
-
-
-@dataclass(frozen=True)
-class ManifestRow:
-    """One validated manifest row (SI values).
-
-    Attributes
-    ----------
-    row : int
-        Row number, from 1 after the header.
-    subject : str
-        Subject label.
-    session : int
-        Session number (≥ 1, unique per subject).
-    leg_length, weight : str
-        Level names, one of :data:`~passym.gait.protocol.LEVELS`.
-    distraction : str
-        ``"none"`` or ``"included"``.
-    file : pathlib.Path
-        The session's trial (resolved against the manifest's folder; exists).
-    dominant_side : str
-        ``"left"`` or ``"right"``.
-    body_mass : float
-        Body mass (kg).
-    extra : mapping of str to str
-        The row's other columns (e.g. ``combination``).
-    """
-
-    row: int
-    subject: str
-    session: int
-    leg_length: str
-    weight: str
-    distraction: str
-    file: Path
-    dominant_side: str
-    body_mass: float
-    extra: Mapping[str, str] = field(default_factory=dict)
-
-
-def _where(i: int, col: str) -> str:
-    return f"row {i}, column {col}"
-
-
-def _quantity(text: str, kind: str, src: str, where: str) -> float:
-    """``"80 kg"`` or a bare number (already in SI) to an SI float."""
-    t = text.strip()
-    try:
-        bare = float(t)
-    except ValueError:
-        return to_si(t, kind, source=src, field=where)
-    return to_si(bare, kind, source=src, field=where, allow_bare=True)
-
-
-def _level(
-    text: str, table: Mapping[str, float], kind: str, tol: float, src: str, where: str
-) -> str:
-    t = text.strip().lower()
-    if t in table:
-        return t
-    if t == "":
-        raise InputError(src, where, f"is blank; expected {', '.join(LEVELS)}")
-    try:
-        value = _quantity(text, kind, src, where)
-    except InputError:
-        raise InputError(
-            src, where, f"{text!r} is not one of {', '.join(LEVELS)} or a {kind} with units"
-        ) from None
-    name, ref = min(table.items(), key=lambda kv: abs(kv[1] - value))
-    if abs(ref - value) > tol:
-        choices = ", ".join(f"{v:g}" for v in table.values())
-        raise InputError(
-            src, where, f"{text!r} is not one of the study's settings ({choices} in SI units)"
-        )
-    return name
-
-
-def read_manifest(path: str | Path) -> list[ManifestRow]:
-    """Read and check a manifest (see the module docstring for its columns).
-
-    Parameters
-    ----------
-    path : str or pathlib.Path
-        The manifest CSV.
-
-    Returns
-    -------
-    list of ManifestRow
-        The rows in file order.
-
-    Raises
-    ------
-    InputError
-        One line naming the row and column of the first problem.
-    """
-    p = Path(path)
-    src = str(p)
-    try:
-        table = pd.read_csv(p, dtype=str, keep_default_na=False, skipinitialspace=True)
-    except FileNotFoundError:
-        raise InputError(src, "", "no such file") from None
-    except pd.errors.EmptyDataError:
-        raise InputError(src, "", "is empty") from None
-    except (OSError, pd.errors.ParserError, UnicodeDecodeError) as exc:
-        raise InputError(
-            src, "", f"not a readable CSV file ({' '.join(str(exc).split())})"
-        ) from None
-    table.columns = [str(c).strip() for c in table.columns]
-    for col in MANIFEST_COLUMNS:
-        if col not in table.columns:
-            raise InputError(
-                src, col, f"required column is missing (need {', '.join(MANIFEST_COLUMNS)})"
-            )
-    if table.empty:
-        raise InputError(src, "", "has no rows")
-    rows: list[ManifestRow] = []
-    seen: dict[tuple[str, int], int] = {}
-    per_subject: dict[str, tuple[int, str, float]] = {}
-    for i, rec in enumerate(table.to_dict("records"), start=1):
-        subject = rec["subject"].strip()
-        if not subject:
-            raise InputError(src, _where(i, "subject"), "is blank")
-        try:
-            session = int(rec["session"].strip())
-        except ValueError:
-            raise InputError(
-                src, _where(i, "session"), f"{rec['session']!r} is not a whole number"
-            ) from None
-        if session < 1:
-            raise InputError(src, _where(i, "session"), f"must be 1 or more, got {session}")
-        if (subject, session) in seen:
-            raise InputError(
-                src,
-                _where(i, "session"),
-                f"subject {subject} session {session} is already on row {seen[(subject, session)]}",
-            )
-        seen[(subject, session)] = i
-        leg = _level(
-            rec["leg_length"], LEG_LENGTH_M, "length", _LEG_TOL_M, src, _where(i, "leg_length")
-        )
-        weight = _level(rec["weight"], WEIGHT_KG, "mass", _WEIGHT_TOL_KG, src, _where(i, "weight"))
-        dtext = rec["distraction"].strip().lower()
-        if dtext not in _DISTRACTION_WORDS:
-            raise InputError(
-                src,
-                _where(i, "distraction"),
-                f"{rec['distraction']!r} is not one of {', '.join(DISTRACTION)}",
-            )
-        distraction = _DISTRACTION_WORDS[dtext]
-        side = _SIDE_WORDS.get(rec["dominant_side"].strip().lower())
-        if side is None:
-            raise InputError(
-                src, _where(i, "dominant_side"), f"{rec['dominant_side']!r} is not left or right"
-            )
-        btext = rec["body_mass"].strip()
-        if not btext:
-            raise InputError(src, _where(i, "body_mass"), 'is blank; give e.g. "82.8 kg"')
-        mass = _quantity(btext, "mass", src, _where(i, "body_mass"))
-        if not mass > 0:
-            raise InputError(src, _where(i, "body_mass"), f"must be positive, got {btext!r}")
-        if subject in per_subject:
-            first, side0, mass0 = per_subject[subject]
-            if side != side0:
-                raise InputError(
-                    src,
-                    _where(i, "dominant_side"),
-                    f"subject {subject} is {side0}-dominant on row {first}",
-                )
-            if not math.isclose(mass, mass0, rel_tol=1e-9):
-                raise InputError(
-                    src,
-                    _where(i, "body_mass"),
-                    f"subject {subject} has body mass {mass0:g} kg on row {first}",
-                )
-        else:
-            per_subject[subject] = (i, side, mass)
-        ftext = rec["file"].strip()
-        if not ftext:
-            raise InputError(src, _where(i, "file"), "is blank; give the session's trial file")
-        fpath = Path(ftext)
-        if not fpath.is_absolute():
-            fpath = p.parent / fpath
-        if not fpath.is_file():
-            raise InputError(src, _where(i, "file"), f"no such file {ftext!r}")
-        extra = {k: str(v) for k, v in rec.items() if k not in MANIFEST_COLUMNS}
-        comb = extra.get("combination", "").strip()
-        if comb:
-            number = int(comb) if comb.isdigit() else 0
-            if not 1 <= number <= len(TABLE_4_1):
-                raise InputError(
-                    src,
-                    _where(i, "combination"),
-                    f"{comb!r} is not a Table 4.1 combination (1-{len(TABLE_4_1)})",
-                )
-            row = TABLE_4_1[number - 1]
-            if row.key != (leg, weight, distraction):
-                raise InputError(
-                    src,
-                    _where(i, "combination"),
-                    f"combination {comb} is "
-                    f"{'/'.join(row.key)}, but the row says {leg}/{weight}/"
-                    f"{distraction}",
-                )
-        rows.append(
-            ManifestRow(i, subject, session, leg, weight, distraction, fpath, side, mass, extra)
-        )
-    return rows
-
-
-# ---------------------------------------------------------------------------- the study
 
 
 @dataclass(frozen=True, repr=False)
@@ -644,14 +184,6 @@ def outcome_columns() -> list[str]:
     return [f"{m}_asym" for m in MEASURES]
 
 
-def _combination_number(row: ManifestRow) -> int | None:
-    comb = row.extra.get("combination", "").strip()
-    if comb:
-        return int(comb)
-    c = find_combination(row.leg_length, row.weight, row.distraction)
-    return None if c is None else c.number
-
-
 def tabulate(
     rows: Sequence[ManifestRow], reader: TrialReader, *, source: str = "manifest"
 ) -> tuple[pd.DataFrame, dict[int, dict[str, np.ndarray]]]:
@@ -688,11 +220,11 @@ def tabulate(
         try:
             values = dict(reader(r.file, r.body_mass, r.dominant_side))
         except InputError as exc:
-            raise InputError(source, _where(r.row, "file"), str(exc)) from None
+            raise InputError(source, cell(r.row, "file"), str(exc)) from None
         rec: dict[str, Any] = {
             "subject": r.subject,
             "session": r.session,
-            "combination": _combination_number(r),
+            "combination": r.combination,
             "leg_length": r.leg_length,
             "weight": r.weight,
             "distraction": r.distraction,
