@@ -242,8 +242,8 @@ def test_chapter_builds_small(tmp_path) -> None:
 
 
 def test_chapter_says_when_the_real_trial_is_absent(tmp_path) -> None:
-    out = gait_chapter._Out(tmp_path, lambda _m: None)
-    sec, summary = gait_chapter._section_real(out, tmp_path / "missing.c3d")
+    out = gait_chapter.GaitFiles(tmp_path, lambda _m: None)
+    sec, summary = gait_chapter.section_real(out, tmp_path / "missing.c3d")
     assert summary == {"present": False, "path": str(tmp_path / "missing.c3d")}
     assert "was absent" in sec.render() and not out.written
 

@@ -21,7 +21,6 @@ from .events import (
     combine,
     pelvis_centre,
     sample_at,
-    walking_direction,
     zeni_events,
 )
 from .flags import Flags
@@ -50,6 +49,64 @@ class Orientation:
     basis: str
     environment: str
     environment_basis: str
+
+
+def walking_direction(
+    m: dict[str, np.ndarray],
+    pelvis: np.ndarray | None,
+    forces: list[tuple[np.ndarray, list[Contact]]] | None = None,
+) -> tuple[np.ndarray | None, str]:
+    """Unit horizontal walking direction ``(dx, dy)`` and how it was found.
+
+    From the pelvis (ASIS midpoint minus PSIS midpoint or sacrum), else from the pelvis
+    travel, else from the force plates (the early-stance horizontal force brakes, so it
+    points backwards). Within 10° of a lab axis it is snapped onto that axis.
+
+    Parameters
+    ----------
+    m : dict of str to numpy.ndarray
+        Marker role -> ``(n_frames, 3)`` trajectory (m).
+    pelvis : numpy.ndarray, shape (n_frames, 3) or None
+        Pelvis centre (m) from :func:`pelvis_centre`.
+    forces : list of tuple, optional
+        ``(force, contacts)`` per plate: ``(n_samples, 3)`` force (N) and its contacts.
+
+    Returns
+    -------
+    direction : numpy.ndarray, shape (2,) or None
+        Unit horizontal direction (lab x, y), or None when it cannot be found.
+    how : str
+        What it was found from (``"unknown"`` when None).
+    """
+    vec, how = None, ""
+    front = [m[k] for k in ("LASI", "RASI") if k in m]
+    back = [m[k] for k in ("LPSI", "RPSI") if k in m] or ([m["SACR"]] if "SACR" in m else [])
+    if len(front) == 2 and back:
+        v = (np.mean(front, axis=0) - np.mean(back, axis=0))[:, :2]
+        v = v[np.all(np.isfinite(v), axis=1)]
+        if len(v):
+            vec, how = np.median(v, axis=0), "pelvis orientation (ASIS midpoint - PSIS/sacrum)"
+    if vec is None and pelvis is not None:
+        ok = np.flatnonzero(np.all(np.isfinite(pelvis[:, :2]), axis=1))
+        if len(ok) > 1 and np.hypot(*(pelvis[ok[-1], :2] - pelvis[ok[0], :2])) > 0.5:
+            vec, how = pelvis[ok[-1], :2] - pelvis[ok[0], :2], "pelvis travel"
+    if vec is None and forces:
+        acc = np.zeros(2)
+        for force, contacts in forces:
+            for c in contacts:
+                if c.complete:
+                    n = c.stop - c.start
+                    acc += force[c.start : c.start + max(1, n // 5), :2].sum(axis=0)
+        if np.hypot(*acc) > 0:
+            vec, how = -acc, "force plates (early-stance braking force)"
+    if vec is None or not np.hypot(*vec) > 0:
+        return None, "unknown"
+    u = vec / np.hypot(*vec)
+    for axis in (np.array([1.0, 0]), np.array([0, 1.0])):
+        for sgn in (1, -1):
+            if np.dot(u, sgn * axis) > np.cos(np.radians(10)):
+                return sgn * axis, how + " (snapped to the lab axis)"
+    return u, how
 
 
 def orient(

@@ -342,6 +342,22 @@ def nan_runs(valid: np.ndarray) -> list[tuple[int, int]]:
     return list(zip(np.flatnonzero(d == 1).tolist(), np.flatnonzero(d == -1).tolist(), strict=True))
 
 
+def runs_true(mask: np.ndarray) -> list[tuple[int, int]]:
+    """``[start, stop)`` runs where ``mask`` is True.
+
+    Parameters
+    ----------
+    mask : numpy.ndarray, shape (n,)
+        Per-sample flags (cast to bool).
+
+    Returns
+    -------
+    list of tuple of int
+        ``(start, stop)`` of each run of True samples, in order.
+    """
+    return nan_runs(~np.asarray(mask, bool))
+
+
 def fill_gaps(
     x: np.ndarray, rate: float, max_gap: float = 0.1, context: int = 10
 ) -> tuple[np.ndarray, list[Gap]]:

@@ -1,0 +1,116 @@
+"""Settings, files and small formatters of the gait chapter."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import ClassVar
+
+from typing_extensions import override
+
+from ...gait.protocol import LEVELS
+from ...gait.synthetic_study import (
+    Effects,
+)
+from ..files import ChapterFiles
+from ..html import Cell, Markup
+
+SUBJECTS = 10  # as §4.2
+SEED = 2024
+ALPHA = 0.05
+REAL_TRIAL = Path("/work/shared/data/gait/gaitalytics_treadmill_no_events.c3d")
+REAL_SOURCE = (
+    "DART-Lab-LLUI/python-gaitalytics @ 4d6823a8, tests/treadmill_no_events.c3d "
+    "(MIT licence, © 2024 André Böni); subject SI02 on a dual-belt treadmill"
+)
+SYNTHETIC = "SYNTHETIC (made by passym with built-in effects, not a measurement)"
+FACTOR_NAMES = {
+    "leg_length": "Leg Length",
+    "weight": "Weight",
+    "distraction": "Device",
+    "subject": "Subject",
+}
+#: Appendix C as printed (real data, 10 subjects): F and Prob>F per measure and factor.
+PRINTED_APPENDIX_C: dict[str, dict[str, tuple[float, float]]] = {
+    "step_length": {
+        "leg_length": (65.11, 0.0),
+        "weight": (1.94, 0.1486),
+        "distraction": (0.23, 0.6354),
+        "subject": (8.91, 0.0),
+    },
+    "step_time": {
+        "leg_length": (68.67, 0.0),
+        "weight": (90.41, 0.0),
+        "distraction": (1.18, 0.2796),
+        "subject": (9.08, 0.0),
+    },
+    "vertical": {
+        "leg_length": (111.52, 0.0),
+        "weight": (19.15, 0.0),
+        "distraction": (3.32, 0.0707),
+        "subject": (8.28, 0.0),
+    },
+    "push_off": {
+        "leg_length": (19.85, 0.0),
+        "weight": (3.29, 0.0407),
+        "distraction": (0.45, 0.505),
+        "subject": (23.2, 0.0),
+    },
+    "braking": {
+        "leg_length": (34.33, 1.30581e-12),
+        "weight": (166.47, 5.70211e-36),
+        "distraction": (16.52, 8.45256e-05),
+        "subject": (13.85, 2.94456e-15),
+    },
+}
+
+
+class GaitFiles(ChapterFiles):
+    """The gait chapter's files (``root/gait``): CSV floats with 10 significant figures."""
+
+    FOLDER: ClassVar[str] = "gait"
+
+    @override
+    def csv_value(self, v: object) -> object:
+        return f"{v:.10g}" if isinstance(v, float) else v
+
+    @override
+    def png(self, name: str, data: bytes, caption: str, label: str = SYNTHETIC) -> Markup:
+        """The caption labelled ``label`` (synthetic by default; "" for real data)."""
+        return super().png(name, data, f"{label}. {caption}" if label else caption)
+
+
+def p_text(p: float | None) -> str:
+    if p is None or not math.isfinite(p):
+        return "—"
+    return f"{p:.4f}" if p >= 1e-4 else f"{p:.3g}"
+
+
+def printed_p(p: float) -> str:
+    return "0" if p == 0 else f"{p:.4g}"
+
+
+def levels_text(effects: Effects, m: str, f: str) -> str:
+    lv = effects.levels(m, f)
+    if f == "subject":
+        return f"SD {lv[0]:g} %"
+    if f == "distraction":
+        return f"{lv[1]:+g} %" if lv[1] else "0"
+    return " / ".join(f"{v:+g}" if v else "0" for v in lv) + " %"
+
+
+def verdict(expected: bool, found: bool) -> Cell:
+    if expected and found:
+        return Cell("found (true positive)", "ok")
+    if not expected and not found:
+        return Cell("not found (true negative)", "ok")
+    if expected:
+        return Cell("missed (false negative)", "bad")
+    return Cell("found, not built in (false positive)", "bad")
+
+
+def true_level(effects: Effects, m: str, factor: str, level: str) -> float:
+    lv = effects.levels(m, factor)
+    if factor == "distraction":
+        return lv[1] if level == "included" else lv[0]
+    return lv[LEVELS.index(level)]
