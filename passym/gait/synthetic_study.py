@@ -56,10 +56,10 @@ from ..core.files import write_atomic
 from ..core.results import Result
 from ..core.symmetry import asymmetry
 from .protocol import DISTRACTION, LEVELS, plan_frame, session_plan
+from .recording import G0
 from .study import MEASURES
 from .synthetic import SyntheticTruth, TrialTruth, write_synthetic_trial
 
-G0 = 9.80665
 #: The part of each synthetic trial meant to be analysed (the trials last DEFAULT_DURATION s).
 DEFAULT_WINDOW = "last 6 s"
 DEFAULT_DURATION = 8.0
