@@ -38,7 +38,8 @@ FIXED_SESSIONS: tuple[int, ...] = (1, 2, 14)
 #: Combinations shuffled per subject into sessions 3–13.
 RANDOMISED: tuple[int, ...] = tuple(range(3, 14))
 
-PLAN_COLUMNS: tuple[str, ...] = (
+#: The plan's columns that the protocol fills in.
+SETTING_COLUMNS: tuple[str, ...] = (
     "subject",
     "session",
     "combination",
@@ -47,10 +48,9 @@ PLAN_COLUMNS: tuple[str, ...] = (
     "distraction",
     "leg_length_m",
     "weight_kg",
-    "file",
-    "dominant_side",
-    "body_mass",
 )
+#: The plan's columns: the settings, then the manifest's (left blank in a plan).
+PLAN_COLUMNS: tuple[str, ...] = (*SETTING_COLUMNS, "file", "dominant_side", "body_mass")
 
 
 @dataclass(frozen=True)
@@ -89,47 +89,22 @@ class Combination:
 
     @property
     def leg_length_m(self) -> float:
-        """Added leg length on the non-dominant side (m).
-
-        Returns
-        -------
-        float
-            Platform-shoe height (m) from :data:`LEG_LENGTH_M`.
-        """
+        """Added leg length on the non-dominant side (m), :data:`LEG_LENGTH_M`."""
         return LEG_LENGTH_M[self.leg_length]
 
     @property
     def weight_kg(self) -> float:
-        """Ankle weight on the dominant side (kg).
-
-        Returns
-        -------
-        float
-            Ankle-weight mass (kg) from :data:`WEIGHT_KG`.
-        """
+        """Ankle weight on the dominant side (kg), :data:`WEIGHT_KG`."""
         return WEIGHT_KG[self.weight]
 
     @property
     def key(self) -> tuple[str, str, str]:
-        """The settings as a tuple, for lookups such as :func:`find_combination`.
-
-        Returns
-        -------
-        tuple of str
-            ``(leg_length, weight, distraction)``.
-        """
+        """``(leg_length, weight, distraction)``, for lookups such as :func:`find_combination`."""
         return (self.leg_length, self.weight, self.distraction)
 
     @property
     def label(self) -> str:
-        """Short label for figures, e.g. ``"L2 W0 D"`` (levels 0/1/2, D = device).
-
-        Returns
-        -------
-        str
-            ``"L<leg level> W<weight level>"``, with ``" D"`` appended when the
-            distraction device is included.
-        """
+        """Short label for figures, e.g. ``"L2 W0 D"`` (levels 0/1/2, D = device)."""
         d = " D" if self.distraction == "included" else ""
         return f"L{LEVELS.index(self.leg_length)} W{LEVELS.index(self.weight)}{d}"
 
