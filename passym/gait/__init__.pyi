@@ -1,4 +1,3 @@
-from .c3d import C3DTrial as C3DTrial
 from .c3d import read_trial as read_trial
 from .manifest import ManifestRow as ManifestRow
 from .manifest import read_manifest as read_manifest
@@ -10,14 +9,15 @@ from .protocol import Combination as Combination
 from .protocol import Session as Session
 from .protocol import session_plan as session_plan
 from .protocol import write_plan as write_plan
+from .recording import C3DTrial as C3DTrial
 from .study import StudyResult as StudyResult
 from .study import run_study as run_study
-from .synthetic import SyntheticTruth as SyntheticTruth
-from .synthetic import TrialTruth as TrialTruth
 from .synthetic import write_synthetic_trial as write_synthetic_trial
-from .synthetic_study import Effects as Effects
-from .synthetic_study import Population as Population
+from .synthetic_effects import Effects as Effects
 from .synthetic_study import SyntheticStudy as SyntheticStudy
 from .synthetic_study import write_synthetic_study as write_synthetic_study
+from .synthetic_subjects import Population as Population
+from .synthetic_truth import SyntheticTruth as SyntheticTruth
+from .synthetic_truth import TrialTruth as TrialTruth
 from .trial import TrialAnalysis as TrialAnalysis
 from .trial import analyse_trial as analyse_trial
