@@ -23,9 +23,28 @@ PROC_LITTLE = {84: "<", 85: "<", 86: ">"}  # Intel, DEC (VAX floats), MIPS
 def check_structure(path: str, blob: bytes) -> tuple[str, int]:
     """Walk the header and parameter section and check the data section's length.
 
-    Returns (endianness, processor type). The frame count comes from the file itself
-    (header first/last frame, or ``TRIAL:ACTUAL_*_FIELD`` for long files), because ezc3d
-    rewrites both to the frames it managed to read.
+    The frame count comes from the file itself (header first/last frame, or
+    ``TRIAL:ACTUAL_*_FIELD`` for long files), because ezc3d rewrites both to the frames it
+    managed to read.
+
+    Parameters
+    ----------
+    path : str
+        The file, for messages.
+    blob : bytes
+        The whole file.
+
+    Returns
+    -------
+    endianness : str
+        ``struct`` byte order, ``"<"`` or ``">"``.
+    processor : int
+        Processor type (84 Intel, 85 DEC, 86 MIPS).
+
+    Raises
+    ------
+    InputError
+        If the file is not a C3D file or is cut or damaged.
     """
     size = len(blob)
     if size < 512:
@@ -120,6 +139,26 @@ def check_structure(path: str, blob: bytes) -> tuple[str, int]:
 def check_data_length(
     path: str, blob: bytes, end: str, proc: int, trial_fields: dict[str, tuple[int, ...]]
 ) -> None:
+    """Raise when the data section is shorter than the header's frame count says.
+
+    Parameters
+    ----------
+    path : str
+        The file, for the message.
+    blob : bytes
+        The whole file.
+    end : str
+        ``struct`` byte order of the file (``"<"`` or ``">"``).
+    proc : int
+        Processor type (84 Intel, 85 DEC, 86 MIPS).
+    trial_fields : dict of str to tuple of int
+        The ``TRIAL`` group's ``ACTUAL_START_FIELD`` / ``ACTUAL_END_FIELD`` words, if any.
+
+    Raises
+    ------
+    InputError
+        If the file is cut inside its data.
+    """
     n_points, analog_per_frame, first, last = struct.unpack_from(end + "HHHH", blob, 2)
     data_start = struct.unpack_from(end + "H", blob, 16)[0]
     sign_byte = {84: 15, 85: 13, 86: 12}[proc]
@@ -148,6 +187,22 @@ def check_data_length(
 
 
 def first_param(params: Any, group: str, name: str, default: Any = None) -> Any:
+    """The first value of parameter ``group:name``, or ``default`` when absent or empty.
+
+    Parameters
+    ----------
+    params : Any
+        ezc3d's ``c["parameters"]``.
+    group, name : str
+        The parameter.
+    default : Any, optional
+        Returned when the parameter is absent.
+
+    Returns
+    -------
+    Any
+        The value.
+    """
     try:
         value = params[group][name]["value"]
     except (KeyError, TypeError):
@@ -159,6 +214,25 @@ def first_param(params: Any, group: str, name: str, default: Any = None) -> Any:
 
 
 def unit_factor(unit: str, target: str, path: str, fld: str) -> float:
+    """The factor from ``unit`` (a C3D unit text such as ``"mm"`` or ``"Nmm"``) to ``target``.
+
+    Parameters
+    ----------
+    unit, target : str
+        The file's unit and the SI unit wanted.
+    path, fld : str
+        The file and the parameter, for the message.
+
+    Returns
+    -------
+    float
+        Multiply by it to convert.
+
+    Raises
+    ------
+    InputError
+        If ``unit`` is unknown or of another dimension.
+    """
     text = unit.strip().replace("Nmm", "N*mm").replace("Nm", "N*m")
     try:
         return float(ureg.Quantity(1.0, text).to(target).magnitude)

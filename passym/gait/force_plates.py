@@ -21,6 +21,17 @@ def ezc3d_platforms(c: Any) -> list[dict[str, Any]]:
     The same C++ computation (``ezc3d.ForcePlatforms``), converted to arrays here in bulk:
     ezc3d's Python wrapper converts it frame by frame, which takes seconds per plate on a
     two-minute trial.
+
+    Parameters
+    ----------
+    c : Any
+        The ezc3d object.
+
+    Returns
+    -------
+    list of dict
+        Per platform: ``force``, ``moment``, ``center_of_pressure`` (``(3, n)``), ``corners``,
+        ``origin``, ``cal_matrix`` and the units, as ezc3d names them.
     """
     from ezc3d import ezc3d as swig
 
@@ -55,6 +66,30 @@ def read_plates(
     pos_factor: float,
     ratio: int,
 ) -> list[ForcePlate]:
+    """The plates of the file in the lab frame, as the force on the subject (N, N·m, m).
+
+    Parameters
+    ----------
+    path : str
+        The file, for messages.
+    c : Any
+        The ezc3d object.
+    platforms : list of dict
+        :func:`ezc3d_platforms` output.
+    params : Any
+        ezc3d's parameters.
+    analog_units : list of str
+        ``ANALOG:UNITS`` per channel.
+    pos_factor : float
+        Point unit to m.
+    ratio : int
+        Analog samples per point frame.
+
+    Returns
+    -------
+    list of ForcePlate
+        One per platform, baselines removed and vertical sign fixed.
+    """
     fp = params["FORCE_PLATFORM"]
     types = np.asarray(fp["TYPE"]["value"]).ravel()
     chan = np.asarray(fp["CHANNEL"]["value"])

@@ -112,7 +112,13 @@ class ManifestRow:
 
     @property
     def combination(self) -> int | None:
-        """The Table 4.1 combination: the manifest's, else the first with these settings."""
+        """The Table 4.1 combination: the manifest's, else the first with these settings.
+
+        Returns
+        -------
+        int or None
+            The combination number (None when no Table 4.1 row has these settings).
+        """
         comb = self.extra.get("combination", "").strip()
         if comb:
             return int(comb)

@@ -104,7 +104,13 @@ class Combination:
 
     @property
     def label(self) -> str:
-        """Short label for figures, e.g. ``"L2 W0 D"`` (levels 0/1/2, D = device)."""
+        """Short label for figures, e.g. ``"L2 W0 D"`` (levels 0/1/2, D = device).
+
+        Returns
+        -------
+        str
+            ``"L<leg level> W<weight level>"``, ``" D"`` appended with the device.
+        """
         d = " D" if self.distraction == "included" else ""
         return f"L{LEVELS.index(self.leg_length)} W{LEVELS.index(self.weight)}{d}"
 

@@ -140,12 +140,38 @@ def _draw(rng: np.random.Generator, pair: tuple[float, float]) -> float:
 
 
 def split_asymmetry(mean: float, asym_pct: float) -> tuple[float, float]:
-    """(non-dominant, dominant) with eq. 3.29 asymmetry exactly ``asym_pct``."""
+    """(non-dominant, dominant) values about ``mean`` with eq. 3.29 asymmetry exactly ``asym_pct``.
+
+    Parameters
+    ----------
+    mean : float
+        The mean of the two sides (any unit).
+    asym_pct : float
+        The asymmetry (%).
+
+    Returns
+    -------
+    tuple of float
+        ``mean (1 + a/200)``, ``mean (1 − a/200)``.
+    """
     return mean * (1 + asym_pct / 200.0), mean * (1 - asym_pct / 200.0)
 
 
 def to_sides(pair: tuple[float, float], dominant_side: str) -> tuple[float, float]:
-    """(non-dominant, dominant) -> (left, right)."""
+    """(non-dominant, dominant) as (left, right).
+
+    Parameters
+    ----------
+    pair : tuple of float
+        Non-dominant and dominant values.
+    dominant_side : str
+        ``"left"`` or ``"right"``.
+
+    Returns
+    -------
+    tuple of float
+        Left and right values.
+    """
     return pair if dominant_side == "right" else (pair[1], pair[0])
 
 

@@ -26,6 +26,20 @@ from .common import (
 
 
 def section_outcomes(out: GaitFiles, result: StudyResult) -> Section:
+    """The per-session outcomes: a table of means per combination, written as CSV.
+
+    Parameters
+    ----------
+    out : GaitFiles
+        Where the files go.
+    result : StudyResult
+        The study.
+
+    Returns
+    -------
+    Section
+        The section.
+    """
     sec = Section("Outcomes", id="gait-outcomes")
     sec.add(
         units_line(
@@ -106,6 +120,22 @@ def section_outcomes(out: GaitFiles, result: StudyResult) -> Section:
 
 
 def section_anova(result: StudyResult, study: SyntheticStudy) -> tuple[Section, dict[str, Any]]:
+    """Every ANOVA table like appendix C, its post-hoc comparisons and appendix C as printed.
+
+    Parameters
+    ----------
+    result : StudyResult
+        The study.
+    study : SyntheticStudy
+        The truth (which effects were built in).
+
+    Returns
+    -------
+    section : Section
+        The section.
+    summary : dict
+        Per outcome: F and p per factor, error d.f. and the significant comparisons.
+    """
     sec = Section("ANOVA and post-hoc comparisons (appendix C)", id="gait-anova")
     sec.add(
         units_line(
@@ -235,6 +265,20 @@ FIGURES = (
 
 
 def section_figures(out: GaitFiles, study_dir: Path) -> Section:
+    """Figs 4.5–4.8 from the study folder (a note for each one not drawn).
+
+    Parameters
+    ----------
+    out : GaitFiles
+        Where the files go.
+    study_dir : pathlib.Path
+        The folder :func:`passym.gait.study.run_study` wrote.
+
+    Returns
+    -------
+    Section
+        The section.
+    """
     sec = Section("Figures 4.5–4.8", id="gait-figures")
     sec.add(units_line("asymmetry eq. 3.29 in %; forces N; bars mean ± SD over sessions."))
     for name, caption in FIGURES:

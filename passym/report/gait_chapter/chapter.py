@@ -44,7 +44,20 @@ from .truth import (
 
 
 def synthetic_trial_figure(out: GaitFiles, study: SyntheticStudy) -> Markup:
-    """One synthetic trial (subject 1, combination 12: large leg length and weight)."""
+    """One synthetic trial's figure (subject 1, combination 12: large leg length and weight).
+
+    Parameters
+    ----------
+    out : GaitFiles
+        Where the PNG goes.
+    study : SyntheticStudy
+        The study.
+
+    Returns
+    -------
+    Markup
+        The embedded figure.
+    """
     from ...gait.trial import analyse_trial
     from ...plots.gait import figure_bytes, trial_figure
 

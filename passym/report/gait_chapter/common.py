@@ -81,16 +81,56 @@ class GaitFiles(ChapterFiles):
 
 
 def p_text(p: float | None) -> str:
+    """A p-value for a table: 4 decimals, 3 significant figures below 1e-4.
+
+    Parameters
+    ----------
+    p : float or None
+        The p-value.
+
+    Returns
+    -------
+    str
+        The text; "—" when there is none.
+    """
     if p is None or not math.isfinite(p):
         return "—"
     return f"{p:.4f}" if p >= 1e-4 else f"{p:.3g}"
 
 
 def printed_p(p: float) -> str:
+    """A p-value as appendix C prints it.
+
+    Parameters
+    ----------
+    p : float
+        The p-value.
+
+    Returns
+    -------
+    str
+        4 significant figures; "0" for zero.
+    """
     return "0" if p == 0 else f"{p:.4g}"
 
 
 def levels_text(effects: Effects, m: str, f: str) -> str:
+    """The built-in effect of a factor on a measure, as text.
+
+    Parameters
+    ----------
+    effects : Effects
+        The effects.
+    m : str
+        The measure.
+    f : str
+        The factor.
+
+    Returns
+    -------
+    str
+        The levels' effects in % (the subject SD for ``"subject"``).
+    """
     lv = effects.levels(m, f)
     if f == "subject":
         return f"SD {lv[0]:g} %"
@@ -100,6 +140,20 @@ def levels_text(effects: Effects, m: str, f: str) -> str:
 
 
 def verdict(expected: bool, found: bool) -> Cell:
+    """Expected against found, as a coloured table cell.
+
+    Parameters
+    ----------
+    expected : bool
+        An effect was built in.
+    found : bool
+        The ANOVA found it.
+
+    Returns
+    -------
+    Cell
+        True/false positive/negative, ``ok`` or ``bad``.
+    """
     if expected and found:
         return Cell("found (true positive)", "ok")
     if not expected and not found:
@@ -110,6 +164,22 @@ def verdict(expected: bool, found: bool) -> Cell:
 
 
 def true_level(effects: Effects, m: str, factor: str, level: str) -> float:
+    """The built-in effect of one level of a factor on a measure.
+
+    Parameters
+    ----------
+    effects : Effects
+        The effects.
+    m : str
+        The measure.
+    factor, level : str
+        The factor and its level.
+
+    Returns
+    -------
+    float
+        The effect (% asymmetry).
+    """
     lv = effects.levels(m, factor)
     if factor == "distraction":
         return lv[1] if level == "included" else lv[0]

@@ -17,6 +17,18 @@ from .common import (
 
 
 def section_built_in(study: SyntheticStudy) -> Section:
+    """The effects and the population built into the synthetic study.
+
+    Parameters
+    ----------
+    study : SyntheticStudy
+        The study and its truth.
+
+    Returns
+    -------
+    Section
+        The section.
+    """
     eff, pop = study.effects, study.population
     sec = Section("What was built in", id="gait-truth")
     sec.add(
@@ -125,6 +137,18 @@ def section_built_in(study: SyntheticStudy) -> Section:
 
 
 def section_protocol(study: SyntheticStudy) -> Section:
+    """The Table 4.1 combinations and each subject's randomised session order.
+
+    Parameters
+    ----------
+    study : SyntheticStudy
+        The study.
+
+    Returns
+    -------
+    Section
+        The section.
+    """
     sec = Section("Protocol (Table 4.1)", id="gait-protocol")
     sec.add(
         para(

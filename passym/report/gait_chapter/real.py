@@ -23,6 +23,22 @@ REAL_PARAMS = (
 
 
 def section_real(out: GaitFiles, path: Path) -> tuple[Section, dict[str, Any]]:
+    """One real treadmill trial analysed (a note when the file is absent).
+
+    Parameters
+    ----------
+    out : GaitFiles
+        Where the files go.
+    path : pathlib.Path
+        The C3D file.
+
+    Returns
+    -------
+    section : Section
+        The section.
+    summary : dict
+        The file, window, events, per-side summary and percent asymmetries (or why not).
+    """
     sec = Section("A real treadmill trial", id="gait-real")
     if not path.is_file():
         sec.add(

@@ -85,6 +85,24 @@ def truth_vs_recovered(
 def section_truth(
     out: GaitFiles, rows: list[dict[str, Any]], study: SyntheticStudy
 ) -> tuple[Section, dict[str, Any]]:
+    """Built-in against recovered effects, with a verdict per measure and factor.
+
+    Parameters
+    ----------
+    out : GaitFiles
+        Where the files go.
+    rows : list of dict
+        :func:`truth_vs_recovered`.
+    study : SyntheticStudy
+        The truth.
+
+    Returns
+    -------
+    section : Section
+        The section.
+    counts : dict
+        How many verdicts of each kind.
+    """
     sec = Section("Truth vs recovered", id="gait-truth-vs-recovered")
     sec.add(
         units_line(
@@ -178,6 +196,24 @@ def section_truth(
 def section_accuracy(
     out: GaitFiles, result: StudyResult, study: SyntheticStudy
 ) -> tuple[Section, dict[str, Any]]:
+    """The trial analysis's error against the generated steps, per measure.
+
+    Parameters
+    ----------
+    out : GaitFiles
+        Where the files go.
+    result : StudyResult
+        The study.
+    study : SyntheticStudy
+        The truth (realised asymmetries per session).
+
+    Returns
+    -------
+    section : Section
+        The section.
+    accuracy : dict
+        Per measure: the error of the recovered asymmetry (percentage points).
+    """
     sec = Section("Trial analysis against the generated steps", id="gait-accuracy")
     sec.add(units_line("asymmetry in % (eq. 3.29)."))
     t = result.outcomes.reset_index(drop=True)
