@@ -1,4 +1,5 @@
 from .c3d import read_trial as read_trial
+from .contacts import PlateStatus as PlateStatus
 from .manifest import ManifestRow as ManifestRow
 from .manifest import read_manifest as read_manifest
 from .markers import MarkerMap as MarkerMap

@@ -18,6 +18,7 @@ Sides
 
 from __future__ import annotations
 
+import enum
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -156,8 +157,16 @@ def detect_contacts(
     return out
 
 
-def plate_status(force: np.ndarray, on: float = 50.0) -> tuple[str, str]:
-    """``("dead" | "unloaded" | "ok", reason)`` from a plate's raw lab-frame force.
+class PlateStatus(enum.StrEnum):
+    """Whether a plate can give contacts: ``"ok"``, ``"unloaded"`` or ``"dead"`` (ignored)."""
+
+    OK = "ok"
+    UNLOADED = "unloaded"
+    DEAD = "dead"
+
+
+def plate_status(force: np.ndarray, on: float = 50.0) -> tuple[PlateStatus, str]:
+    """The :class:`PlateStatus` of a plate from its raw lab-frame force, and why.
 
     Parameters
     ----------
@@ -168,20 +177,23 @@ def plate_status(force: np.ndarray, on: float = 50.0) -> tuple[str, str]:
 
     Returns
     -------
-    status : str
-        ``"dead"`` (no or flat signal), ``"unloaded"`` or ``"ok"``.
+    status : PlateStatus
+        ``DEAD`` (no or flat signal), ``UNLOADED`` or ``OK``.
     reason : str
         Why, for a status other than ``"ok"`` (else ``""``).
     """
     if force.size == 0 or not np.isfinite(force).any():
-        return "dead", "no force samples"
+        return PlateStatus.DEAD, "no force samples"
     fz = force[:, 2]
     ptp = float(np.nanmax(fz) - np.nanmin(fz))
     if ptp < 1.0 or np.all(np.nanstd(force, axis=0) < 0.05):
-        return "dead", f"vertical force is flat (peak-to-peak {ptp:.2g} N)"
+        return PlateStatus.DEAD, f"vertical force is flat (peak-to-peak {ptp:.2g} N)"
     if np.nanmax(fz) <= on:
-        return "unloaded", f"vertical force never exceeds {on:g} N (max {np.nanmax(fz):.0f} N)"
-    return "ok", ""
+        return (
+            PlateStatus.UNLOADED,
+            f"vertical force never exceeds {on:g} N (max {np.nanmax(fz):.0f} N)",
+        )
+    return PlateStatus.OK, ""
 
 
 # --------------------------------------------------------------------------- kinematics helpers

@@ -16,6 +16,7 @@ import numpy as np
 
 from ..core.errors import InputError
 from .c3d import C3DTrial, ForcePlate
+from .contacts import PlateStatus
 from .events import SIDES, Contact, assign_sides, detect_contacts, plate_status, sample_at
 from .flags import Flags
 from .markers import MarkerMap, lowpass
@@ -87,7 +88,7 @@ def process_plates(
             "notes": list(pl.notes),
         }
         plates_out.append(info)
-        if status == "dead":
+        if status == PlateStatus.DEAD:
             flags("dead_plate", f"{pl.name}: {why}; plate ignored")
             continue
         f_s, _ = lowpass(pl.force, trial.analog_rate, settings.force_cutoff, settings.filter_order)
@@ -104,7 +105,7 @@ def process_plates(
                 )
         plate_forces[pl.index] = f_s
         info["peak_vertical"] = round(float(np.nanmax(f_s[:, 2])), 2)
-        if status == "unloaded":
+        if status == PlateStatus.UNLOADED:
             info["notes"].append(why)
             continue
         cs = detect_contacts(

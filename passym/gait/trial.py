@@ -28,6 +28,7 @@ given in elapsed time from the first frame: ``"last 30 s"``, ``"first 10 s"``,
 
 from __future__ import annotations
 
+import enum
 import math
 import os
 from dataclasses import dataclass, field
@@ -336,6 +337,8 @@ def _file_events(tr: C3DTrial, ev: EventSet) -> dict[str, Any] | None:
 
 
 def _clean_json(x: Any) -> Any:
+    if isinstance(x, enum.Enum):
+        return x.value
     if isinstance(x, dict):
         return {str(k): _clean_json(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
