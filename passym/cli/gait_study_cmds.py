@@ -30,35 +30,25 @@ def protocol_cmd(
     json_out: bool = typer.Option(False, "--json", help="Print JSON."),
 ) -> None:
     """Session plan of Table 4.1: sessions 1, 2 and 14 fixed, 3-13 randomised per subject."""
-    from ..gait.protocol import plan_csv, plan_frame, session_plan
+    from ..gait.protocol import plan, plan_csv
 
     if subjects < 1:
         raise InputError("--subjects", "", f"must be 1 or more, got {subjects}")
     if seed < 0:
         raise InputError("--seed", "", f"must be 0 or more, got {seed}")
-    plan = session_plan(subjects, seed)
-    frame = plan_frame(plan)
+    result = plan(subjects, seed)
     if out is not None:
         from ..core.files import write_atomic
 
-        write_atomic(out, plan_csv(plan))
+        write_atomic(out, plan_csv(list(result.sessions)))
     if json_out:
-        orders = {
-            str(s): [int(c) for c in frame[frame.subject == s].combination]
-            for s in frame.subject.unique()
-        }
+        # "out" after subjects and seed, as the command has always printed it
         print_json(
-            {
-                "subjects": subjects,
-                "seed": seed,
-                "out": None if out is None else str(out),
-                "orders": orders,
-                "sessions": frame.drop(columns=["file", "dominant_side", "body_mass"]).to_dict(
-                    "records"
-                ),
-            }
+            {"subjects": subjects, "seed": seed, "out": None if out is None else str(out)}
+            | result.to_dict()
         )
         return
+    frame = result.to_frame()
     table = Table(title=f"Session plan (Table 4.1), seed {seed}: combination of each session")
     table.add_column("subject", justify="right")
     for k in range(1, 15):

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Literal, cast
+from typing import TYPE_CHECKING, Literal, cast
 
 import typer
 from rich.table import Table
@@ -95,15 +95,6 @@ def posthoc_table(ph: Posthoc) -> Table:
     return table
 
 
-def posthoc_json(results: list[Posthoc]) -> dict[str, Any]:
-    return {
-        "posthoc": [row for ph in results for row in ph.rows()],
-        "marginal_means": [
-            {"factors": "*".join(ph.factors), **m.to_dict()} for ph in results for m in ph.means
-        ],
-    }
-
-
 @stats_app.command("anova")
 @handle_errors
 def anova_cmd(
@@ -143,8 +134,8 @@ def anova_cmd(
     """N-way ANOVA over categorical factors (MATLAB anovan's table) and Tukey–Kramer post hoc.
 
     Post-hoc comparisons use the fitted model's error term (MSE and error d.f.)."""
-    from ..stats.anova import MODELS, anova
-    from ..stats.posthoc import tukey_kramer
+    from ..stats.analysis import anova_with_posthoc
+    from ..stats.anova import MODELS
 
     if model not in MODELS:
         raise InputError("--model", "", f"must be one of {', '.join(MODELS)}, got {model!r}")
@@ -154,28 +145,20 @@ def anova_cmd(
         raise InputError("--alpha", "", f"must be between 0 and 1, got {alpha}")
     names = _names(factors) + _names(more)
     frame = read_table(data)
-    result = anova(
+    study = anova_with_posthoc(
         frame,
         response,
         names,
         model=cast(Literal["linear", "interaction"], model),  # checked above
         sstype=cast(Literal[1, 2, 3], sstype),  # checked above
+        posthoc=posthoc or [],
+        alpha=alpha,
         source=str(data),
     )
-    groups = [
-        [g.strip() for g in item.replace("*", ",").split(",") if g.strip()]
-        for item in (posthoc or [])
-    ]
-    for g in groups:
-        for f in g:
-            if f not in result.factors:
-                raise InputError(
-                    "--posthoc", f, f"is not one of the factors ({', '.join(result.factors)})"
-                )
-    comparisons = [tukey_kramer(result, g, alpha=alpha) for g in groups if g]
     if json_out:
-        print_json({"file": str(data), **result.to_dict(), **posthoc_json(comparisons)})
+        print_json({"file": str(data), **study.to_dict()})
         return
+    result = study.anova
     console.print(anova_table(result, f"Analysis of Variance: {response}"))
-    for ph in comparisons:
+    for ph in study.posthocs:
         console.print(posthoc_table(ph))

@@ -8,6 +8,8 @@ from .outcomes import MEASURES as MEASURES
 from .protocol import TABLE_4_1 as TABLE_4_1
 from .protocol import Combination as Combination
 from .protocol import Session as Session
+from .protocol import SessionPlan as SessionPlan
+from .protocol import plan as plan
 from .protocol import session_plan as session_plan
 from .protocol import write_plan as write_plan
 from .recording import C3DTrial as C3DTrial

@@ -19,11 +19,14 @@ import hashlib
 import io
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import pandas as pd
+from typing_extensions import override
 
 from ..core.errors import InputError
 from ..core.files import write_atomic
+from ..core.results import Result
 
 #: The three settings of each physical parameter, in order.
 LEVELS: tuple[str, ...] = ("none", "small", "large")
@@ -358,3 +361,75 @@ def write_plan(path: str | Path, subjects: int, seed: int) -> Path:
         The path written.
     """
     return write_atomic(path, plan_csv(session_plan(subjects, seed)))
+
+
+@dataclass(frozen=True, repr=False)
+class SessionPlan(Result):
+    """The plan of a study: every subject's 14 sessions (:func:`session_plan`).
+
+    Attributes
+    ----------
+    subjects : int
+        Number of subjects.
+    seed : int
+        Randomisation seed.
+    sessions : tuple of Session
+        By subject then session number.
+    """
+
+    subjects: int
+    seed: int
+    sessions: tuple[Session, ...]
+
+    def to_frame(self) -> pd.DataFrame:
+        """The plan as a table (:func:`plan_frame`).
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per session, columns :data:`PLAN_COLUMNS`.
+        """
+        return plan_frame(list(self.sessions))
+
+    @override
+    def to_dict(self) -> dict[str, Any]:
+        """``subjects``, ``seed``, each subject's combination ``orders`` and the ``sessions``.
+
+        Returns
+        -------
+        dict of str to Any
+            JSON-ready; ``sessions`` has the :data:`SETTING_COLUMNS` of every session.
+        """
+        frame = self.to_frame()
+        orders = {
+            str(s): [int(c) for c in frame[frame.subject == s].combination]
+            for s in frame.subject.unique()
+        }
+        return {
+            "subjects": self.subjects,
+            "seed": self.seed,
+            "orders": orders,
+            "sessions": frame[list(SETTING_COLUMNS)].to_dict("records"),
+        }
+
+    @override
+    def summary(self) -> dict[str, Any]:
+        return {"subjects": self.subjects, "seed": self.seed, "sessions": len(self.sessions)}
+
+
+def plan(subjects: int, seed: int) -> SessionPlan:
+    """The :class:`SessionPlan` of subjects ``1..subjects`` under ``seed``.
+
+    Parameters
+    ----------
+    subjects : int
+        Number of subjects (≥ 1).
+    seed : int
+        Randomisation seed (≥ 0), see :func:`session_order`.
+
+    Returns
+    -------
+    SessionPlan
+        The sessions, as :func:`session_plan` orders them.
+    """
+    return SessionPlan(subjects, seed, tuple(session_plan(subjects, seed)))

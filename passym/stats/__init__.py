@@ -2,7 +2,9 @@
 
 * :func:`anova` — N-way ANOVA over categorical factors (→ :class:`Anova`, rows :class:`AnovaRow`);
 * :func:`tukey_kramer` — post-hoc pairwise comparisons on the fitted model (→ :class:`Posthoc`,
-  with :class:`Comparison` and :class:`MarginalMean` records).
+  with :class:`Comparison` and :class:`MarginalMean` records);
+* :func:`anova_with_posthoc` — both at once, as ``passym stats anova`` reports them
+  (→ :class:`AnovaWithPosthoc`).
 """
 
 import lazy_loader

@@ -1,3 +1,5 @@
+from .analysis import AnovaWithPosthoc as AnovaWithPosthoc
+from .analysis import anova_with_posthoc as anova_with_posthoc
 from .anova import Anova as Anova
 from .anova import AnovaRow as AnovaRow
 from .anova import anova as anova
