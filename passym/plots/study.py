@@ -1,7 +1,8 @@
 """Figures of the walking study (thesis Figs 4.5–4.8).
 
-Each function takes the per-session outcomes table of :func:`passym.gait.study.run_study`
-(columns ``leg_length``, ``weight``, ``distraction``, ``<measure>_asym``, ...), builds a
+Each function takes ``table``, the per-session outcomes of
+:func:`passym.gait.study.run_study` (columns ``leg_length``, ``weight``, ``distraction`` and
+``<measure>_asym`` in %, ...), and optionally an empty ``fig`` to draw on; it builds a
 :class:`~matplotlib.figure.Figure` on the Agg canvas (never pyplot) and returns it. Bars are
 means over sessions with ±1 standard deviation error bars; asymmetries are eq. 3.29 in
 percent, positive when the non-dominant side's value is larger.
@@ -18,16 +19,11 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from ..core.files import write_atomic
+from ..gait.outcomes import MEASURES
+from ..gait.protocol import LEVELS
 from .chains import new_figure, to_png
 
-_LEVELS = ("none", "small", "large")
-_MEASURE_LABELS = {
-    "step_length": "step length",
-    "step_time": "step time",
-    "vertical": "vertical force",
-    "push_off": "push-off force",
-    "braking": "braking force",
-}
+_MEASURE_LABELS = {m: label for m, (_, label) in MEASURES.items()}
 _DEVICE_COLOR = {"none": "0.55", "included": "C1"}
 
 
@@ -37,13 +33,13 @@ def _settings(table: pd.DataFrame) -> list[tuple[str, str, str]]:
         tuple(str(v) for v in k)
         for k in table[["leg_length", "weight", "distraction"]].itertuples(index=False)
     }
-    order = [(lg, w, d) for lg in _LEVELS for w in _LEVELS for d in ("none", "included")]
+    order = [(lg, w, d) for lg in LEVELS for w in LEVELS for d in ("none", "included")]
     return [s for s in order if s in present]
 
 
 def _label(setting: tuple[str, str, str]) -> str:
     lg, w, d = setting
-    return f"L{_LEVELS.index(lg)} W{_LEVELS.index(w)}" + (" D" if d == "included" else "")
+    return f"L{LEVELS.index(lg)} W{LEVELS.index(w)}" + (" D" if d == "included" else "")
 
 
 def _select(table: pd.DataFrame, setting: tuple[str, str, str]) -> pd.DataFrame:
@@ -74,13 +70,12 @@ def combination_bars(
     Parameters
     ----------
     table : pandas.DataFrame
-        Per-session outcomes of :func:`passym.gait.study.run_study`: columns
-        ``leg_length``, ``weight``, ``distraction`` and ``<measure>_asym`` (%).
+        The outcomes (module docstring).
     measures : sequence of str, optional
         Measures to show (``step_length``, ``step_time``, ``vertical``, ``push_off``,
         ``braking``); default every one with an ``_asym`` column in ``table``.
     fig : matplotlib.figure.Figure, optional
-        Empty figure to draw on; by default a new one.
+        Empty figure to draw on (default a new one).
 
     Returns
     -------
@@ -135,12 +130,11 @@ def distraction_bars(
     Parameters
     ----------
     table : pandas.DataFrame
-        Per-session outcomes of :func:`passym.gait.study.run_study`: columns
-        ``leg_length``, ``weight``, ``distraction`` and ``<measure>_asym`` (%).
+        The outcomes (module docstring).
     measures : sequence of str, optional
         Measures to show, one panel each.
     fig : matplotlib.figure.Figure, optional
-        Empty figure to draw on; by default a new one.
+        Empty figure to draw on (default a new one).
 
     Returns
     -------
@@ -149,8 +143,8 @@ def distraction_bars(
     """
     pairs = [
         (lg, w)
-        for lg in _LEVELS
-        for w in _LEVELS
+        for lg in LEVELS
+        for w in LEVELS
         if len(_select(table, (lg, w, "none"))) and len(_select(table, (lg, w, "included")))
     ]
     fig = fig or new_figure(4.2 * len(measures) + 1.0, 3.8)
@@ -172,7 +166,7 @@ def distraction_bars(
                 label="conscious" if device == "none" else "distracted",
             )
         ax.axhline(0.0, color="k", linewidth=0.8)
-        ax.set_xticks(x, [f"L{_LEVELS.index(lg)} W{_LEVELS.index(w)}" for lg, w in pairs])
+        ax.set_xticks(x, [f"L{LEVELS.index(lg)} W{LEVELS.index(w)}" for lg, w in pairs])
         ax.set_ylabel("asymmetry (%)")
         ax.set_title(_MEASURE_LABELS.get(m, m), fontsize="small")
         ax.grid(True, axis="y", alpha=0.3)
@@ -193,12 +187,11 @@ def leg_weight_3d(
     Parameters
     ----------
     table : pandas.DataFrame
-        Per-session outcomes of :func:`passym.gait.study.run_study`: columns
-        ``leg_length``, ``weight``, ``distraction`` and ``<measure>_asym`` (%).
+        The outcomes (module docstring).
     measures : sequence of str, optional
         Measures to show, one 3-D panel each.
     fig : matplotlib.figure.Figure, optional
-        Empty figure to draw on; by default a new one.
+        Empty figure to draw on (default a new one).
 
     Returns
     -------
@@ -210,8 +203,8 @@ def leg_weight_3d(
     for k, m in enumerate(measures):
         ax = fig.add_subplot(1, len(measures), k + 1, projection="3d")
         xs, ys, zs = [], [], []
-        for i, lg in enumerate(_LEVELS):
-            for j, w in enumerate(_LEVELS):
+        for i, lg in enumerate(LEVELS):
+            for j, w in enumerate(LEVELS):
                 sel = conscious[
                     (conscious["leg_length"].astype(str) == lg)
                     & (conscious["weight"].astype(str) == w)
@@ -264,13 +257,12 @@ def force_curves(
     Parameters
     ----------
     table : pandas.DataFrame
-        Per-session outcomes of :func:`passym.gait.study.run_study`: columns
-        ``leg_length``, ``weight``, ``distraction`` and ``<measure>_asym`` (%).
+        The outcomes (module docstring).
     curves : mapping of int to mapping of str to numpy.ndarray
         ``curves[i][side]``: vertical force (N), shape (k,), of the session in row position
         ``i`` of ``table`` on side ``"nondominant"`` or ``"dominant"``.
     fig : matplotlib.figure.Figure, optional
-        Empty figure to draw on; by default a new one.
+        Empty figure to draw on (default a new one).
 
     Returns
     -------
