@@ -422,10 +422,8 @@ def plan(subjects: int, seed: int) -> SessionPlan:
 
     Parameters
     ----------
-    subjects : int
-        Number of subjects (≥ 1).
-    seed : int
-        Randomisation seed (≥ 0), see :func:`session_order`.
+    subjects, seed : int
+        As :func:`session_plan`.
 
     Returns
     -------

@@ -235,10 +235,8 @@ class Effects:
 
         Parameters
         ----------
-        measure : str
-            A measure of :data:`passym.gait.study.MEASURES`.
-        factor : str
-            One of :data:`FACTORS`.
+        measure, factor : str
+            As :meth:`levels`.
 
         Returns
         -------

@@ -24,6 +24,7 @@ All values SI (m, s, N, kg) except asymmetries (%).
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from dataclasses import asdict, dataclass, field
@@ -115,23 +116,6 @@ class SyntheticStudy(Result):
     subjects: tuple[SubjectTruth, ...]
     sessions: pd.DataFrame = field(repr=False)
     files: tuple[Path, ...] = field(repr=False, default=())
-
-    def expected(self, measure: str, factor: str) -> bool:
-        """Whether the ANOVA *should* find ``factor`` for ``measure`` (an effect built in).
-
-        Parameters
-        ----------
-        measure : str
-            A measure of :data:`passym.gait.study.MEASURES`.
-        factor : str
-            One of :data:`FACTORS`.
-
-        Returns
-        -------
-        bool
-            :meth:`Effects.built_in` of the study's effects.
-        """
-        return self.effects.built_in(measure, factor)
 
     def to_dict(self) -> dict[str, Any]:
         """The truth as a JSON-ready mapping (what ``truth.json`` holds).
@@ -326,16 +310,6 @@ def write_synthetic_study(
         sessions,
     )
     truth_file = write_atomic(out / "truth.json", json.dumps(result.to_dict(), indent=2) + "\n")
-    return SyntheticStudy(
-        out,
-        manifest,
-        truth_file,
-        seed,
-        window,
-        float(duration),
-        effects,
-        population,
-        people,
-        sessions,
-        tuple(written) + (manifest, sess_csv, truth_file),
+    return dataclasses.replace(
+        result, truth_file=truth_file, files=(*written, manifest, sess_csv, truth_file)
     )

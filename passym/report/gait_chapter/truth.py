@@ -53,7 +53,7 @@ def truth_vs_recovered(
     for m in MEASURE_NAMES:
         a = result.anovas.get(f"{m}_asym")
         for f in FACTORS:
-            expected = study.expected(m, f)
+            expected = study.effects.built_in(m, f)
             r = None
             if a is not None and f in result.factors:
                 r = a.row(f)
