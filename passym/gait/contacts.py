@@ -83,13 +83,7 @@ class Contact:
 
     @property
     def complete(self) -> bool:
-        """Whether the contact has both its heel strike and its toe-off.
-
-        Returns
-        -------
-        bool
-            True when neither time is None.
-        """
+        """Whether the contact has both its heel strike and its toe-off."""
         return self.heel_strike is not None and self.toe_off is not None
 
 

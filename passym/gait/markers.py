@@ -312,13 +312,7 @@ class Gap:
 
     @property
     def length(self) -> int:
-        """Number of missing frames.
-
-        Returns
-        -------
-        int
-            ``stop - start``.
-        """
+        """Number of missing frames."""
         return self.stop - self.start
 
 

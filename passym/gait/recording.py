@@ -80,13 +80,7 @@ class ForcePlate:
 
     @property
     def name(self) -> str:
-        """Plate name as in the file.
-
-        Returns
-        -------
-        str
-            ``"FP<index>"``.
-        """
+        """Plate name as in the file."""
         return f"FP{self.index}"
 
     @property
@@ -208,35 +202,17 @@ class C3DTrial:
 
     @property
     def t0(self) -> float:
-        """Time of the first point frame on the file's clock (s): first_frame / rate.
-
-        Returns
-        -------
-        float
-            ``first_frame / point_rate`` (s).
-        """
+        """Time of the first point frame on the file's clock (s): first_frame / rate."""
         return self.first_frame / self.point_rate
 
     @property
     def n_frames(self) -> int:
-        """Number of point frames.
-
-        Returns
-        -------
-        int
-            ``markers.shape[0]``.
-        """
+        """Number of point frames."""
         return int(self.markers.shape[0])
 
     @property
     def duration(self) -> float:
-        """Recorded span (s): number of point frames / point rate.
-
-        Returns
-        -------
-        float
-            ``n_frames / point_rate`` (s).
-        """
+        """Recorded span (s): number of point frames / point rate."""
         return self.n_frames / self.point_rate
 
     def point_times(self) -> NDArray[np.float64]:

@@ -137,46 +137,22 @@ class Anova(Result):
 
     @property
     def error(self) -> AnovaRow:
-        """The ``Error`` (residual) row.
-
-        Returns
-        -------
-        AnovaRow
-            The second-last row.
-        """
+        """The ``Error`` (residual) row."""
         return self.rows[-2]
 
     @property
     def total(self) -> AnovaRow:
-        """The ``Total`` (corrected total) row.
-
-        Returns
-        -------
-        AnovaRow
-            The last row.
-        """
+        """The ``Total`` (corrected total) row."""
         return self.rows[-1]
 
     @property
     def mse(self) -> float:
-        """Error mean square (the residual variance estimate).
-
-        Returns
-        -------
-        float
-            ``Error`` row's mean square (response unit squared).
-        """
+        """Error mean square, the residual variance estimate (response unit squared)."""
         return float(self.error.ms)  # type: ignore[arg-type]
 
     @property
     def df_error(self) -> int:
-        """Error degrees of freedom.
-
-        Returns
-        -------
-        int
-            ``Error`` row's d.f.
-        """
+        """Error degrees of freedom."""
         return int(self.error.df)
 
     def row(self, source: str) -> AnovaRow:
