@@ -29,6 +29,7 @@ import numpy as np
 import pandas as pd
 import statsmodels.formula.api as smf
 from statsmodels.stats.anova import anova_lm
+from typing_extensions import override
 
 from ..core.errors import InputError
 from ..core.results import Result
@@ -72,14 +73,9 @@ class AnovaRow(Result):
     f: float | None
     p: float | None
 
+    @override
     def to_dict(self) -> dict[str, Any]:
-        """Plain JSON-ready values; a non-finite number becomes ``None``.
-
-        Returns
-        -------
-        dict of str to Any
-            ``source``, ``ss``, ``df``, ``ms``, ``f`` and ``p``.
-        """
+        """Non-finite numbers become None."""
 
         def _clean(v: float | None) -> float | None:
             return None if v is None or not math.isfinite(v) else float(v)
@@ -191,15 +187,9 @@ class Anova(Result):
             {"Sum Sq.": float, "d.f.": int, "Mean Sq.": float, "F": float, "Prob>F": float}
         )
 
+    @override
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form of the table (the fitted model is left out).
-
-        Returns
-        -------
-        dict of str to Any
-            ``response``, ``factors``, ``model``, ``sstype``, ``nobs``, ``dropped``,
-            ``levels`` and ``table`` (the rows as :meth:`AnovaRow.to_dict`).
-        """
+        """The table and its settings; the fitted model is left out."""
         return {
             "response": self.response,
             "factors": list(self.factors),

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 from scipy.stats import studentized_range
+from typing_extensions import override
 
 from ..core.errors import InputError
 from ..core.results import Result
@@ -50,22 +51,6 @@ class MarginalMean(Result):
     se: float
     n: int
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form.
-
-        Returns
-        -------
-        dict of str to Any
-            ``group``, ``levels`` (a list), ``mean``, ``se`` and ``n``.
-        """
-        return {
-            "group": self.group,
-            "levels": list(self.levels),
-            "mean": self.mean,
-            "se": self.se,
-            "n": self.n,
-        }
-
 
 @dataclass(frozen=True, repr=False)
 class Comparison(Result):
@@ -90,23 +75,6 @@ class Comparison(Result):
     lower: float
     upper: float
     p: float
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form.
-
-        Returns
-        -------
-        dict of str to Any
-            ``group1``, ``group2``, ``diff``, ``lower``, ``upper`` and ``p``.
-        """
-        return {
-            "group1": self.group1,
-            "group2": self.group2,
-            "diff": self.diff,
-            "lower": self.lower,
-            "upper": self.upper,
-            "p": self.p,
-        }
 
 
 @dataclass(frozen=True, repr=False)
@@ -148,14 +116,9 @@ class Posthoc(Result):
     comparisons: tuple[Comparison, ...]
     method: str = "tukey-kramer"
 
+    @override
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form.
-
-        Returns
-        -------
-        dict of str to Any
-            The scalar fields, ``means`` and ``comparisons`` (as their ``to_dict``).
-        """
+        """The scalar fields, ``means`` and ``comparisons``."""
         return {
             "response": self.response,
             "factors": list(self.factors),
