@@ -18,10 +18,10 @@ Entry point: :func:`build` (a :class:`~passym.report.html.Chapter`), in
 :mod:`~passym.report.gait_chapter.chapter`; one module per group of sections.
 """
 
+from ...gait.recovery import truth_vs_recovered
 from .chapter import build
 from .common import ALPHA, REAL_TRIAL, SEED, SUBJECTS, SYNTHETIC, GaitFiles
 from .real import section_real
-from .truth import truth_vs_recovered
 
 __all__ = [
     "ALPHA",

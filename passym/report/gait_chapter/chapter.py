@@ -8,6 +8,7 @@ import time
 from pathlib import Path
 
 from ...core.files import write_atomic
+from ...gait.recovery import truth_vs_recovered
 from ...gait.study import run_study
 from ...gait.synthetic_study import (
     SyntheticStudy,
@@ -36,11 +37,7 @@ from .design import (
 from .real import (
     section_real,
 )
-from .truth import (
-    section_accuracy,
-    section_truth,
-    truth_vs_recovered,
-)
+from .truth import section_accuracy, section_truth
 
 
 def synthetic_trial_figure(out: GaitFiles, study: SyntheticStudy) -> Markup:
@@ -177,7 +174,7 @@ def build(
         sec.add(para("Notes of the study: " + "; ".join(result.notes), class_="note"))
     chapter.subsections.append(sec)
     chapter.subsections.append(section_figures(out, study_dir))
-    records = truth_vs_recovered(result, study)
+    records = truth_vs_recovered(result, study, alpha=ALPHA)
     sec, counts = section_truth(out, records, study)
     chapter.subsections.append(sec)
     sec, accuracy = section_accuracy(out, result, study)
