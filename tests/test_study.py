@@ -393,3 +393,14 @@ def test_c3d_rows_use_the_trial_analysis(tmp_path) -> None:
     assert set(curves) == {0} and curves[0]["dominant"].shape == (101,)
     # the mean stance curve peaks near the mean of the per-contact peaks
     assert curves[0]["dominant"].max() == pytest.approx(b.vertical_dominant, rel=0.1)
+
+
+def test_study_result_face(summary_study) -> None:
+    manifest, result = summary_study
+    assert result.to_frame() is result.outcomes and len(result.to_frame()) == 42
+    assert repr(result).startswith("StudyResult(sessions=42, subjects=3, outcomes=5, notes=")
+    data = result.to_dict()
+    assert json.loads(json.dumps(data))["sessions"] == 42
+    assert set(data["anova"]) == {
+        f"{m}_asym" for m in ("step_length", "step_time", "vertical", "push_off", "braking")
+    }

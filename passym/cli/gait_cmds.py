@@ -11,7 +11,7 @@ from rich.table import Table
 from ..core.errors import InputError
 from ..core.files import write_atomic
 from ..core.units import to_si
-from .app import console, gait_app, handle_errors, print_json, stats_app  # noqa: F401
+from .app import console, gait_app, handle_errors, print_json
 
 _PLOT_FORMATS = {".png": "png", ".pdf": "pdf", ".svg": "svg"}
 

@@ -1,8 +1,4 @@
-"""Statistics commands on ``stats_app``: ``passym stats anova``.
-
-The gait study commands (``passym gait protocol``, ``passym gait study``) live in
-:mod:`passym.cli.gait_study_cmds`, imported at the end of this module.
-"""
+"""Statistics commands on ``stats_app``: ``passym stats anova``."""
 
 from __future__ import annotations
 
@@ -14,7 +10,7 @@ import typer
 from rich.table import Table
 
 from ..core.errors import InputError
-from .app import console, gait_app, handle_errors, print_json, stats_app  # noqa: F401
+from .app import console, handle_errors, print_json, stats_app
 
 if TYPE_CHECKING:
     import pandas as pd
