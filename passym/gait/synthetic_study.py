@@ -38,7 +38,9 @@ from ..core.errors import InputError
 from ..core.files import write_atomic
 from ..core.results import Result
 from ..core.symmetry import asymmetry
+from .outcomes import TRIAL_PARAMETERS
 from .protocol import DISTRACTION, LEVELS, PLAN_COLUMNS, SETTING_COLUMNS, plan_frame, session_plan
+from .symmetry import STEP_KEY
 from .synthetic import SyntheticTruth, TrialTruth, write_synthetic_trial
 from .synthetic_effects import FACTORS, MEASURE_NAMES, Effects, effect_rows
 from .synthetic_subjects import Population, SubjectTruth, make_subject, split_asymmetry, to_sides
@@ -60,14 +62,8 @@ __all__ = [
 #: The part of each synthetic trial meant to be analysed (the trials last DEFAULT_DURATION s).
 DEFAULT_WINDOW = "last 6 s"
 DEFAULT_DURATION = 8.0
-#: Study measure -> (TrialTruth field, realised-step key).
-_TRUTH_FIELD = {
-    "step_length": ("step_length", "length"),
-    "step_time": ("step_time", "time"),
-    "vertical": ("peak_vertical", "peak_vertical"),
-    "push_off": ("peak_propulsive", "peak_propulsive"),
-    "braking": ("peak_braking", "peak_braking"),
-}
+#: Study measure -> (TrialTruth field, realised-step key): the trial analysis's names.
+_TRUTH_FIELD = {m: (p, STEP_KEY.get(p, p)) for m, p in TRIAL_PARAMETERS.items()}
 
 
 @dataclass(frozen=True, repr=False)
