@@ -18,7 +18,9 @@ from .tracks import MarkerTracks
 from .window import Window
 
 
-def body_mass(tr: C3DTrial, given: float | None, flags: Flags) -> tuple[float | None, str | None]:
+def resolve_body_mass(
+    tr: C3DTrial, given: float | None, flags: Flags
+) -> tuple[float | None, str | None]:
     """The body mass that normalises the forces (kg) and where it comes from.
 
     ``given`` (the caller's, e.g. ``--body-mass``) wins over the file's (flagged when they

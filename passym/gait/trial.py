@@ -24,6 +24,15 @@ Definitions (all stated again in every result under ``definitions``)
 Times are on the file's clock (first frame at ``first_frame / point_rate``); windows are
 given in elapsed time from the first frame: ``"last 30 s"``, ``"first 10 s"``,
 ``"5 s..20 s"`` or ``"all"``.
+
+:func:`analyse_trial` is a pipeline of stages, each in its own module and each returning a
+typed result; every stage adds its warnings to one :class:`~passym.gait.flags.Flags`:
+read (:func:`~passym.gait.c3d.read_trial`) → window (:func:`~passym.gait.window.trial_window`)
+→ markers (:func:`~passym.gait.tracks.process_markers`) → plates
+(:func:`~passym.gait.plate_contacts.process_plates`) → direction and environment
+(:func:`~passym.gait.detection.orient`) → events (:func:`~passym.gait.detection.detect_events`)
+→ steps and forces (:func:`~passym.gait.steps.measure_steps`) → per-side summaries and
+symmetry (:func:`~passym.gait.symmetry.summarise`); this module assembles the report.
 """
 
 from __future__ import annotations
@@ -44,8 +53,7 @@ from .events import KINDS, SIDES, EventSet, axis_name, disagreement_summary
 from .flags import Flags
 from .markers import MarkerMap, load_marker_map
 from .plate_contacts import process_plates
-from .steps import body_mass as trial_body_mass
-from .steps import check_alternation, measure_steps, walking_speed
+from .steps import check_alternation, measure_steps, resolve_body_mass, walking_speed
 from .symmetry import (
     PARAMETERS,
     STEP_KEY,
@@ -193,7 +201,7 @@ def analyse_trial(
     where = orient(trial, tracks, plates, settings, flags)
     d, env, feet = where.direction, where.environment, tracks.feet
     ev = detect_events(trial, tracks, plates, d, settings, flags)
-    mass, mass_src = trial_body_mass(trial, body_mass, flags)
+    mass, mass_src = resolve_body_mass(trial, body_mass, flags)
     steps = measure_steps(ev, plates, tracks, d, span, mass, flags)
     if not steps:
         flags("no_steps", "no steps with a heel strike in the window")
