@@ -88,8 +88,13 @@ def packages() -> list[str]:
 
 
 def modules(package: str) -> list[str]:
-    """The modules of ``passym.<package>``, in reading order."""
-    found = sorted(p.stem for p in (SRC / package).glob("*.py") if not p.stem.startswith("_"))
+    """The modules and subpackages of ``passym.<package>``, in reading order."""
+    found = sorted(
+        p.stem if p.suffix == ".py" else p.name
+        for p in (SRC / package).iterdir()
+        if not p.name.startswith("_")
+        and (p.suffix == ".py" or (p.is_dir() and (p / "__init__.py").is_file()))
+    )
     first = [m for m in ORDER.get(package, ()) if m in found]
     return first + [m for m in found if m not in first]
 
