@@ -28,8 +28,8 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from .outcomes import MEASURES
 from .protocol import LEVELS
-from .study import MEASURES
 
 #: Factors of the study, as the ANOVA names them, and the measures in order.
 FACTORS: tuple[str, ...] = ("leg_length", "weight", "distraction", "subject")
