@@ -133,7 +133,7 @@ def recovered(tmp_path_factory):
     study = write_synthetic_study(
         folder / "study", 3, seed=11, effects=RECOVERY, population=Population(left_dominant_every=3)
     )
-    result = run_study(study.manifest, folder / "out", window=study.window, figures=False)
+    result = run_study(study.manifest, folder / "out", window=study.window)
     return study, result
 
 
@@ -242,8 +242,8 @@ def test_chapter_builds_small(tmp_path) -> None:
 
 
 def test_chapter_says_when_the_real_trial_is_absent(tmp_path) -> None:
-    out = gait_chapter._Out(tmp_path, lambda _m: None)
-    sec, summary = gait_chapter._section_real(out, tmp_path / "missing.c3d")
+    out = gait_chapter.GaitFiles(tmp_path, lambda _m: None)
+    sec, summary = gait_chapter.section_real(out, tmp_path / "missing.c3d")
     assert summary == {"present": False, "path": str(tmp_path / "missing.c3d")}
     assert "was absent" in sec.render() and not out.written
 

@@ -13,8 +13,10 @@ from typer.testing import CliRunner
 
 from passym.cli.main import app
 from passym.core.errors import InputError
+from passym.core.symmetry import asymmetry as core_asymmetry
 from passym.gait.protocol import plan_frame, session_plan
-from passym.gait.study import asymmetry, outcomes_from_trial, read_manifest, run_study, to_dominance
+from passym.gait.study import outcomes_from_trial, read_manifest, run_study, to_dominance
+from passym.plots.study import write_figures
 
 runner = CliRunner()
 
@@ -64,10 +66,15 @@ def write_summary_study(folder, seed: int = 1, subjects: int = 3, left_dominant=
 def summary_study(tmp_path_factory):
     folder = tmp_path_factory.mktemp("study")
     manifest = write_summary_study(folder)
-    return manifest, run_study(manifest, folder / "out")
+    return manifest, run_study(manifest, folder / "out", figures=write_figures)
 
 
 # ----------------------------------------------------------------------------- pieces
+
+
+def asymmetry(nondominant: float, dominant: float) -> float:
+    """The study's eq. 3.29, as :func:`passym.gait.study.tabulate` calls it."""
+    return core_asymmetry(nondominant, dominant, percent=True, zero_when_equal=False)
 
 
 def test_asymmetry_is_eq_3_29_in_percent() -> None:
@@ -264,7 +271,7 @@ def test_a_refused_trial_names_its_manifest_row(tmp_path) -> None:
     manifest = write_summary_study(tmp_path, seed=2, subjects=1, left_dominant=())
     (tmp_path / "s1_session05.csv").write_text("measure,left,right,unit\nstep_length,a,1,m\n")
     with pytest.raises(InputError, match=r"manifest.csv: row 5, column file: .*s1_session05"):
-        run_study(manifest, tmp_path / "o", figures=False)
+        run_study(manifest, tmp_path / "o")
 
 
 def test_cli_study_json(tmp_path) -> None:
@@ -334,7 +341,7 @@ def test_synthetic_c3d_study(tmp_path) -> None:
     pytest.importorskip("passym.gait.trial")
     pytest.importorskip("passym.gait.synthetic")
     manifest = write_c3d_study(tmp_path)
-    result = run_study(manifest, tmp_path / "out", window="all", figures=False)
+    result = run_study(manifest, tmp_path / "out", window="all")
     sl = result.anovas["step_length_asym"]
     assert [r.df for r in sl.rows] == [2, 2, 1, 2, 34, 41]
     assert sl.row("leg_length").p < 0.01  # the built-in effect is found
@@ -386,3 +393,14 @@ def test_c3d_rows_use_the_trial_analysis(tmp_path) -> None:
     assert set(curves) == {0} and curves[0]["dominant"].shape == (101,)
     # the mean stance curve peaks near the mean of the per-contact peaks
     assert curves[0]["dominant"].max() == pytest.approx(b.vertical_dominant, rel=0.1)
+
+
+def test_study_result_face(summary_study) -> None:
+    manifest, result = summary_study
+    assert result.to_frame() is result.outcomes and len(result.to_frame()) == 42
+    assert repr(result).startswith("StudyResult(sessions=42, subjects=3, outcomes=5, notes=")
+    data = result.to_dict()
+    assert json.loads(json.dumps(data))["sessions"] == 42
+    assert set(data["anova"]) == {
+        f"{m}_asym" for m in ("step_length", "step_time", "vertical", "push_off", "braking")
+    }

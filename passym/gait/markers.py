@@ -126,7 +126,7 @@ class Settings:
     event_tolerance: float = 0.2  # s
     environment: str = "auto"
 
-    def as_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> dict[str, Any]:
         """The settings as a JSON-ready mapping, with units in the key names.
 
         Returns
@@ -312,13 +312,7 @@ class Gap:
 
     @property
     def length(self) -> int:
-        """Number of missing frames.
-
-        Returns
-        -------
-        int
-            ``stop - start``.
-        """
+        """Number of missing frames."""
         return self.stop - self.start
 
 
@@ -340,6 +334,22 @@ def nan_runs(valid: np.ndarray) -> list[tuple[int, int]]:
         return []
     d = np.diff(np.concatenate([[0], bad.astype(np.int8), [0]]))
     return list(zip(np.flatnonzero(d == 1).tolist(), np.flatnonzero(d == -1).tolist(), strict=True))
+
+
+def runs_true(mask: np.ndarray) -> list[tuple[int, int]]:
+    """``[start, stop)`` runs where ``mask`` is True.
+
+    Parameters
+    ----------
+    mask : numpy.ndarray, shape (n,)
+        Per-sample flags (cast to bool).
+
+    Returns
+    -------
+    list of tuple of int
+        ``(start, stop)`` of each run of True samples, in order.
+    """
+    return nan_runs(~np.asarray(mask, bool))
 
 
 def fill_gaps(

@@ -19,11 +19,14 @@ import hashlib
 import io
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import pandas as pd
+from typing_extensions import override
 
 from ..core.errors import InputError
 from ..core.files import write_atomic
+from ..core.results import Result
 
 #: The three settings of each physical parameter, in order.
 LEVELS: tuple[str, ...] = ("none", "small", "large")
@@ -38,7 +41,8 @@ FIXED_SESSIONS: tuple[int, ...] = (1, 2, 14)
 #: Combinations shuffled per subject into sessions 3–13.
 RANDOMISED: tuple[int, ...] = tuple(range(3, 14))
 
-PLAN_COLUMNS: tuple[str, ...] = (
+#: The plan's columns that the protocol fills in.
+SETTING_COLUMNS: tuple[str, ...] = (
     "subject",
     "session",
     "combination",
@@ -47,10 +51,9 @@ PLAN_COLUMNS: tuple[str, ...] = (
     "distraction",
     "leg_length_m",
     "weight_kg",
-    "file",
-    "dominant_side",
-    "body_mass",
 )
+#: The plan's columns: the settings, then the manifest's (left blank in a plan).
+PLAN_COLUMNS: tuple[str, ...] = (*SETTING_COLUMNS, "file", "dominant_side", "body_mass")
 
 
 @dataclass(frozen=True)
@@ -89,35 +92,17 @@ class Combination:
 
     @property
     def leg_length_m(self) -> float:
-        """Added leg length on the non-dominant side (m).
-
-        Returns
-        -------
-        float
-            Platform-shoe height (m) from :data:`LEG_LENGTH_M`.
-        """
+        """Added leg length on the non-dominant side (m), :data:`LEG_LENGTH_M`."""
         return LEG_LENGTH_M[self.leg_length]
 
     @property
     def weight_kg(self) -> float:
-        """Ankle weight on the dominant side (kg).
-
-        Returns
-        -------
-        float
-            Ankle-weight mass (kg) from :data:`WEIGHT_KG`.
-        """
+        """Ankle weight on the dominant side (kg), :data:`WEIGHT_KG`."""
         return WEIGHT_KG[self.weight]
 
     @property
     def key(self) -> tuple[str, str, str]:
-        """The settings as a tuple, for lookups such as :func:`find_combination`.
-
-        Returns
-        -------
-        tuple of str
-            ``(leg_length, weight, distraction)``.
-        """
+        """``(leg_length, weight, distraction)``, for lookups such as :func:`find_combination`."""
         return (self.leg_length, self.weight, self.distraction)
 
     @property
@@ -127,8 +112,7 @@ class Combination:
         Returns
         -------
         str
-            ``"L<leg level> W<weight level>"``, with ``" D"`` appended when the
-            distraction device is included.
+            ``"L<leg level> W<weight level>"``, ``" D"`` appended with the device.
         """
         d = " D" if self.distraction == "included" else ""
         return f"L{LEVELS.index(self.leg_length)} W{LEVELS.index(self.weight)}{d}"
@@ -377,3 +361,73 @@ def write_plan(path: str | Path, subjects: int, seed: int) -> Path:
         The path written.
     """
     return write_atomic(path, plan_csv(session_plan(subjects, seed)))
+
+
+@dataclass(frozen=True, repr=False)
+class SessionPlan(Result):
+    """The plan of a study: every subject's 14 sessions (:func:`session_plan`).
+
+    Attributes
+    ----------
+    subjects : int
+        Number of subjects.
+    seed : int
+        Randomisation seed.
+    sessions : tuple of Session
+        By subject then session number.
+    """
+
+    subjects: int
+    seed: int
+    sessions: tuple[Session, ...]
+
+    def to_frame(self) -> pd.DataFrame:
+        """The plan as a table (:func:`plan_frame`).
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per session, columns :data:`PLAN_COLUMNS`.
+        """
+        return plan_frame(list(self.sessions))
+
+    @override
+    def to_dict(self) -> dict[str, Any]:
+        """``subjects``, ``seed``, each subject's combination ``orders`` and the ``sessions``.
+
+        Returns
+        -------
+        dict of str to Any
+            JSON-ready; ``sessions`` has the :data:`SETTING_COLUMNS` of every session.
+        """
+        frame = self.to_frame()
+        orders = {
+            str(s): [int(c) for c in frame[frame.subject == s].combination]
+            for s in frame.subject.unique()
+        }
+        return {
+            "subjects": self.subjects,
+            "seed": self.seed,
+            "orders": orders,
+            "sessions": frame[list(SETTING_COLUMNS)].to_dict("records"),
+        }
+
+    @override
+    def summary(self) -> dict[str, Any]:
+        return {"subjects": self.subjects, "seed": self.seed, "sessions": len(self.sessions)}
+
+
+def plan(subjects: int, seed: int) -> SessionPlan:
+    """The :class:`SessionPlan` of subjects ``1..subjects`` under ``seed``.
+
+    Parameters
+    ----------
+    subjects, seed : int
+        As :func:`session_plan`.
+
+    Returns
+    -------
+    SessionPlan
+        The sessions, as :func:`session_plan` orders them.
+    """
+    return SessionPlan(subjects, seed, tuple(session_plan(subjects, seed)))

@@ -29,8 +29,10 @@ import numpy as np
 import pandas as pd
 import statsmodels.formula.api as smf
 from statsmodels.stats.anova import anova_lm
+from typing_extensions import override
 
 from ..core.errors import InputError
+from ..core.results import Result
 
 MODELS: tuple[str, ...] = ("linear", "interaction")
 SSTYPES: tuple[int, ...] = (1, 2, 3)
@@ -43,8 +45,8 @@ _SSTYPE_NOTE = {
 }
 
 
-@dataclass(frozen=True)
-class AnovaRow:
+@dataclass(frozen=True, repr=False)
+class AnovaRow(Result):
     """One line of the table. ``ms``, ``f`` and ``p`` are ``None`` where anovan leaves them
     blank (``f`` and ``p`` on Error, all three on Total).
 
@@ -71,14 +73,9 @@ class AnovaRow:
     f: float | None
     p: float | None
 
-    def as_dict(self) -> dict[str, Any]:
-        """Plain JSON-ready values; a non-finite number becomes ``None``.
-
-        Returns
-        -------
-        dict of str to Any
-            ``source``, ``ss``, ``df``, ``ms``, ``f`` and ``p``.
-        """
+    @override
+    def to_dict(self) -> dict[str, Any]:
+        """Non-finite numbers become None."""
 
         def _clean(v: float | None) -> float | None:
             return None if v is None or not math.isfinite(v) else float(v)
@@ -93,8 +90,8 @@ class AnovaRow:
         }
 
 
-@dataclass(frozen=True)
-class Anova:
+@dataclass(frozen=True, repr=False)
+class Anova(Result):
     """An N-way ANOVA table and the fitted model behind it.
 
     Attributes
@@ -136,46 +133,22 @@ class Anova:
 
     @property
     def error(self) -> AnovaRow:
-        """The ``Error`` (residual) row.
-
-        Returns
-        -------
-        AnovaRow
-            The second-last row.
-        """
+        """The ``Error`` (residual) row."""
         return self.rows[-2]
 
     @property
     def total(self) -> AnovaRow:
-        """The ``Total`` (corrected total) row.
-
-        Returns
-        -------
-        AnovaRow
-            The last row.
-        """
+        """The ``Total`` (corrected total) row."""
         return self.rows[-1]
 
     @property
     def mse(self) -> float:
-        """Error mean square (the residual variance estimate).
-
-        Returns
-        -------
-        float
-            ``Error`` row's mean square (response unit squared).
-        """
+        """Error mean square, the residual variance estimate (response unit squared)."""
         return float(self.error.ms)  # type: ignore[arg-type]
 
     @property
     def df_error(self) -> int:
-        """Error degrees of freedom.
-
-        Returns
-        -------
-        int
-            ``Error`` row's d.f.
-        """
+        """Error degrees of freedom."""
         return int(self.error.df)
 
     def row(self, source: str) -> AnovaRow:
@@ -214,15 +187,9 @@ class Anova:
             {"Sum Sq.": float, "d.f.": int, "Mean Sq.": float, "F": float, "Prob>F": float}
         )
 
-    def as_dict(self) -> dict[str, Any]:
-        """JSON-ready form of the table (the fitted model is left out).
-
-        Returns
-        -------
-        dict of str to Any
-            ``response``, ``factors``, ``model``, ``sstype``, ``nobs``, ``dropped``,
-            ``levels`` and ``table`` (the rows as :meth:`AnovaRow.as_dict`).
-        """
+    @override
+    def to_dict(self) -> dict[str, Any]:
+        """The table and its settings; the fitted model is left out."""
         return {
             "response": self.response,
             "factors": list(self.factors),
@@ -231,7 +198,7 @@ class Anova:
             "nobs": self.nobs,
             "dropped": self.dropped,
             "levels": {k: list(v) for k, v in self.levels.items()},
-            "table": [r.as_dict() for r in self.rows],
+            "table": [r.to_dict() for r in self.rows],
         }
 
     def format(self, title: str = "Analysis of Variance") -> str:
