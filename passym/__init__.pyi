@@ -8,5 +8,3 @@ from . import walkers as walkers
 
 __version__: str
 __all__: list[str]
-from . import gait as gait
-from . import stats as stats

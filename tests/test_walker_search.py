@@ -13,6 +13,7 @@
 
 from __future__ import annotations
 
+import importlib
 import json
 import os
 import signal
@@ -525,9 +526,11 @@ OLD_SYMMETRIZE_NAMES = (
 
 
 def test_every_public_name_resolves_at_its_old_address():
-    import passym.walkers.search as search
-    import passym.walkers.space as space
-    import passym.walkers.symmetrize as symmetrize
+    # the modules themselves: `import passym.walkers.symmetrize as m` would give the function
+    # that passym.walkers exports under the module's name
+    search = importlib.import_module("passym.walkers.search")
+    space = importlib.import_module("passym.walkers.space")
+    symmetrize = importlib.import_module("passym.walkers.symmetrize")
 
     for mod, old in ((search, OLD_SEARCH_NAMES), (symmetrize, OLD_SYMMETRIZE_NAMES)):
         assert set(old) <= set(mod.__all__)
