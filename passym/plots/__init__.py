@@ -1,25 +1,15 @@
 """Figures for passym results (matplotlib, Agg backend, no pyplot global state).
 
-Every function builds and returns a :class:`matplotlib.figure.Figure`; nothing is shown on
-screen. :func:`to_png` renders a figure to PNG bytes for files and HTML reports.
+Every figure function builds and returns a :class:`matplotlib.figure.Figure`; nothing is
+shown on screen; :func:`to_png` renders one to PNG bytes (for files, HTML reports and
+``IPython.display.Image``). One module per capability: :mod:`~passym.plots.chains` (also
+the shared helpers ``new_figure``, ``to_png``), :mod:`~passym.plots.walkers` (angles, phase
+portraits, animations), :mod:`~passym.plots.walker_maps` (sweeps, basins, Floquet, Pareto),
+:mod:`~passym.plots.experiments`, :mod:`~passym.plots.gait` (one trial) and
+:mod:`~passym.plots.study` (a study's figures). Every function is also importable from
+``passym.plots`` itself, loaded on first use (the names are listed in ``__init__.pyi``).
 """
 
-from .chains import (
-    chain_sketch,
-    difference_figure,
-    kmc_bar_figure,
-    new_figure,
-    overlay_figure,
-    phase_portrait,
-    to_png,
-)
+import lazy_loader
 
-__all__ = [
-    "chain_sketch",
-    "difference_figure",
-    "kmc_bar_figure",
-    "new_figure",
-    "overlay_figure",
-    "phase_portrait",
-    "to_png",
-]
+__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)
