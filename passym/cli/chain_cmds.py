@@ -6,7 +6,6 @@ inside the commands that use them, so that ``passym --help`` and other commands 
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -18,6 +17,7 @@ from ..core.errors import InputError
 from ..core.files import write_atomic
 from ..core.units import to_si
 from .app import app, console, handle_errors, print_json
+from .compare_output import check_tol, kmc_table, print_verdict
 from .parse import (
     design_assignments,
     param_kind,
@@ -74,6 +74,10 @@ def kmc(
         console.print(f"  dependent: {r}", highlight=False)
 
 
+def _kmc_unit(name: str) -> str:
+    return KMC_UNITS[name[0]]
+
+
 @app.command()
 @handle_errors
 def compare(
@@ -89,8 +93,7 @@ def compare(
     from ..chains.compare import compare_chains
     from ..chains.io import load_chain
 
-    if not (tol >= 0 and math.isfinite(tol)):
-        raise InputError("--tol", "", f"must be a non-negative number, got {tol}")
+    check_tol(tol)
     ca, cb = load_chain(a), load_chain(b)
     if ca.n != cb.n:
         raise InputError(str(b), "links", f"has {cb.n} links but {a} has {ca.n}")
@@ -98,21 +101,13 @@ def compare(
     if json_out:
         print_json({"a": str(a), "b": str(b), **result.to_dict()})
     else:
-        table = Table(title=f"{ca.name or a}  vs  {cb.name or b}")
-        for col in ("KMC", "A", "B", "rel. diff", "unit"):
-            table.add_column(col)
-        for r in result.rows:
-            table.add_row(
-                r.name, f"{r.a:.6g}", f"{r.b:.6g}", f"{r.rel_diff:.3%}", KMC_UNITS[r.name[0]]
-            )
-        console.print(table)
-        for note in result.notes:
-            console.print(f"note: {note}", highlight=False)
-        verdict = "MATCHED" if result.matched else "NOT matched"
-        console.print(
-            f"{verdict}: max relative difference {result.max_rel_diff:.3%} "
+        table = kmc_table(f"{ca.name or a}  vs  {cb.name or b}", result.rows, _kmc_unit)
+        print_verdict(
+            table,
+            result.notes,
+            result.matched,
+            f"max relative difference {result.max_rel_diff:.3%} "
             f"(tol {tol:.3%}), scale {result.scale:.6g}",
-            highlight=False,
         )
     raise typer.Exit(0 if result.matched else 1)
 

@@ -8,9 +8,9 @@ from pathlib import Path
 import typer
 from rich.table import Table
 
-from ..core.errors import InputError
 from ..walkers.constants import KMC_UNITS
 from .app import console, handle_errors, print_json, walker_app
+from .compare_output import check_tol, kmc_table, print_verdict
 
 
 def _unit(name: str) -> str:
@@ -80,18 +80,13 @@ def compare(
     from ..walkers.compare import compare_walkers
     from ..walkers.io import load_walker
 
-    if not (tol >= 0 and math.isfinite(tol)):
-        raise InputError("--tol", "", f"must be a non-negative number, got {tol}")
+    check_tol(tol)
     wa, wb = load_walker(a), load_walker(b)
     result = compare_walkers(wa, wb, tol=tol, passive=not active)
     if json_out:
         print_json({"a": str(a), "b": str(b), **result.to_dict()})
     else:
-        table = Table(title=f"{wa.name or a}  vs  {wb.name or b}")
-        for col in ("KMC", "A", "B", "rel. diff", "unit"):
-            table.add_column(col)
-        for r in result.rows:
-            table.add_row(r.name, f"{r.a:.6g}", f"{r.b:.6g}", f"{r.rel_diff:.3%}", _unit(r.name))
+        table = kmc_table(f"{wa.name or a}  vs  {wb.name or b}", result.rows, _unit)
         table.add_row(
             "slope",
             f"{math.degrees(result.slope_a):.6g}",
@@ -99,13 +94,11 @@ def compare(
             f"{result.slope_rel_diff:.3%}",
             "deg",
         )
-        console.print(table)
-        for note in result.notes:
-            console.print(f"note: {note}", highlight=False)
-        verdict = "MATCHED" if result.matched else "NOT matched"
-        console.print(
-            f"{verdict}: max relative difference {result.max_rel_diff:.3%} "
+        print_verdict(
+            table,
+            result.notes,
+            result.matched,
+            f"max relative difference {result.max_rel_diff:.3%} "
             f"({result.worst}; tol {tol:.3%}), scale {result.scale:.6g}",
-            highlight=False,
         )
     raise typer.Exit(0 if result.matched else 1)
