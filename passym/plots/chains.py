@@ -89,9 +89,62 @@ def _style(k: int) -> dict[str, Any]:
     return {"linestyle": ls, "linewidth": lw, "color": f"C{k % 10}"}
 
 
-def _link_axes(fig: Figure, n: int) -> list[Axes]:
-    axes = fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0]
-    return list(axes)
+def link_panels(
+    n: int, height: float, fig: Figure | None = None, *, pad: float = 0.8
+) -> tuple[Figure, list[Axes]]:
+    """One panel per link, stacked with a shared time axis, on ``fig`` or a new figure.
+
+    Parameters
+    ----------
+    n : int
+        Number of links (panels).
+    height : float
+        Height of a new figure per panel (inches).
+    fig : matplotlib.figure.Figure, optional
+        Empty figure to draw on instead of a new 10.5-inch-wide one.
+    pad : float, optional
+        Height a new figure adds for the title and time axis (inches).
+
+    Returns
+    -------
+    tuple of (matplotlib.figure.Figure, list of matplotlib.axes.Axes)
+        The figure and its ``n`` axes, top to bottom.
+    """
+    fig = fig or new_figure(10.5, height * n + pad)
+    return fig, list(fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0])
+
+
+def finish_link_panels(
+    fig: Figure, axes: Sequence[Axes], xlabel: str, title: str, *, legend: bool = True
+) -> Figure:
+    """Label the bottom panel's time axis, add the first panel's legend (right) and the title.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure of :func:`link_panels`.
+    axes : sequence of matplotlib.axes.Axes
+        Its panels, top to bottom.
+    xlabel : str
+        Label of the shared time axis.
+    title : str
+        Figure title (none if empty).
+    legend : bool, optional
+        Whether to add the figure legend of the first panel's lines.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``fig``.
+    """
+    axes[-1].set_xlabel(xlabel)
+    if legend:
+        fig.legend(
+            *axes[0].get_legend_handles_labels(), loc="outside right upper", fontsize="small"
+        )
+    if title:
+        fig.suptitle(title)
+    return fig
 
 
 def _label(traj: object, k: int) -> str:
@@ -123,20 +176,14 @@ def overlay_figure(
     matplotlib.figure.Figure
         One panel per link, angles in degrees against time in s, legend on the right.
     """
-    n = trajectories[0].theta.shape[1]
-    fig = fig or new_figure(10.5, 2.4 * n + 0.8)
-    axes = _link_axes(fig, n)
+    fig, axes = link_panels(trajectories[0].theta.shape[1], 2.4, fig)
     for k, tr in enumerate(trajectories):
         for i, ax in enumerate(axes):
             ax.plot(tr.t, np.degrees(tr.theta[:, i]), label=_label(tr, k), **_style(k))
     for i, ax in enumerate(axes):
         ax.set_ylabel(f"θ{i + 1} (deg)")
         ax.grid(True, alpha=0.3)
-    axes[-1].set_xlabel("time (s)")
-    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside right upper", fontsize="small")
-    if title:
-        fig.suptitle(title)
-    return fig
+    return finish_link_panels(fig, axes, "time (s)", title)
 
 
 def difference_figure(
@@ -170,9 +217,7 @@ def difference_figure(
         If a run's ``theta`` has a different shape from the reference's.
     """
     ref = trajs[0]
-    n = ref.theta.shape[1]
-    fig = fig or new_figure(10.5, 2.4 * n + 0.8)
-    axes = _link_axes(fig, n)
+    fig, axes = link_panels(ref.theta.shape[1], 2.4, fig)
     for k, tr in enumerate(trajs[1:], start=1):
         if tr.theta.shape != ref.theta.shape:
             raise ValueError("difference_figure needs runs sampled at the same times")
@@ -192,10 +237,7 @@ def difference_figure(
         ax.set_ylabel(f"|Δθ{i + 1}| (rad)")
         ax.set_ylim(DIFF_FLOOR / 2, 10.0)
         ax.grid(True, which="major", alpha=0.3)
-    axes[-1].set_xlabel("time (s)")
-    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside right upper", fontsize="small")
-    fig.suptitle(title or f"difference from {_label(ref, 0)}")
-    return fig
+    return finish_link_panels(fig, axes, "time (s)", title or f"difference from {_label(ref, 0)}")
 
 
 def _link_points(

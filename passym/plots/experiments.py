@@ -15,11 +15,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
-from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from ..core.files import write_atomic
-from .chains import new_figure, to_png
+from .chains import finish_link_panels, link_panels, new_figure, to_png
 
 if TYPE_CHECKING:  # for the annotations only: nothing is imported at run time
     from ..experiments.analyse import Analysis
@@ -32,10 +31,6 @@ MODEL_STYLE: dict[str, dict[str, Any]] = {
 
 def _mstyle(key: str, k: int) -> dict[str, Any]:
     return MODEL_STYLE.get(key, {"color": f"C{4 + k}", "linestyle": "--", "linewidth": 1.4})
-
-
-def _axes(fig: Figure, n: int) -> list[Axes]:
-    return list(fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0])
 
 
 def measurement_figure(an: Analysis, title: str = "") -> Figure:
@@ -55,9 +50,7 @@ def measurement_figure(an: Analysis, title: str = "") -> Figure:
     matplotlib.figure.Figure
         One panel per link, angles in degrees against time since release in s.
     """
-    n = an.filtered.shape[1]
-    fig = new_figure(10.5, 2.5 * n + 0.9)
-    axes = _axes(fig, n)
+    fig, axes = link_panels(an.filtered.shape[1], 2.5, pad=0.9)
     t = an.t
     for i, ax in enumerate(axes):
         for j, tr in enumerate(an.aligned.trials):
@@ -90,11 +83,7 @@ def measurement_figure(an: Analysis, title: str = "") -> Figure:
             ax.plot(t, np.degrees(mod.theta[:, i]), label=mod.name, **_mstyle(key, k))
         ax.set_ylabel(f"θ{i + 1} (deg)")
         ax.grid(True, alpha=0.3)
-    axes[-1].set_xlabel("time since release (s)")
-    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside right upper", fontsize="small")
-    if title:
-        fig.suptitle(title)
-    return fig
+    return finish_link_panels(fig, axes, "time since release (s)", title)
 
 
 def error_figure(an: Analysis, title: str = "") -> Figure:
@@ -112,19 +101,14 @@ def error_figure(an: Analysis, title: str = "") -> Figure:
     matplotlib.figure.Figure
         One panel per link, errors in degrees against time since release in s.
     """
-    n = an.filtered.shape[1]
-    fig = new_figure(10.5, 2.3 * n + 0.9)
-    axes = _axes(fig, n)
+    fig, axes = link_panels(an.filtered.shape[1], 2.3, pad=0.9)
     for i, ax in enumerate(axes):
         for k, (key, mod) in enumerate(an.models.items()):
             ax.plot(an.t, np.degrees(mod.error[:, i]), label=mod.name, **_mstyle(key, k))
         ax.axhline(0.0, color="k", linewidth=0.6)
         ax.set_ylabel(f"Δθ{i + 1} (deg)")
         ax.grid(True, alpha=0.3)
-    axes[-1].set_xlabel("time since release (s)")
-    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside right upper", fontsize="small")
-    fig.suptitle(title or "measurement − model")
-    return fig
+    return finish_link_panels(fig, axes, "time since release (s)", title or "measurement − model")
 
 
 def spectrum_figure(
@@ -252,8 +236,7 @@ def tracking_error_figure(
         One panel per link, error in degrees against time in s.
     """
     n = truth.shape[1]
-    fig = new_figure(10.5, 2.0 * n + 0.9)
-    axes = _axes(fig, n)
+    fig, axes = link_panels(n, 2.0, pad=0.9)
     for i, ax in enumerate(axes):
         ax.plot(t, np.degrees(tracked[:, i] - truth[:, i]), color=f"C{i}", linewidth=0.9)
         if lost is not None and lost[:, i].any():
@@ -269,9 +252,9 @@ def tracking_error_figure(
         ax.axhline(0.0, color="k", linewidth=0.5)
         ax.set_ylabel(f"error θ{i + 1} (deg)")
         ax.grid(True, alpha=0.3)
-    axes[-1].set_xlabel("time (s)")
-    fig.suptitle(title or "tracking error (tracked − true)")
-    return fig
+    return finish_link_panels(
+        fig, axes, "time (s)", title or "tracking error (tracked − true)", legend=False
+    )
 
 
 def amplitude_bar_figure(
