@@ -337,17 +337,16 @@ def nan_runs(valid: np.ndarray) -> list[tuple[int, int]]:
 
 
 def runs_true(mask: np.ndarray) -> list[tuple[int, int]]:
-    """``[start, stop)`` runs where ``mask`` is True.
+    """``[start, stop)`` runs where ``mask`` (cast to bool) is True, in order.
 
     Parameters
     ----------
     mask : numpy.ndarray, shape (n,)
-        Per-sample flags (cast to bool).
 
     Returns
     -------
     list of tuple of int
-        ``(start, stop)`` of each run of True samples, in order.
+        The :func:`nan_runs` of ``~mask``.
     """
     return nan_runs(~np.asarray(mask, bool))
 

@@ -11,6 +11,10 @@ Randomisation is deterministic and independent of library versions: the order of
 ``s`` under seed ``S`` is a Fisher–Yates shuffle driven by SHA-256 of
 ``"passym-protocol:{S}:{s}:{i}"`` (see :func:`session_order`), so a plan can be rebuilt
 exactly years later, and adding subjects never changes the orders of the first ones.
+
+Subject numbers and counts are integers ≥ 1, seeds integers ≥ 0: :func:`session_order`,
+:func:`session_plan` and everything built on them raise
+:class:`~passym.core.errors.InputError` otherwise.
 """
 
 from __future__ import annotations
@@ -226,6 +230,11 @@ def _check_int(value: object, name: str, minimum: int) -> int:
     return value
 
 
+def _check_args(name: str, subject: object, seed: object) -> tuple[int, int]:
+    """``subject`` (named ``name`` in errors) checked ≥ 1 and ``seed`` ≥ 0."""
+    return _check_int(subject, name, 1), _check_int(seed, "seed", 0)
+
+
 def session_order(subject: int, seed: int) -> tuple[int, ...]:
     """Combination numbers of sessions 1–14 for ``subject`` (≥ 1) under ``seed`` (≥ 0).
 
@@ -237,22 +246,16 @@ def session_order(subject: int, seed: int) -> tuple[int, ...]:
     Parameters
     ----------
     subject : int
-        Subject number (≥ 1).
+        Subject number.
     seed : int
-        Randomisation seed (≥ 0).
+        Randomisation seed.
 
     Returns
     -------
     tuple of int
         14 combination numbers, one per session 1–14.
-
-    Raises
-    ------
-    InputError
-        If ``subject`` or ``seed`` is not an integer in range.
     """
-    subject = _check_int(subject, "subject", 1)
-    seed = _check_int(seed, "seed", 0)
+    subject, seed = _check_args("subject", subject, seed)
     middle = list(RANDOMISED)
     for i in range(len(middle) - 1, 0, -1):
         j = _draw(seed, subject, i, i + 1)
@@ -266,22 +269,16 @@ def session_plan(subjects: int, seed: int) -> list[Session]:
     Parameters
     ----------
     subjects : int
-        Number of subjects (≥ 1).
+        Number of subjects.
     seed : int
-        Randomisation seed (≥ 0), see :func:`session_order`.
+        Randomisation seed, see :func:`session_order`.
 
     Returns
     -------
     list of Session
         ``14 * subjects`` sessions, by subject then session number.
-
-    Raises
-    ------
-    InputError
-        If ``subjects`` or ``seed`` is not an integer in range.
     """
-    subjects = _check_int(subjects, "subjects", 1)
-    seed = _check_int(seed, "seed", 0)
+    subjects, seed = _check_args("subjects", subjects, seed)
     return [
         Session(s, k + 1, combination(c))
         for s in range(1, subjects + 1)
@@ -350,10 +347,8 @@ def write_plan(path: str | Path, subjects: int, seed: int) -> Path:
     ----------
     path : str or pathlib.Path
         Destination CSV file.
-    subjects : int
-        Number of subjects (≥ 1).
-    seed : int
-        Randomisation seed (≥ 0).
+    subjects, seed : int
+        As :func:`session_plan`.
 
     Returns
     -------
