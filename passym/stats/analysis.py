@@ -100,22 +100,12 @@ def anova_with_posthoc(
 
     Parameters
     ----------
-    data : pandas.DataFrame
-        One row per observation.
-    response : str
-        The numeric response column.
-    factors : sequence of str
-        The factor columns, in model order.
-    model : {"linear", "interaction"}, default "linear"
-        As :func:`~passym.stats.anova.anova`.
-    sstype : {1, 2, 3}, default 3
+    data, response, factors, model, sstype, source
         As :func:`~passym.stats.anova.anova`.
     posthoc : sequence of str, optional
         Post-hoc requests (see the module docstring); empty ones are skipped.
     alpha : float, default 0.05
         Family-wise level of the intervals.
-    source : str, default "data"
-        Named in error messages.
 
     Returns
     -------
