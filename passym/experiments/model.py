@@ -198,18 +198,14 @@ def compare_model(
 
     Parameters
     ----------
-    name : str
-        Label of the model.
-    t : numpy.ndarray, shape (m,)
-        Sample times (s).
+    name, t, agree_tol
+        As the attributes of :class:`ModelComparison`.
     measured : numpy.ndarray, shape (m, n)
         Measured (filtered, averaged) angles (rad).
     model : numpy.ndarray, shape (m, n)
         Model angles at the same times (rad).
     rate : float
         Sample rate (Hz), for the model's spectral peaks.
-    agree_tol : float
-        Largest |error| counted as agreement (rad).
 
     Returns
     -------

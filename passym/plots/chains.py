@@ -84,6 +84,40 @@ def to_png(fig: Figure, dpi: int = 100) -> bytes:
     return buf.getvalue()
 
 
+def axes_or_new(ax: Axes | None, width: float = 8.0, height: float = 4.5) -> Axes:
+    """``ax``, or the one axes of a new :func:`new_figure` of ``width`` × ``height`` inches.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes or None
+        The caller's axes, if any.
+    width, height : float, optional
+        Size of the new figure (inches).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes to draw on.
+    """
+    return ax if ax is not None else new_figure(width, height).add_subplot()
+
+
+def figure_of(ax: Axes) -> Figure:
+    """The figure of ``ax``: the axes of this package sit on a top-level Figure, never a SubFigure.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Axes drawn by one of the figure functions.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``ax.figure``.
+    """
+    return cast(Figure, ax.figure)
+
+
 def _style(k: int) -> dict[str, Any]:
     ls, lw = STYLES[k % len(STYLES)]
     return {"linestyle": ls, "linewidth": lw, "color": f"C{k % 10}"}
@@ -295,9 +329,7 @@ def chain_sketch(
         If ``theta`` does not have one angle per link.
     """
     angles = np.zeros(chain.n) if theta is None else np.asarray(theta, dtype=float)
-    if ax is None:
-        fig = new_figure(3.2, 4.0)
-        ax = fig.add_subplot()
+    ax = axes_or_new(ax, 3.2, 4.0)
     pivots, drawn = _link_points(chain, angles)
     heaviest = (
         max(q.mass for link in chain.links for q in link.masses)
@@ -343,12 +375,7 @@ def chain_sketch(
     ax.set_ylabel("y (cm)")
     ax.grid(True, alpha=0.3)
     ax.set_title(chain.name if title is None else title, fontsize="small")
-    return _figure_of(ax)
-
-
-def _figure_of(ax: Axes) -> Figure:
-    # The axes of these functions sit on a top-level Figure (never a SubFigure).
-    return cast(Figure, ax.figure)
+    return figure_of(ax)
 
 
 def phase_portrait(traj: Trajectory, *, ax: Axes | None = None, title: str | None = None) -> Figure:
@@ -369,9 +396,7 @@ def phase_portrait(traj: Trajectory, *, ax: Axes | None = None, title: str | Non
     matplotlib.figure.Figure
         The figure holding the axes.
     """
-    if ax is None:
-        fig = new_figure(5.0, 4.2)
-        ax = fig.add_subplot()
+    ax = axes_or_new(ax, 5.0, 4.2)
     for i in range(traj.theta.shape[1]):
         ax.plot(
             np.degrees(traj.theta[:, i]),
@@ -392,7 +417,7 @@ def phase_portrait(traj: Trajectory, *, ax: Axes | None = None, title: str | Non
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
     ax.set_title(_label(traj, 0) if title is None else title, fontsize="small")
-    return _figure_of(ax)
+    return figure_of(ax)
 
 
 def _bars(

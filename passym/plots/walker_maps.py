@@ -25,7 +25,7 @@ from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
-from .chains import _figure_of, new_figure
+from .chains import axes_or_new, figure_of, new_figure
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -35,10 +35,6 @@ if TYPE_CHECKING:
     from ..walkers.sweep import Continuation, Diagram, SweepResult
 
 __all__ = ["basin_figure", "bifurcation_figure", "floquet_figure", "sweep_figure"]
-
-
-def _ax(ax: Axes | None, width: float = 8.0, height: float = 4.5) -> Axes:
-    return ax if ax is not None else new_figure(width, height).add_subplot()
 
 
 def bifurcation_figure(
@@ -63,7 +59,7 @@ def bifurcation_figure(
         The figure holding the axes: step length (m) against slope (deg), the followed
         period-one gait (solid where stable, dashed where not) and the period doubling.
     """
-    ax = _ax(ax)
+    ax = axes_or_new(ax)
     # a SweepResult carries both (either may be None); a bare Diagram has no continuation
     dia = cast("Diagram | None", getattr(result, "diagram", result))
     cont = cast("Continuation | None", getattr(result, "continuation", None))
@@ -107,7 +103,7 @@ def bifurcation_figure(
     ax.set_ylabel("step length (m)")
     ax.set_title(title or "Bifurcation diagram")
     ax.legend(loc="best", fontsize="small")
-    return _figure_of(ax)
+    return figure_of(ax)
 
 
 def floquet_figure(
@@ -131,7 +127,7 @@ def floquet_figure(
         The figure holding the axes: multipliers (dimensionless) against slope (deg), with
         the ±1 lines and the period doubling (λ = −1) marked.
     """
-    ax = _ax(ax)
+    ax = axes_or_new(ax)
     cont = cast("Continuation", getattr(result, "continuation", result))
     deg = np.degrees(cont.slopes)
     for k in range(cont.floquet.shape[1]):
@@ -149,7 +145,7 @@ def floquet_figure(
     ax.set_ylabel("Floquet multiplier")
     ax.set_title(title or "Floquet multipliers of the followed gait")
     ax.legend(loc="best", fontsize="small", ncol=2)
-    return _figure_of(ax)
+    return figure_of(ax)
 
 
 def sweep_figure(result: SweepResult, title: str = "") -> Figure:
@@ -198,7 +194,7 @@ def basin_figure(bm: BasinMap, *, ax: Axes | None = None, title: str = "") -> Fi
         The figure holding the axes: the label map over post-impact stance angle (rad) and
         rate (rad/s), the gait marked with a cross.
     """
-    ax = _ax(ax, 7.0, 6.0)
+    ax = axes_or_new(ax, 7.0, 6.0)
     codes = [-1, 0, 1, 2]
     cmap = ListedColormap([_BASIN_COLORS[c] for c in codes])
     norm = BoundaryNorm([-1.5, -0.5, 0.5, 1.5, 2.5], cmap.N)
@@ -229,7 +225,7 @@ def basin_figure(bm: BasinMap, *, ax: Axes | None = None, title: str = "") -> Fi
         or f"Basin of attraction (φ̇_sw = {bm.rate_sw:.4g} rad/s, "
         f"{bm.max_steps} steps, tol {bm.tol:g})"
     )
-    return _figure_of(ax)
+    return figure_of(ax)
 
 
 def pareto_figure(

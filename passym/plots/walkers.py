@@ -30,7 +30,7 @@ from matplotlib.lines import Line2D
 
 from ..core.files import publish
 from ..walkers.model import LEFT, RIGHT, Walker, other
-from .chains import _figure_of, new_figure
+from .chains import figure_of, new_figure
 
 if TYPE_CHECKING:
     from ..walkers.gait import StepTrajectory
@@ -387,7 +387,7 @@ def walker_frame(
         ax.set_title(
             f"{walker.name or 'walker'}: {stance} stance, t = {time:.2f} s", fontsize="small"
         )
-    return _figure_of(ax)
+    return figure_of(ax)
 
 
 def _frames(
