@@ -26,6 +26,11 @@ Marker map
         event_tolerance = "0.2 s"    # force and marker events further apart do not match
         environment = "auto"         # "treadmill", "overground" or "auto"
 
+Signals
+    :func:`fill_gaps` and :func:`lowpass` take samples ``x`` of shape ``(n,)`` or ``(n, k)``,
+    time on axis 0, in any unit, NaN marking a missing sample, and their sampling ``rate``
+    (Hz).
+
 Gaps
     Short gaps (at most ``max_gap``, default 0.1 s) *inside* a trajectory are filled with a
     cubic spline through the valid samples on either side; longer gaps, and gaps at the
@@ -362,10 +367,8 @@ def fill_gaps(
 
     Parameters
     ----------
-    x : numpy.ndarray, shape (n,) or (n, k)
-        Samples, time on axis 0 (any unit; NaN marks missing samples).
-    rate : float
-        Sampling rate (Hz).
+    x, rate
+        The samples and their rate, see the module docstring (Signals).
     max_gap : float, optional
         Longest gap filled (s).
     context : int, optional
@@ -451,10 +454,8 @@ def lowpass(x: np.ndarray, rate: float, cutoff: float, order: int = 4) -> tuple[
 
     Parameters
     ----------
-    x : numpy.ndarray, shape (n,) or (n, k)
-        Samples, time on axis 0 (any unit; NaN marks missing samples).
-    rate : float
-        Sampling rate (Hz).
+    x, rate
+        The samples and their rate, see the module docstring (Signals).
     cutoff : float
         -3 dB frequency of the complete zero-lag filter (Hz).
     order : int, optional

@@ -328,7 +328,7 @@ def plan_csv(plan: list[Session]) -> str:
     Parameters
     ----------
     plan : list of Session
-        Sessions, e.g. from :func:`session_plan`.
+        As :func:`plan_frame`.
 
     Returns
     -------
