@@ -213,10 +213,8 @@ class SyntheticTruth(Result):
 
         Parameters
         ----------
-        key : str
-            Step-record key, e.g. ``"length"``.
-        side : str
-            ``"left"`` or ``"right"``.
+        key, side : str
+            As :meth:`values`.
 
         Returns
         -------

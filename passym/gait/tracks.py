@@ -1,7 +1,8 @@
 """The markers of a trial, processed: gaps filled, low-passed, feet and pelvis by role.
 
 Marker roles (``LHEE``, ``RTOE``, ``LASI``...) are resolved through the marker map; the
-lab vertical must be +Z (the pelvis above the heels), else the trial is refused.
+lab vertical must be +Z (the pelvis above the heels), else the trial is refused. A ``side``
+is ``"left"`` or ``"right"``.
 """
 
 from __future__ import annotations
@@ -65,7 +66,6 @@ class MarkerTracks:
         Parameters
         ----------
         side : str
-            ``"left"`` or ``"right"``.
 
         Returns
         -------
@@ -80,7 +80,6 @@ class MarkerTracks:
         Parameters
         ----------
         side : str
-            ``"left"`` or ``"right"``.
         kind : str
             ``"heel_strike"`` (needs the heel) or ``"toe_off"`` (needs the toe).
         t : float
