@@ -4,9 +4,13 @@ from . import gait as gait
 from . import study as study
 from . import walker_maps as walker_maps
 from . import walkers as walkers
+from .chains import axes_or_new as axes_or_new
 from .chains import chain_sketch as chain_sketch
 from .chains import difference_figure as difference_figure
+from .chains import figure_of as figure_of
+from .chains import finish_link_panels as finish_link_panels
 from .chains import kmc_bar_figure as kmc_bar_figure
+from .chains import link_panels as link_panels
 from .chains import new_figure as new_figure
 from .chains import overlay_figure as overlay_figure
 from .chains import phase_portrait as phase_portrait
