@@ -84,14 +84,101 @@ def to_png(fig: Figure, dpi: int = 100) -> bytes:
     return buf.getvalue()
 
 
+def axes_or_new(ax: Axes | None, width: float = 8.0, height: float = 4.5) -> Axes:
+    """``ax``, or the one axes of a new :func:`new_figure` of ``width`` × ``height`` inches.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes or None
+        The caller's axes, if any.
+    width, height : float, optional
+        Size of the new figure (inches).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes to draw on.
+    """
+    return ax if ax is not None else new_figure(width, height).add_subplot()
+
+
+def figure_of(ax: Axes) -> Figure:
+    """The figure of ``ax``: the axes of this package sit on a top-level Figure, never a SubFigure.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Axes drawn by one of the figure functions.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``ax.figure``.
+    """
+    return cast(Figure, ax.figure)
+
+
 def _style(k: int) -> dict[str, Any]:
     ls, lw = STYLES[k % len(STYLES)]
     return {"linestyle": ls, "linewidth": lw, "color": f"C{k % 10}"}
 
 
-def _link_axes(fig: Figure, n: int) -> list[Axes]:
-    axes = fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0]
-    return list(axes)
+def link_panels(
+    n: int, height: float, fig: Figure | None = None, *, pad: float = 0.8
+) -> tuple[Figure, list[Axes]]:
+    """One panel per link, stacked with a shared time axis, on ``fig`` or a new figure.
+
+    Parameters
+    ----------
+    n : int
+        Number of links (panels).
+    height : float
+        Height of a new figure per panel (inches).
+    fig : matplotlib.figure.Figure, optional
+        Empty figure to draw on instead of a new 10.5-inch-wide one.
+    pad : float, optional
+        Height a new figure adds for the title and time axis (inches).
+
+    Returns
+    -------
+    tuple of (matplotlib.figure.Figure, list of matplotlib.axes.Axes)
+        The figure and its ``n`` axes, top to bottom.
+    """
+    fig = fig or new_figure(10.5, height * n + pad)
+    return fig, list(fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0])
+
+
+def finish_link_panels(
+    fig: Figure, axes: Sequence[Axes], xlabel: str, title: str, *, legend: bool = True
+) -> Figure:
+    """Label the bottom panel's time axis, add the first panel's legend (right) and the title.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure of :func:`link_panels`.
+    axes : sequence of matplotlib.axes.Axes
+        Its panels, top to bottom.
+    xlabel : str
+        Label of the shared time axis.
+    title : str
+        Figure title (none if empty).
+    legend : bool, optional
+        Whether to add the figure legend of the first panel's lines.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``fig``.
+    """
+    axes[-1].set_xlabel(xlabel)
+    if legend:
+        fig.legend(
+            *axes[0].get_legend_handles_labels(), loc="outside right upper", fontsize="small"
+        )
+    if title:
+        fig.suptitle(title)
+    return fig
 
 
 def _label(traj: object, k: int) -> str:
@@ -123,20 +210,14 @@ def overlay_figure(
     matplotlib.figure.Figure
         One panel per link, angles in degrees against time in s, legend on the right.
     """
-    n = trajectories[0].theta.shape[1]
-    fig = fig or new_figure(10.5, 2.4 * n + 0.8)
-    axes = _link_axes(fig, n)
+    fig, axes = link_panels(trajectories[0].theta.shape[1], 2.4, fig)
     for k, tr in enumerate(trajectories):
         for i, ax in enumerate(axes):
             ax.plot(tr.t, np.degrees(tr.theta[:, i]), label=_label(tr, k), **_style(k))
     for i, ax in enumerate(axes):
         ax.set_ylabel(f"θ{i + 1} (deg)")
         ax.grid(True, alpha=0.3)
-    axes[-1].set_xlabel("time (s)")
-    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside right upper", fontsize="small")
-    if title:
-        fig.suptitle(title)
-    return fig
+    return finish_link_panels(fig, axes, "time (s)", title)
 
 
 def difference_figure(
@@ -170,9 +251,7 @@ def difference_figure(
         If a run's ``theta`` has a different shape from the reference's.
     """
     ref = trajs[0]
-    n = ref.theta.shape[1]
-    fig = fig or new_figure(10.5, 2.4 * n + 0.8)
-    axes = _link_axes(fig, n)
+    fig, axes = link_panels(ref.theta.shape[1], 2.4, fig)
     for k, tr in enumerate(trajs[1:], start=1):
         if tr.theta.shape != ref.theta.shape:
             raise ValueError("difference_figure needs runs sampled at the same times")
@@ -192,10 +271,7 @@ def difference_figure(
         ax.set_ylabel(f"|Δθ{i + 1}| (rad)")
         ax.set_ylim(DIFF_FLOOR / 2, 10.0)
         ax.grid(True, which="major", alpha=0.3)
-    axes[-1].set_xlabel("time (s)")
-    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside right upper", fontsize="small")
-    fig.suptitle(title or f"difference from {_label(ref, 0)}")
-    return fig
+    return finish_link_panels(fig, axes, "time (s)", title or f"difference from {_label(ref, 0)}")
 
 
 def _link_points(
@@ -253,9 +329,7 @@ def chain_sketch(
         If ``theta`` does not have one angle per link.
     """
     angles = np.zeros(chain.n) if theta is None else np.asarray(theta, dtype=float)
-    if ax is None:
-        fig = new_figure(3.2, 4.0)
-        ax = fig.add_subplot()
+    ax = axes_or_new(ax, 3.2, 4.0)
     pivots, drawn = _link_points(chain, angles)
     heaviest = (
         max(q.mass for link in chain.links for q in link.masses)
@@ -301,12 +375,7 @@ def chain_sketch(
     ax.set_ylabel("y (cm)")
     ax.grid(True, alpha=0.3)
     ax.set_title(chain.name if title is None else title, fontsize="small")
-    return _figure_of(ax)
-
-
-def _figure_of(ax: Axes) -> Figure:
-    # The axes of these functions sit on a top-level Figure (never a SubFigure).
-    return cast(Figure, ax.figure)
+    return figure_of(ax)
 
 
 def phase_portrait(traj: Trajectory, *, ax: Axes | None = None, title: str | None = None) -> Figure:
@@ -327,9 +396,7 @@ def phase_portrait(traj: Trajectory, *, ax: Axes | None = None, title: str | Non
     matplotlib.figure.Figure
         The figure holding the axes.
     """
-    if ax is None:
-        fig = new_figure(5.0, 4.2)
-        ax = fig.add_subplot()
+    ax = axes_or_new(ax, 5.0, 4.2)
     for i in range(traj.theta.shape[1]):
         ax.plot(
             np.degrees(traj.theta[:, i]),
@@ -350,7 +417,7 @@ def phase_portrait(traj: Trajectory, *, ax: Axes | None = None, title: str | Non
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
     ax.set_title(_label(traj, 0) if title is None else title, fontsize="small")
-    return _figure_of(ax)
+    return figure_of(ax)
 
 
 def _bars(
