@@ -265,7 +265,7 @@ def test_friction_fit_recovers_known_coefficients() -> None:
         assert fit.value(name) == pytest.approx(FRICTION_TRUTH[name], rel=0.1)
     assert fit.rms == pytest.approx(math.radians(0.3), rel=0.1)  # down to the noise
     assert fit.rms_start > 20 * fit.rms  # the undamped model is far off
-    assert isinstance(fit.status, FitStatus) and fit.status > 0  # converged
+    assert isinstance(fit.status, FitStatus) and fit.status.converged  # converged
     assert fit.to_dict()["parameters"]["viscous1"]["unit"] == "N*m*s/rad"
 
 
@@ -518,3 +518,15 @@ def test_report_chapter_is_labelled_synthetic(tmp_path, monkeypatch) -> None:
         assert (tmp_path / rel).is_file(), rel
     assert all(t["lost"] == 0 for t in chapter.summary["tracking"])
     assert max(t["max_error_rad"] for t in chapter.summary["tracking"]) < math.radians(1)
+
+
+def test_fit_status_round_trips_scipy_codes() -> None:
+    from scipy.optimize import least_squares
+
+    # scipy's documented codes: -1 improper input, 0 max evaluations, 1..4 a tolerance
+    assert [FitStatus.from_scipy(c).code for c in range(-1, 5)] == list(range(-1, 5))
+    assert [FitStatus.from_scipy(c).converged for c in range(-1, 5)] == [False, False] + [True] * 4
+    res = least_squares(lambda x: x - 2.0, [0.0], max_nfev=1)
+    assert FitStatus.from_scipy(res.status) == FitStatus.MAX_EVALUATIONS == "max evaluations"
+    res = least_squares(lambda x: x - 2.0, [0.0])
+    assert FitStatus.from_scipy(res.status).converged

@@ -76,15 +76,48 @@ def _unit(name: str) -> str:
     return UNITS.get(name.rstrip("0123456789"), "")
 
 
-class FitStatus(enum.IntEnum):
-    """``scipy.optimize.least_squares``'s status (an int, as ``--json`` has always printed it)."""
+class FitStatus(enum.StrEnum):
+    """How ``scipy.optimize.least_squares`` ended; ``--json`` also gives its integer code.
 
-    IMPROPER_INPUT = -1
-    MAX_EVALUATIONS = 0
-    GTOL = 1
-    FTOL = 2
-    XTOL = 3
-    FTOL_AND_XTOL = 4
+    The converged ones are the tolerances that stopped it (``gtol``, ``ftol``, ``xtol``,
+    ``ftol and xtol``); ``max evaluations`` and ``improper input`` are failures.
+    """
+
+    IMPROPER_INPUT = "improper input"
+    MAX_EVALUATIONS = "max evaluations"
+    GTOL = "gtol"
+    FTOL = "ftol"
+    XTOL = "xtol"
+    FTOL_AND_XTOL = "ftol and xtol"
+
+    @classmethod
+    def from_scipy(cls, code: int) -> FitStatus:
+        """The status of scipy's integer code (-1 to 4).
+
+        Parameters
+        ----------
+        code : int
+            ``OptimizeResult.status`` of ``least_squares``.
+
+        Returns
+        -------
+        FitStatus
+            The member for that code.
+        """
+        return _SCIPY_ORDER[code + 1]
+
+    @property
+    def code(self) -> int:
+        """scipy's integer code (-1 to 4)."""
+        return _SCIPY_ORDER.index(self) - 1
+
+    @property
+    def converged(self) -> bool:
+        """Whether a tolerance stopped the fit (scipy code > 0)."""
+        return self.code > 0
+
+
+_SCIPY_ORDER = list(FitStatus)
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -215,7 +248,8 @@ class FrictionFit(Result):
             "dof": self.dof,
             "residual_lag1_autocorrelation": self.lag1,
             "ci_widening_if_ar1": self.widening,
-            "status": int(self.status),
+            "status": self.status.value,
+            "scipy_status": self.status.code,
             "message": self.message,
             "evaluations": self.nfev,
             "method": "least squares on the simulated trajectory (scipy least_squares, "
@@ -225,7 +259,7 @@ class FrictionFit(Result):
     @override
     def summary(self) -> dict[str, Any]:
         """Status, the torque coefficients' values, RMS residuals (rad) and dof."""
-        out: dict[str, Any] = {"status": self.status.name}
+        out: dict[str, Any] = {"status": self.status.value}
         out.update(
             {nm: self.value(nm) for nm in self.names if not nm.startswith(("theta0", "shift"))}
         )
@@ -488,7 +522,7 @@ def fit_friction(
         float(np.sqrt(np.mean(r**2))),
         dof,
         lag1,
-        FitStatus(int(res.status)),
+        FitStatus.from_scipy(int(res.status)),
         str(res.message),
         int(res.nfev),
     )
