@@ -15,7 +15,7 @@ from ...chains.model import Chain
 from ...chains.simulate import Trajectory, simulate
 from ...chains.torques import PASSIVE, TorqueModel
 from ..files import ChapterFiles
-from ..html import Cell, Markup, escape, para
+from ..html import Markup, escape, para
 
 # -- settings (SI unless named otherwise) ---------------------------------------------------
 DURATION = 12.0  # s, the thesis's double-pendulum trial length
@@ -121,24 +121,6 @@ def pct(x: float) -> str:
         E.g. ``"+0.123 %"``.
     """
     return f"{100 * x:+.3f} %"
-
-
-def verdict(ok: bool, yes: str = "within 1 %", no: str = "not within 1 %") -> Cell:
-    """A table cell saying ``yes`` (styled ok) or ``no`` (styled bad).
-
-    Parameters
-    ----------
-    ok : bool
-        The verdict.
-    yes, no : str
-        The texts.
-
-    Returns
-    -------
-    Cell
-        The cell.
-    """
-    return Cell(yes if ok else no, "ok" if ok else "bad")
 
 
 def expr_html(expr: sp.Expr) -> Markup:

@@ -5,9 +5,10 @@ from __future__ import annotations
 from typing import Any
 
 from ...chains.independence import counts, rank_check, relations
+from ..cells import verdict
 from ..html import Cell, Markup, Section, escape, para, table
 from ..html import units as units_line
-from .common import TABLE_3_1, Out, verdict
+from .common import TABLE_3_1, Out
 
 
 # -- (d) independence -----------------------------------------------------------------------

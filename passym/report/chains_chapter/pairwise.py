@@ -7,9 +7,10 @@ from typing import Any
 
 from ...chains.compare import compare_chains
 from ...chains.model import Chain
+from ..cells import verdict
 from ..html import Section, para, table
 from ..html import units as units_line
-from .common import CHECK_TOL, Out, pct, verdict
+from .common import CHECK_TOL, Out, pct
 
 
 # -- (c) pairwise comparison ----------------------------------------------------------------

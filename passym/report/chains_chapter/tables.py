@@ -16,6 +16,7 @@ from ...chains.printed import (
 )
 from ...chains.symbolic import substitutions, symbolic_kmc
 from ...plots import chains as plots
+from ..cells import verdict
 from ..html import Cell, Markup, Section, escape, para, table
 from ..html import units as units_line
 from .common import (
@@ -27,7 +28,6 @@ from .common import (
     pct,
     thesis_unit,
     thesis_value,
-    verdict,
 )
 
 
@@ -188,7 +188,15 @@ def section_check(
                 "worst": worst,
                 "within_1pct": ok,
             }
-            rows.append([tab.label, c.name, worst, pct(d[worst]), verdict(ok)])
+            rows.append(
+                [
+                    tab.label,
+                    c.name,
+                    worst,
+                    pct(d[worst]),
+                    verdict(ok, "within 1 %", "not within 1 %"),
+                ]
+            )
     sec.add(
         table(
             ["table", "system (as printed)", "worst KMC", "its rel. diff.", "verdict"],

@@ -13,6 +13,7 @@ from ...walkers.paths import SI_UNITS, path_kind
 from ...walkers.published import PRINTED_TABLE_3_5
 from ..html import Cell, Markup, Section, code, para
 from ..html import units as units_line
+from ..table_3_5 import ours_row, table_3_5
 from .common import (
     CHUNK,
     EXAMPLES,
@@ -25,7 +26,6 @@ from .common import (
     as_float,
     computed,
     pct,
-    printed,
 )
 from .exact import exact_match_section
 
@@ -319,28 +319,12 @@ def section_search(
     ref = S.reference_gait(base, space.t_max())
     walks = S.ten_steps(base, cand, ref)
     t35: dict[str, Any] = {side: walks.side(side) for side in (LEFT, RIGHT)}
-    dash = printed("—")
     trows = [
-        [
-            "thesis's pair (parameters not printed)",
-            dash,
-            dash,
-            printed(f"{PRINTED_TABLE_3_5['left']:g} %"),
-            dash,
-            dash,
-            printed(f"{PRINTED_TABLE_3_5['right']:g} %"),
-            "printed (thesis Table 3.5)",
-        ],
-        [
+        ours_row(
             f"ours: base vs candidate {cidx}",
-            computed(t35[LEFT]["base_m"]),
-            computed(t35[LEFT]["match_m"]),
-            computed(pct(t35[LEFT]["asymmetry"])),
-            computed(t35[RIGHT]["base_m"]),
-            computed(t35[RIGHT]["match_m"]),
-            computed(pct(t35[RIGHT]["asymmetry"])),
+            {s: (t35[s]["base_m"], t35[s]["match_m"], t35[s]["asymmetry"]) for s in t35},
             "computed (passym's search)",
-        ],
+        )
     ]
     tsec = sec.sub("Table 3.5 for the chosen match", id="search-table3-5")
     tsec.add(
@@ -358,23 +342,7 @@ def section_search(
             )
         )
     )
-    tsec.add(
-        out.table(
-            "table3_5.csv",
-            [
-                "systems",
-                "left step A = base (m)",
-                "left step B (m)",
-                "left step asymmetry",
-                "right step A = base (m)",
-                "right step B (m)",
-                "right step asymmetry",
-                "source",
-            ],
-            trows,
-            caption="Table 3.5: printed (thesis) and ours (computed)",
-        )
-    )
+    tsec.add(table_3_5(out, trows))
     tsec.add(
         out.table(
             "table3_5_times.csv",

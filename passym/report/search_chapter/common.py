@@ -9,8 +9,9 @@ from typing import Any, ClassVar, cast
 
 from typing_extensions import override
 
+from ..cells import computed, printed
+from ..cells import percent as pct
 from ..files import WalkerChapterFiles, finite_or_empty
-from ..html import Cell
 
 __all__ = [
     "BUDGET",
@@ -69,60 +70,6 @@ class Out(WalkerChapterFiles):
     @override
     def csv_value(self, v: object) -> object:
         return finite_or_empty(v)
-
-
-def computed(v: object) -> Cell:
-    """A cell marked 'computed'.
-
-    Parameters
-    ----------
-    v : object
-        The value.
-
-    Returns
-    -------
-    passym.report.html.Cell
-        The cell.
-    """
-    return Cell(v, "computed")
-
-
-def printed(v: object) -> Cell:
-    """A cell marked 'printed' (the thesis's value).
-
-    Parameters
-    ----------
-    v : object
-        The value.
-
-    Returns
-    -------
-    passym.report.html.Cell
-        The cell.
-    """
-    return Cell(v, "printed")
-
-
-def pct(x: float | None, digits: int = 3, *, signed: bool = True) -> str:
-    """A fraction in % ("—" when missing): signed for asymmetries, unsigned for distances.
-
-    Parameters
-    ----------
-    x : float or None
-        The fraction.
-    digits : int
-        Significant digits.
-    signed : bool
-        Print the sign of positive values.
-
-    Returns
-    -------
-    str
-        The text.
-    """
-    if x is None or not math.isfinite(float(x)):
-        return "—"
-    return f"{100 * float(x):{'+' if signed else ''}.{digits}g} %"
 
 
 def as_float(x: Any) -> float:

@@ -25,6 +25,10 @@ written as a CSV (same header, full precision) under ``out_dir/walkers/``.
 Entry point: :func:`build` (a :class:`~passym.report.html.Chapter`); one module per section.
 """
 
+from ..cells import computed as computed_cell
+from ..cells import percent as percent_text
+from ..cells import printed as published_cell
+from ..cells import verdict as verdict_cell
 from .animation import (
     gif_figure,
     section_animation,
@@ -63,12 +67,8 @@ from .common import (
     WALKER_HEADER,
     Out,
     complex_text,
-    computed_cell,
     multipliers_text,
-    percent_text,
-    published_cell,
     stable_gait,
-    verdict_cell,
     walker_rows,
     y_next_state,
 )

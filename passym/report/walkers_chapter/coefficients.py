@@ -13,15 +13,13 @@ from ...walkers.gait import walk
 from ...walkers.match import matching_analysis
 from ...walkers.model import LEFT, RIGHT, Leg, Walker
 from ...walkers.walk_compare import max_state_difference
+from ..cells import computed, printed, verdict
 from ..html import Cell, Markup, Section, bullet_list, code, para
 from ..html import units as units_line
 from .common import (
     STEPS,
     WALKER_HEADER,
     Out,
-    computed_cell,
-    published_cell,
-    verdict_cell,
     walker_rows,
 )
 
@@ -68,7 +66,7 @@ def section_kmc(out: Out, base: Walker) -> tuple[Section, dict[str, Any]]:
         [
             k,
             data["units"]["M" if ".M" in k else "G"].replace("*", "·").replace("^2", "²"),
-            computed_cell(v),
+            computed(v),
             k in data["independent_set"],
         ]
         for k, v in data["kmc"].items()
@@ -82,7 +80,7 @@ def section_kmc(out: Out, base: Walker) -> tuple[Section, dict[str, Any]]:
         )
     )
     red = [
-        [k, data["reduced_units"][k].replace("*", "·").replace("^2", "²"), computed_cell(v)]
+        [k, data["reduced_units"][k].replace("*", "·").replace("^2", "²"), computed(v)]
         for k, v in data["reduced"].items()
     ]
     sec.add(
@@ -133,7 +131,7 @@ def section_kmc(out: Out, base: Walker) -> tuple[Section, dict[str, Any]]:
         )
     )
     rel = [
-        [r, computed_cell(v)]
+        [r, computed(v)]
         for r, v in zip(data["relations"], data["relation_residuals"].values(), strict=True)
     ]
     sec.add(
@@ -146,7 +144,7 @@ def section_kmc(out: Out, base: Walker) -> tuple[Section, dict[str, Any]]:
     )
     t34 = wkmc.thesis_table_3_4(base, LEFT)
     trow = [
-        [n, v["table_3_4"], v["kmc"], "kg·m" if n in "de" else "kg·m²", computed_cell(v["value"])]
+        [n, v["table_3_4"], v["kmc"], "kg·m" if n in "de" else "kg·m²", computed(v["value"])]
         for n, v in t34.items()
     ]
     sec.add(
@@ -435,12 +433,12 @@ def section_typos(out: Out, base: Walker, exact: Walker) -> tuple[Section, dict[
             [
                 n,
                 f"({_EQ[n]})",
-                computed_cell(r["derived"]),
-                published_cell(r["printed"]),
+                computed(r["derived"]),
+                printed(r["printed"]),
                 r["rel_diff"],
-                verdict_cell(ok, "right", "typo"),
+                verdict(ok, "right", "typo"),
                 f"({_EQ_B[n]})" if n in _EQ_B else "—",
-                published_cell(r["appendix_b"]) if "appendix_b" in r else "—",
+                printed(r["appendix_b"]) if "appendix_b" in r else "—",
                 r.get("rel_diff_b", float("nan")),
                 r["typo"] or "",
             ]
@@ -471,7 +469,7 @@ def section_typos(out: Out, base: Walker, exact: Walker) -> tuple[Section, dict[
     mrows, worst = [], (0.0, "", "")
     for st, d in mm.items():
         for n, v in d.items():
-            mrows.append([st, n, published_cell(v["printed"]), computed_cell(v["derived"])])
+            mrows.append([st, n, printed(v["printed"]), computed(v["derived"])])
             if v["printed"] > worst[0]:
                 worst = (v["printed"], st, n)
     sec.add(

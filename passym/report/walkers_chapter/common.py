@@ -3,7 +3,6 @@ output files, and the cell and number formats."""
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable, Mapping, Sequence
 from importlib.resources import files
 from pathlib import Path
@@ -176,74 +175,6 @@ def multipliers_text(lam: Iterable[complex]) -> str:
         The text.
     """
     return ", ".join(complex_text(z) for z in lam)
-
-
-def published_cell(v: object) -> Cell:
-    """A table cell styled as printed.
-
-    Parameters
-    ----------
-    v : object
-        The value.
-
-    Returns
-    -------
-    Cell
-        The cell (class ``"printed"``).
-    """
-    return Cell(v, "printed")
-
-
-def computed_cell(v: object) -> Cell:
-    """A table cell styled as computed.
-
-    Parameters
-    ----------
-    v : object
-        The value.
-
-    Returns
-    -------
-    Cell
-        The cell (class ``"computed"``).
-    """
-    return Cell(v, "computed")
-
-
-def verdict_cell(ok: bool, yes: str = "agrees", no: str = "does not agree") -> Cell:
-    """A verdict cell: ``yes`` styled ok, or ``no`` styled bad.
-
-    Parameters
-    ----------
-    ok : bool
-        The verdict.
-    yes, no : str
-        The words for either.
-
-    Returns
-    -------
-    Cell
-        The cell.
-    """
-    return Cell(yes if ok else no, "ok" if ok else "bad")
-
-
-def percent_text(x: float | None, digits: int = 3) -> str:
-    """A fraction as signed percent text; a dash when undefined.
-
-    Parameters
-    ----------
-    x : float or None
-        The fraction.
-    digits : int
-        Significant digits.
-
-    Returns
-    -------
-    str
-        E.g. ``+2.51 %``, or ``—`` for None/NaN.
-    """
-    return "—" if x is None or not math.isfinite(x) else f"{100 * x:+.{digits}g} %"
 
 
 def y_next_state(step: Step) -> NDArray[np.float64]:

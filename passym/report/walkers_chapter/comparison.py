@@ -21,18 +21,17 @@ from ...walkers.gait import StepTrajectory, Walk, sample_walk, walk
 from ...walkers.model import LEFT, RIGHT, Walker
 from ...walkers.published import PRINTED_TABLE_3_5
 from ...walkers.walk_compare import angle_differences, max_state_difference, step_asymmetry
+from ..cells import computed
 from ..html import Cell, Markup, Section, code, para
 from ..html import units as units_line
+from ..table_3_5 import ours_row, table_3_5
 from .common import (
     DIFF_FLOOR,
     SAMPLE_RATE,
     STEPS,
     WALKER_HEADER,
     Out,
-    computed_cell,
     multipliers_text,
-    percent_text,
-    published_cell,
     stable_gait,
     walker_rows,
     y_next_state,
@@ -185,10 +184,10 @@ def section_compare(
             [
                 re_.name,
                 unit,
-                computed_cell(re_.a),
-                computed_cell(re_.b),
+                computed(re_.a),
+                computed(re_.b),
                 re_.rel_diff,
-                computed_cell(rn.b),
+                computed(rn.b),
                 rn.rel_diff,
             ]
         )
@@ -334,33 +333,17 @@ def section_compare(
         "exact": step_asymmetry(walks["base"], walks["exact"]),
         "near": step_asymmetry(walks["base"], walks["near"]),
     }
-    dash = Cell("—", "printed")
     t35 = [
-        [
-            "thesis's pair (parameters not printed)",
-            dash,
-            dash,
-            published_cell(f"{PRINTED_TABLE_3_5['left']:g} %"),
-            dash,
-            dash,
-            published_cell(f"{PRINTED_TABLE_3_5['right']:g} %"),
-            "printed (thesis Table 3.5)",
-        ]
-    ]
-    for k, label in (("exact", "ours: base vs exact match"), ("near", "ours: base vs near match")):
-        a = asym[k]
-        t35.append(
-            [
-                label,
-                computed_cell(a[LEFT]["mean_a_m"]),
-                computed_cell(a[LEFT]["mean_b_m"]),
-                computed_cell(percent_text(a[LEFT]["fraction"])),
-                computed_cell(a[RIGHT]["mean_a_m"]),
-                computed_cell(a[RIGHT]["mean_b_m"]),
-                computed_cell(percent_text(a[RIGHT]["fraction"])),
-                "computed (passym's pair)",
-            ]
+        ours_row(
+            label,
+            {s: (a["mean_a_m"], a["mean_b_m"], a["fraction"]) for s, a in asym[k].items()},
+            "computed (passym's pair)",
         )
+        for k, label in (
+            ("exact", "ours: base vs exact match"),
+            ("near", "ours: base vs near match"),
+        )
+    ]
     sec.sub(
         "Table 3.5: step-length asymmetry between the systems",
         Markup(
@@ -372,22 +355,7 @@ def section_compare(
                 "landing. The thesis's walkers' parameters were not printed: the printed row is "
                 "theirs, the computed rows are passym's pair, not a recomputation of theirs."
             )
-            + out.table(
-                "table3_5.csv",
-                [
-                    "systems",
-                    "left step A = base (m)",
-                    "left step B (m)",
-                    "left step asymmetry",
-                    "right step A = base (m)",
-                    "right step B (m)",
-                    "right step asymmetry",
-                    "source",
-                ],
-                t35,
-                caption="Table 3.5: printed (thesis) and ours (computed)",
-                digits=6,
-            )
+            + table_3_5(out, t35)
             + para(
                 "The thesis's text (§3.2.3) gives 9.6 % for the right step, its Table 3.5 "
                 "9.5 %. An exact match has no asymmetry to the last digits; rounding the exact "

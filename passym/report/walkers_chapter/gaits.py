@@ -13,6 +13,7 @@ from ...walkers import cycle as cyc
 from ...walkers.gait import StepTrajectory, sample_walk, walk, walker_angles
 from ...walkers.model import Walker
 from ...walkers.sweep import Continuation
+from ..cells import computed, printed, verdict
 from ..html import Cell, Markup, Section, bullet_list, code, para
 from ..html import units as units_line
 from .common import (
@@ -23,11 +24,8 @@ from .common import (
     SOURCES,
     WALKER_HEADER,
     Out,
-    computed_cell,
     multipliers_text,
-    published_cell,
     stable_gait,
-    verdict_cell,
     walker_rows,
     y_next_state,
 )
@@ -95,7 +93,7 @@ def section_published(
     s_short = next((c for c in ss.cycles if not c.stable), None)
     loss = simplest_cont.loss_of_stability()
     s_pd = simplest_cont.period_doubling()
-    computed = {
+    found = {
         "classic_step_length": c_st.steps[0].length,
         "classic_step_time": c_st.steps[0].time,
         "classic_period_doubling": math.degrees(classic_pd) if classic_pd is not None else math.nan,
@@ -105,7 +103,7 @@ def section_published(
     }
     rows, summary = [], {}
     for key, (model, qty, unit, pub, tol, src) in PUBLISHED.items():
-        v = computed[key]
+        v = found[key]
         ok = bool(math.isfinite(v) and abs(v - pub) <= tol)
         summary[key] = {
             "model": model,
@@ -122,10 +120,10 @@ def section_published(
                 model,
                 qty,
                 unit,
-                published_cell(pub),
-                computed_cell(v),
+                printed(pub),
+                computed(v),
                 f"± {tol:g}",
-                verdict_cell(ok),
+                verdict(ok),
                 src,
             ]
         )
@@ -135,10 +133,10 @@ def section_published(
             "classic compass gait, 3°",
             "stability of the published gait",
             "",
-            published_cell("stable"),
-            computed_cell(stab[0]),
+            printed("stable"),
+            computed(stab[0]),
             "",
-            verdict_cell(c_st.stable),
+            verdict(c_st.stable),
             "G98",
         ]
     )
@@ -147,10 +145,10 @@ def section_published(
             "simplest walking model, γ = 0.009 rad",
             "stability of the long / short gait",
             "",
-            published_cell("stable / unstable"),
-            computed_cell(f"{stab[1]} / {'unstable' if s_short and not s_short.stable else '?'}"),
+            printed("stable / unstable"),
+            computed(f"{stab[1]} / {'unstable' if s_short and not s_short.stable else '?'}"),
             "",
-            verdict_cell(s_long.stable and s_short is not None and not s_short.stable),
+            verdict(s_long.stable and s_short is not None and not s_short.stable),
             "Ga98",
         ]
     )
@@ -160,10 +158,10 @@ def section_published(
                 "simplest walking model",
                 "long gait stable for γ below (rad)",
                 "rad",
-                published_cell(0.015),
-                computed_cell(loss[0]),
+                printed(0.015),
+                computed(loss[0]),
                 "± 0.0002",
-                verdict_cell(abs(loss[0] - 0.015) <= 2e-4),
+                verdict(abs(loss[0] - 0.015) <= 2e-4),
                 "Ga98",
             ]
         )

@@ -13,6 +13,7 @@ from ...walkers import cycle as cyc
 from ...walkers.basin import BasinMap
 from ...walkers.model import Walker
 from ...walkers.sweep import Diagram, SweepResult
+from ..cells import computed, printed
 from ..html import Cell, Markup, Section, code, para
 from ..html import units as units_line
 from .common import (
@@ -20,8 +21,6 @@ from .common import (
     BASIN_RATE,
     SLOPES_DEG,
     Out,
-    computed_cell,
-    published_cell,
 )
 
 
@@ -103,19 +102,19 @@ def section_sweep(
         [
             "first period doubling (continuation)",
             "deg",
-            published_cell(4.4),
-            computed_cell(math.degrees(pd) if pd is not None else math.nan),
+            printed(4.4),
+            computed(math.degrees(pd) if pd is not None else math.nan),
         ],
         [
             "gait loses stability (kind)",
             "deg",
-            published_cell("≈ 4.4 (period doubling)"),
-            computed_cell(f"{math.degrees(loss[0]):.4f} ({loss[1]})" if loss else "—"),
+            printed("≈ 4.4 (period doubling)"),
+            computed(f"{math.degrees(loss[0]):.4f} ({loss[1]})" if loss else "—"),
         ],
-        ["first slope with 2 distinct step lengths (diagram)", "deg", "—", computed_cell(first2)],
-        ["first slope with more than 4 (period 8+ or chaos)", "deg", "—", computed_cell(chaos)],
-        ["first slope where the walker falls", "deg", "—", computed_cell(fell)],
-        ["slopes followed by continuation", "", "—", computed_cell(int(cont.ok.sum()))],
+        ["first slope with 2 distinct step lengths (diagram)", "deg", "—", computed(first2)],
+        ["first slope with more than 4 (period 8+ or chaos)", "deg", "—", computed(chaos)],
+        ["first slope where the walker falls", "deg", "—", computed(fell)],
+        ["slopes followed by continuation", "", "—", computed(int(cont.ok.sum()))],
     ]
     sec.add(
         out.table(
