@@ -16,15 +16,14 @@ import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import ClassVar
+from typing import ClassVar, TypeVar
 
 import numpy as np
 from matplotlib.figure import Figure
+from typing_extensions import override
 
 from ..core.files import write_atomic
 from ..plots import to_png
-from ..walkers.io import save_walker
-from ..walkers.model import Walker
 from .html import Cell, Markup, figure, para, table
 
 __all__ = ["ChapterFiles", "Progress", "WalkerChapterFiles", "finite_or_empty", "plain_value"]
@@ -33,6 +32,7 @@ __all__ = ["ChapterFiles", "Progress", "WalkerChapterFiles", "finite_or_empty", 
 Progress = Callable[[str], None]
 
 _TAG = re.compile(r"<[^>]+>")
+T = TypeVar("T")
 
 
 def plain_value(v: object) -> object:
@@ -126,6 +126,28 @@ class ChapterFiles:
             The file's path relative to ``root``.
         """
         return self.record(write_atomic(self.dir / name, data))
+
+    def save(self, save: Callable[[T, Path, str], Path], model: T, name: str, comment: str) -> str:
+        """Save a model file (a system or a walker, TOML) into the chapter's folder, note it.
+
+        Parameters
+        ----------
+        save : callable
+            ``save(model, path, comment)`` writing the file, e.g.
+            :func:`passym.chains.io.save_chain` or :func:`passym.walkers.io.save_walker`.
+        model : object
+            What to save.
+        name : str
+            File name, relative to :attr:`dir`.
+        comment : str
+            Comment written at the top of the file.
+
+        Returns
+        -------
+        str
+            The file's path relative to ``root``.
+        """
+        return self.record(save(model, self.dir / name, comment))
 
     def csv_value(self, v: object) -> object:
         """How a table value is written to CSV (default: floats with 12 significant figures).
@@ -260,42 +282,11 @@ class ChapterFiles:
 
 @dataclass
 class WalkerChapterFiles(ChapterFiles):
-    """:class:`ChapterFiles` that also save walker files; CSV values via
-    :func:`plain_value`."""
+    """:class:`ChapterFiles` with CSV values via :func:`plain_value` (the walker chapters)."""
 
+    @override
     def csv_value(self, v: object) -> object:
-        """See :func:`plain_value`.
-
-        Parameters
-        ----------
-        v : object
-            A header or row value.
-
-        Returns
-        -------
-        object
-            What :mod:`csv` should write.
-        """
         return plain_value(v)
-
-    def walker(self, w: Walker, name: str, comment: str) -> str:
-        """Save a walker file into the chapter's folder.
-
-        Parameters
-        ----------
-        w : passym.walkers.model.Walker
-            The walker.
-        name : str
-            TOML file name, relative to :attr:`dir`.
-        comment : str
-            Comment written at the top of the file.
-
-        Returns
-        -------
-        str
-            The file's path relative to ``root``.
-        """
-        return self.record(save_walker(w, self.dir / name, comment=comment))
 
 
 def finite_or_empty(v: object) -> object:

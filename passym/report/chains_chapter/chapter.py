@@ -15,6 +15,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from ...chains.io import save_chain
 from ...chains.printed import (
     load_printed_tables,
 )
@@ -85,7 +86,8 @@ def build(out_root: Path, progress: Progress | None = None) -> Chapter:
             slugname = next(
                 f for t in tables for f, c in zip(t.files, t.systems, strict=True) if c is chain
             )
-            out.chain(
+            out.save(
+                save_chain,
                 fixed,
                 slugname.replace(".toml", "_corrected.toml"),
                 f"{name} with the typo diagnosed by `passym reproduce` corrected.",

@@ -10,7 +10,6 @@ from typing import ClassVar
 import numpy as np
 import sympy as sp
 
-from ...chains.io import save_chain
 from ...chains.model import Chain
 from ...chains.simulate import Trajectory, simulate
 from ...chains.torques import PASSIVE, TorqueModel
@@ -71,25 +70,6 @@ class Out(ChapterFiles):
     """The chains chapter's files, under ``root/chains``."""
 
     FOLDER: ClassVar[str] = "chains"
-
-    def chain(self, chain: Chain, name: str, comment: str) -> str:
-        """Save a system file into the chapter's folder.
-
-        Parameters
-        ----------
-        chain : passym.chains.model.Chain
-            The system.
-        name : str
-            TOML file name, relative to :attr:`dir`.
-        comment : str
-            Comment written at the top of the file.
-
-        Returns
-        -------
-        str
-            The file's path relative to ``root``.
-        """
-        return self.record(save_chain(chain, self.dir / name, comment=comment))
 
     def csv_note(self, *names: str) -> Markup:
         """A note naming the data files behind a section.

@@ -9,6 +9,7 @@ from typing import Any, cast
 import numpy as np
 
 from ...chains.design import design_matched
+from ...chains.io import save_chain
 from ...chains.model import Chain
 from ...chains.printed import (
     PrintedTable,
@@ -86,12 +87,14 @@ def design_set(out: Out, tab: PrintedTable, target_index: int) -> DesignSet:
             f"Designed by `passym reproduce` to match {target.name} "
             f"(K = {DESIGN_K} masses per link, seed {DESIGN_SEED}, design {j}).\n"
         )
-        f = out.chain(
+        f = out.save(
+            save_chain,
             ch,
             f"designs/{tab.key}_design{j}.toml",
             comment + f"Max relative KMC residual {d.max_residual:.3g} (unrounded).",
         )
-        fr = out.chain(
+        fr = out.save(
+            save_chain,
             rc,
             f"designs/{tab.key}_design{j}_rounded.toml",
             comment + "Rounded to 0.1 g / 0.1 cm; max relative KMC residual "

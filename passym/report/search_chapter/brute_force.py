@@ -8,6 +8,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from ...walkers.io import save_walker
 from ...walkers.model import LEFT, RIGHT, Walker
 from ...walkers.paths import SI_UNITS, path_kind
 from ...walkers.published import PRINTED_TABLE_3_5
@@ -309,7 +310,8 @@ def section_search(
 
     # Table 3.5 of the chosen candidate
     cand = space.walker(row[space.names].to_numpy(float), name=f"candidate {cidx}")
-    rel_w = out.walker(
+    rel_w = out.save(
+        save_walker,
         cand,
         "chosen_match.toml",
         f"candidate {cidx} of the report's walker search (run {man['run_id']})\n"

@@ -7,6 +7,7 @@ from dataclasses import replace
 from typing import Any
 
 from ...chains.model import PointMass
+from ...walkers.io import save_walker
 from ...walkers.model import LEFT, RIGHT, Leg, Walker
 from ..html import Cell, Markup, Section, bullet_list, code, para
 from ..html import units as units_line
@@ -74,7 +75,8 @@ def section_symmetrize(out: Out, base: Walker) -> tuple[Section, dict[str, Any]]
             "(L − R)/(0.5 (L + R)))."
         )
     )
-    rel_p = out.walker(
+    rel_p = out.save(
+        save_walker,
         pw,
         "prosthetic.toml",
         f"base.toml with the right leg's point masses × {PROSTHESIS_FACTOR:g} "
@@ -136,7 +138,8 @@ def section_symmetrize(out: Out, base: Walker) -> tuple[Section, dict[str, Any]]
         for j, o in enumerate(res.options, start=1):
             fname = f"symmetrized_{k}_option_{j}.toml"
             added = "; ".join(f"{a.mass:.4g} kg at {a.at:.4g} m ({a.side})" for a in o.added)
-            rel = out.walker(
+            rel = out.save(
+                save_walker,
                 o.walker,
                 fname,
                 f"prosthetic walker symmetrised, scenario {k} ({label}), option "

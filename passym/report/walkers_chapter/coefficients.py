@@ -10,6 +10,7 @@ from ...walkers import cycle as cyc
 from ...walkers import kmc as wkmc
 from ...walkers.compare import compare_walkers
 from ...walkers.gait import walk
+from ...walkers.io import save_walker
 from ...walkers.match import matching_analysis
 from ...walkers.model import LEFT, RIGHT, Leg, Walker
 from ...walkers.walk_compare import max_state_difference
@@ -316,7 +317,8 @@ def section_matching(
         )
     )
     # the 6 kg left-leg example
-    out.walker(
+    out.save(
+        save_walker,
         heavy,
         "heavy_left_leg.toml",
         "The 6 kg-left-leg walker of the walkers chapter: the classic walker's right leg\n"

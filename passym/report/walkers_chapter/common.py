@@ -10,6 +10,7 @@ from typing import ClassVar, cast
 
 import numpy as np
 from numpy.typing import NDArray
+from typing_extensions import override
 
 from ...walkers import cycle as cyc
 from ...walkers.gait import Step
@@ -103,19 +104,9 @@ class Out(WalkerChapterFiles):
 
     FOLDER: ClassVar[str] = "walkers"
 
+    @override
     def csv_value(self, v: object) -> object:
-        """See :func:`passym.report.files.plain_value`; complex numbers as ``a ± bi``.
-
-        Parameters
-        ----------
-        v : object
-            A header or row value.
-
-        Returns
-        -------
-        object
-            What :mod:`csv` should write.
-        """
+        """:func:`passym.report.files.plain_value`; complex numbers as ``a ± bi``."""
         if isinstance(v, Cell):
             v = v.value
         return complex_text(v, 12) if isinstance(v, complex) else plain_value(v)
