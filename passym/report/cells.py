@@ -8,42 +8,18 @@ fractions printed × 100, with a dash where the fraction is undefined (None, NaN
 from __future__ import annotations
 
 import math
+from functools import partial
 
 from .html import Cell
 
 __all__ = ["computed", "percent", "printed", "verdict"]
 
 
-def computed(v: object) -> Cell:
-    """A cell styled as computed by passym.
-
-    Parameters
-    ----------
-    v : object
-        The value.
-
-    Returns
-    -------
-    Cell
-        The cell (class ``"computed"``).
-    """
-    return Cell(v, "computed")
-
-
-def printed(v: object) -> Cell:
-    """A cell styled as printed (quoted from the thesis or a paper).
-
-    Parameters
-    ----------
-    v : object
-        The value.
-
-    Returns
-    -------
-    Cell
-        The cell (class ``"printed"``).
-    """
-    return Cell(v, "printed")
+#: ``computed(v)``: a :class:`~passym.report.html.Cell` styled as computed by passym.
+computed = partial(Cell, class_="computed")
+#: ``printed(v)``: a :class:`~passym.report.html.Cell` styled as printed (quoted from the
+#: thesis or a paper).
+printed = partial(Cell, class_="printed")
 
 
 def verdict(ok: bool, yes: str = "agrees", no: str = "does not agree") -> Cell:

@@ -26,7 +26,7 @@ from ..core.files import write_atomic
 from ..plots import to_png
 from .html import Cell, Markup, figure, para, table
 
-__all__ = ["ChapterFiles", "Progress", "WalkerChapterFiles", "finite_or_empty", "plain_value"]
+__all__ = ["ChapterFiles", "Progress", "WalkerChapterFiles", "plain_value"]
 
 #: ``progress(message)``, called at each stage of a chapter
 Progress = Callable[[str], None]
@@ -35,7 +35,7 @@ _TAG = re.compile(r"<[^>]+>")
 T = TypeVar("T")
 
 
-def plain_value(v: object) -> object:
+def plain_value(v: object, *, empty_nonfinite: bool = False) -> object:
     """A table value as a CSV value: cells unwrapped, HTML tags dropped, booleans as
     yes/no, real numbers with 12 significant figures.
 
@@ -43,6 +43,8 @@ def plain_value(v: object) -> object:
     ----------
     v : object
         A table value (see :func:`passym.report.html.table`).
+    empty_nonfinite : bool, optional
+        Write NaN and inf as empty cells (else as ``nan``, ``inf``).
 
     Returns
     -------
@@ -51,6 +53,8 @@ def plain_value(v: object) -> object:
     """
     if isinstance(v, Cell):
         v = v.value
+    if empty_nonfinite and isinstance(v, (float, np.floating)) and not math.isfinite(float(v)):
+        return ""
     if isinstance(v, Markup):
         v = _TAG.sub("", str(v))
     if isinstance(v, (bool, np.bool_)):
@@ -287,23 +291,3 @@ class WalkerChapterFiles(ChapterFiles):
     @override
     def csv_value(self, v: object) -> object:
         return plain_value(v)
-
-
-def finite_or_empty(v: object) -> object:
-    """:func:`plain_value`, with non-finite reals written as empty cells.
-
-    Parameters
-    ----------
-    v : object
-        A table value.
-
-    Returns
-    -------
-    object
-        What :mod:`csv` should write.
-    """
-    if isinstance(v, Cell):
-        v = v.value
-    if isinstance(v, (float, np.floating)) and not math.isfinite(float(v)):
-        return ""
-    return plain_value(v)

@@ -1,8 +1,11 @@
 """``reproduce``: regenerate the thesis's results as one self-contained HTML report.
 
 The report is a list of chapters (:data:`CHAPTERS`). A chapter is a function
-``build(out_dir, progress) -> Chapter`` that writes its CSV/PNG/TOML files under ``out_dir``
-and returns its top-level :class:`~passym.report.html.Section` and a JSON-ready summary dict.
+``build(out_root, progress) -> Chapter`` that writes its CSV/PNG/TOML files under
+``out_root/<chapter>/`` (``out_root`` is the report folder), calls ``progress(message)`` at
+each stage, and returns its top-level :class:`~passym.report.html.Section` and a JSON-ready
+summary dict. Each chapter's sections are functions taking the chapter's files (a
+:class:`~passym.report.files.ChapterFiles`, ``out``) first.
 Adding a chapter means appending one such function to :data:`CHAPTERS` (or passing
 ``chapters=`` to :func:`reproduce`).
 

@@ -52,12 +52,12 @@ def _overview() -> Markup:
 def build(out_root: Path, progress: Progress | None = None) -> Chapter:
     """Compute the chains chapter into ``out_root/chains`` and return it.
 
+    A chapter builder (:mod:`passym.report.reproduce`).
+
     Parameters
     ----------
     out_root : pathlib.Path
-        The report folder; the chapter's files go to ``out_root/chains``.
     progress : callable, optional
-        ``progress(message)`` called at each stage.
 
     Returns
     -------

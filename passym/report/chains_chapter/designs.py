@@ -132,7 +132,6 @@ def section_designs(out: Out, sets: list[DesignSet]) -> tuple[Section, list[dict
     Parameters
     ----------
     out : Out
-        Where the section's files go.
     sets : list of DesignSet
         The designs of each target.
 

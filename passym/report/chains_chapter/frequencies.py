@@ -33,7 +33,6 @@ def section_frequencies(
     Parameters
     ----------
     out : Out
-        Where the section's files go.
     runs : list of tuple of (passym.chains.model.Chain, Trajectory)
         Each system and its run.
 

@@ -40,7 +40,6 @@ def section_friction(out: Out, tab: PrintedTable) -> tuple[Section, list[dict[st
     Parameters
     ----------
     out : Out
-        Where the section's files go.
     tab : PrintedTable
         Table 3.2 (its three single pendulums).
 

@@ -22,7 +22,6 @@ def section_independence(out: Out) -> tuple[Section, list[dict[str, Any]]]:
     Parameters
     ----------
     out : Out
-        Where the section's files go.
 
     Returns
     -------

@@ -25,7 +25,6 @@ def section_motion(
     Parameters
     ----------
     out : Out
-        Where the section's files go.
     single : tuple of (list of Trajectory, Trajectory)
         The single-pendulum runs (Table 3.2 systems and designs) and their reference
         (system 2), released from 90°.

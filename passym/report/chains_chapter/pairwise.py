@@ -22,7 +22,6 @@ def section_pairwise(
     Parameters
     ----------
     out : Out
-        Where the section's files go.
     groups : list of tuple of (str, list of passym.chains.model.Chain)
         Label and systems of each group (a table's systems).
 

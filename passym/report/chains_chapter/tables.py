@@ -38,7 +38,6 @@ def section_table(out: Out, tab: PrintedTable, title: str) -> tuple[Section, dic
     Parameters
     ----------
     out : Out
-        Where the section's files go.
     tab : PrintedTable
         The printed table.
     title : str
@@ -160,7 +159,6 @@ def section_check(
     Parameters
     ----------
     out : Out
-        Where the section's files go.
     tables : list of PrintedTable
         The printed tables.
 

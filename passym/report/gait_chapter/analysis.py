@@ -31,7 +31,6 @@ def section_outcomes(out: GaitFiles, result: StudyResult) -> Section:
     Parameters
     ----------
     out : GaitFiles
-        Where the files go.
     result : StudyResult
         The study.
 
@@ -270,7 +269,6 @@ def section_figures(out: GaitFiles, study_dir: Path) -> Section:
     Parameters
     ----------
     out : GaitFiles
-        Where the files go.
     study_dir : pathlib.Path
         The folder :func:`passym.gait.study.run_study` wrote.
 

@@ -89,6 +89,8 @@ def build(
 ) -> Chapter:
     """Generate, analyse and report the synthetic walking study into ``out_root/gait``.
 
+    A chapter builder (:mod:`passym.report.reproduce`).
+
     ``subjects`` and ``seed`` choose the synthetic study (the report uses 10 and 2024);
     ``real_trial`` is the public treadmill trial to analyse (skipped, with a note, when
     absent or ``None``).
@@ -96,9 +98,7 @@ def build(
     Parameters
     ----------
     out_root : pathlib.Path
-        The report folder; the chapter's files go to ``out_root/gait``.
     progress : callable, optional
-        ``progress(message)`` called at each stage.
     subjects : int, optional
         Number of synthetic subjects.
     seed : int, optional

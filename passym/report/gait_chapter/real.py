@@ -28,7 +28,6 @@ def section_real(out: GaitFiles, path: Path) -> tuple[Section, dict[str, Any]]:
     Parameters
     ----------
     out : GaitFiles
-        Where the files go.
     path : pathlib.Path
         The C3D file.
 

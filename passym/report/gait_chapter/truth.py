@@ -33,7 +33,6 @@ def section_truth(
     Parameters
     ----------
     out : GaitFiles
-        Where the files go.
     rows : list of dict
         :func:`truth_vs_recovered`.
     study : SyntheticStudy
@@ -144,7 +143,6 @@ def section_accuracy(
     Parameters
     ----------
     out : GaitFiles
-        Where the files go.
     result : StudyResult
         The study.
     study : SyntheticStudy

@@ -91,7 +91,6 @@ def section_search(
     Parameters
     ----------
     out : Out
-        Where the section's files go.
     base : passym.walkers.model.Walker
         The symmetric base walker (``base.toml``).
     exact : passym.walkers.model.Walker

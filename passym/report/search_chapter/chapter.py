@@ -21,6 +21,8 @@ def build(
 ) -> Chapter:
     """Build the search chapter into ``out_root/search`` and return it.
 
+    A chapter builder (:mod:`passym.report.reproduce`).
+
     ``budget``: candidates of the search (default :data:`BUDGET`, about a minute on 2 cores);
     ``workers``: Dask worker processes of the local cluster (0 runs in this process, for
     tests).
@@ -28,9 +30,7 @@ def build(
     Parameters
     ----------
     out_root : pathlib.Path
-        The report folder; the chapter's files go to ``out_root/search``.
     progress : callable, optional
-        ``progress(message)`` called at each stage.
     budget : int, optional
         Number of candidates searched.
     workers : int, optional

@@ -11,7 +11,7 @@ from typing_extensions import override
 
 from ..cells import computed, printed
 from ..cells import percent as pct
-from ..files import WalkerChapterFiles, finite_or_empty
+from ..files import WalkerChapterFiles, plain_value
 
 __all__ = [
     "BUDGET",
@@ -69,7 +69,7 @@ class Out(WalkerChapterFiles):
 
     @override
     def csv_value(self, v: object) -> object:
-        return finite_or_empty(v)
+        return plain_value(v, empty_nonfinite=True)
 
 
 def as_float(x: Any) -> float:

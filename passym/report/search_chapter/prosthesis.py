@@ -51,7 +51,6 @@ def section_symmetrize(out: Out, base: Walker) -> tuple[Section, dict[str, Any]]
     Parameters
     ----------
     out : Out
-        Where the section's files go.
     base : passym.walkers.model.Walker
         The symmetric walker whose right leg is made lighter (:func:`prosthetic_walker`).
 

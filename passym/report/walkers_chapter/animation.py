@@ -67,7 +67,6 @@ def section_animation(
     Parameters
     ----------
     out : Out
-        Where the section's files go.
     base : passym.walkers.model.Walker
         The base walker.
     gait : passym.walkers.cycle.Cycle

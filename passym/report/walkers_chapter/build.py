@@ -83,15 +83,15 @@ def _overview() -> Markup:
 def build(out_root: Path, progress: Progress | None = None, *, quick: bool = False) -> Chapter:
     """Compute the walkers chapter into ``out_root/walkers`` and return it.
 
+    A chapter builder (:mod:`passym.report.reproduce`).
+
     ``quick`` builds a reduced version (fewer slopes, a coarse basin, a shorter and sparser
     animation) for tests; the published values, the KMC algebra and Table 3.5 are the same.
 
     Parameters
     ----------
     out_root : pathlib.Path
-        The report folder; the chapter's files go to ``out_root/walkers``.
     progress : callable, optional
-        ``progress(message)`` called at each stage.
     quick : bool, optional
         Build the reduced version.
 

@@ -31,7 +31,6 @@ def section_kmc(out: Out, base: Walker) -> tuple[Section, dict[str, Any]]:
     Parameters
     ----------
     out : Out
-        Where the section's files go.
     base : passym.walkers.model.Walker
         The base walker.
 
@@ -222,7 +221,6 @@ def section_matching(
     Parameters
     ----------
     out : Out
-        Where the section's files go.
     walkers : dict of str to passym.walkers.model.Walker
         The walkers analysed (:func:`passym.walkers.match.matching_analysis`), by label.
     classic : passym.walkers.model.Walker
@@ -396,7 +394,6 @@ def section_typos(out: Out, base: Walker, exact: Walker) -> tuple[Section, dict[
     Parameters
     ----------
     out : Out
-        Where the section's files go.
     base : passym.walkers.model.Walker
         The base walker, on which the formulas are evaluated.
     exact : passym.walkers.model.Walker

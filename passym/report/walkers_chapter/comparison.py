@@ -119,7 +119,6 @@ def section_compare(
     Parameters
     ----------
     out : Out
-        Where the section's files go.
     base : passym.walkers.model.Walker
         The symmetric base walker.
     exact : passym.walkers.model.Walker

@@ -45,7 +45,6 @@ def section_published(
     Parameters
     ----------
     out : Out
-        Where the section's files go.
     classic : passym.walkers.model.Walker
         The classic compass-gait walker (Goswami et al. 1998).
     simplest : passym.walkers.model.Walker
@@ -275,7 +274,6 @@ def section_base(
     Parameters
     ----------
     out : Out
-        Where the section's files go.
     base : passym.walkers.model.Walker
         The symmetric base walker (``base.toml``).
     search : passym.walkers.cycle.CycleSearch

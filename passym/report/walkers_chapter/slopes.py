@@ -39,7 +39,6 @@ def section_sweep(
     Parameters
     ----------
     out : Out
-        Where the section's files go.
     classic : passym.walkers.model.Walker
         The classic compass-gait walker.
     gait : passym.walkers.cycle.Cycle
