@@ -21,11 +21,8 @@ from pathlib import Path
 from typing import Any, ClassVar, cast
 
 import numpy as np
-from scipy.special import ellipk
 from typing_extensions import override
 
-from ..chains.coefficients import coefficients
-from ..chains.frequencies import small_angle_frequencies
 from ..chains.io import load_chain
 from ..chains.torques import TorqueModel
 from ..experiments.analyse import analyse
@@ -39,6 +36,7 @@ from ..plots.chains import overlay_figure
 from .files import ChapterFiles, Progress
 from .html import Cell, Chapter, Section, bullet_list, para, table
 from .html import units as units_line
+from .pendulum import large_amplitude_frequency
 
 # -- settings (SI) ---------------------------------------------------------------------------
 TRIALS = 5  # the thesis recorded five releases of each pendulum
@@ -278,10 +276,7 @@ def build(out_root: Path, progress: Progress | None = None) -> Chapter:
     sec.add(out.figure("error.png", figs.error_figure(an), "Measurement − model over time."))
     sec.add(out.figure("envelope.png", figs.envelope_figure(an), "Decay envelope."))
     sec.add(out.figure("spectrum.png", figs.spectrum_figure(an), "Spectra of link 1."))
-    c = coefficients(chain)
-    f0 = float(small_angle_frequencies(c)[0])
-    amp = abs(an.theta0[0])
-    exact = f0 * math.pi / (2 * ellipk(math.sin(amp / 2) ** 2))
+    exact = large_amplitude_frequency(chain, an.theta0[0])
     pk = an.peaks[0]
     passive, damped = an.models["passive"], an.models["damped"]
     sec.add(

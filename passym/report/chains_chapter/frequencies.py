@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
-from scipy.special import ellipk
 
 from ...chains.coefficients import coefficients
 from ...chains.frequencies import dominant_frequency, small_angle_frequencies
@@ -14,6 +12,7 @@ from ...chains.model import Chain
 from ...chains.simulate import Trajectory
 from ..html import Cell, Section, para, table
 from ..html import units as units_line
+from ..pendulum import large_amplitude_frequency
 from .common import (
     DURATION,
     MEASURED_HZ,
@@ -57,7 +56,7 @@ def section_frequencies(
     for chain, tr in runs:
         fa = small_angle_frequencies(coefficients(chain))
         dom = [dominant_frequency(tr.theta[:, i], RATE) for i in range(chain.n)]
-        exact = _exact_single(chain, tr) if chain.n == 1 else float("nan")
+        exact = large_amplitude_frequency(chain, tr.theta[0, 0]) if chain.n == 1 else float("nan")
         summary["systems"].append(
             {
                 "system": chain.name,
@@ -137,10 +136,3 @@ def section_frequencies(
     )
     sec.add(out.csv_note("frequencies.csv"))
     return sec, summary
-
-
-def _exact_single(chain: Chain, tr: Trajectory) -> float:
-    """Exact frequency (Hz) of a single pendulum swinging with the run's amplitude."""
-    f0 = small_angle_frequencies(coefficients(chain))[0]
-    k2 = math.sin(abs(tr.theta[0, 0]) / 2) ** 2
-    return float(f0 * math.pi / (2 * ellipk(k2)))

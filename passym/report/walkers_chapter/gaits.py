@@ -30,6 +30,24 @@ from .common import (
     y_next_state,
 )
 
+#: Columns of a gait found: its post-impact walker state, first step and multipliers.
+_GAIT_HEADER = [
+    "φ_st (rad)",
+    "φ_sw (rad)",
+    "φ̇_st (rad/s)",
+    "φ̇_sw (rad/s)",
+    "step length (m)",
+    "step time (s)",
+    "Floquet multipliers λ",
+    "max |λ|",
+]
+
+
+def _gait_cells(c: cyc.Cycle) -> list[object]:
+    """A gait's values under :data:`_GAIT_HEADER`."""
+    step = c.steps[0]
+    return [*c.walker_angles, step.length, step.time, multipliers_text(c.floquet), c.max_multiplier]
+
 
 # -- 1. published gaits -----------------------------------------------------------------------
 def section_published(
@@ -203,36 +221,11 @@ def section_published(
     grows = []
     for _label, w, search in (("classic", classic, sc), ("simplest", simplest, ss)):
         for c in search.cycles:
-            a = c.walker_angles
-            grows.append(
-                [
-                    w.name,
-                    "stable" if c.stable else "unstable",
-                    a[0],
-                    a[1],
-                    a[2],
-                    a[3],
-                    c.steps[0].length,
-                    c.steps[0].time,
-                    multipliers_text(c.floquet),
-                    c.max_multiplier,
-                ]
-            )
+            grows.append([w.name, "stable" if c.stable else "unstable", *_gait_cells(c)])
     sec.add(
         out.table(
             "published_gaits.csv",
-            [
-                "walker",
-                "gait",
-                "φ_st (rad)",
-                "φ_sw (rad)",
-                "φ̇_st (rad/s)",
-                "φ̇_sw (rad/s)",
-                "step length (m)",
-                "step time (s)",
-                "Floquet multipliers λ",
-                "max |λ|",
-            ],
+            ["walker", "gait", *_GAIT_HEADER],
             grows,
             caption="Every gait found (computed): post-impact walker state, step, "
             "Floquet multipliers",
@@ -319,36 +312,11 @@ def section_base(
     g = stable_gait(search)
     rows = []
     for c in search.cycles:
-        a = c.walker_angles
-        rows.append(
-            [
-                "stable" if c.stable else "unstable",
-                c.period,
-                a[0],
-                a[1],
-                a[2],
-                a[3],
-                c.steps[0].length,
-                c.steps[0].time,
-                multipliers_text(c.floquet),
-                c.max_multiplier,
-            ]
-        )
+        rows.append(["stable" if c.stable else "unstable", c.period, *_gait_cells(c)])
     sec.add(
         out.table(
             "base_gaits.csv",
-            [
-                "gait",
-                "period (steps)",
-                "φ_st (rad)",
-                "φ_sw (rad)",
-                "φ̇_st (rad/s)",
-                "φ̇_sw (rad/s)",
-                "step length (m)",
-                "step time (s)",
-                "Floquet multipliers λ",
-                "max |λ|",
-            ],
+            ["gait", "period (steps)", *_GAIT_HEADER],
             rows,
             caption="Gaits of the base walker (computed, found from scratch)",
             digits=5,
