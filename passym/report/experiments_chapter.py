@@ -83,12 +83,12 @@ def _ok(flag: bool, yes: str = "yes", no: str = "no") -> Cell:
 def build(out_root: Path, progress: Progress | None = None) -> Chapter:
     """Render, track, analyse and fit into ``out_root/experiments``; return the chapter.
 
-    A chapter builder (:mod:`passym.report.reproduce`); the videos, CSV and PNG files go
-    to ``out_root/experiments``.
+    A chapter builder (:mod:`passym.report.reproduce`).
 
     Parameters
     ----------
     out_root : pathlib.Path
+        The report folder; the videos, CSV and PNG files go to ``out_root/experiments``.
     progress : callable, optional
 
     Returns

@@ -32,36 +32,20 @@ FACTOR_NAMES = {
 }
 #: Appendix C as printed (real data, 10 subjects): F and Prob>F per measure and factor.
 PRINTED_APPENDIX_C: dict[str, dict[str, tuple[float, float]]] = {
-    "step_length": {
-        "leg_length": (65.11, 0.0),
-        "weight": (1.94, 0.1486),
-        "distraction": (0.23, 0.6354),
-        "subject": (8.91, 0.0),
-    },
-    "step_time": {
-        "leg_length": (68.67, 0.0),
-        "weight": (90.41, 0.0),
-        "distraction": (1.18, 0.2796),
-        "subject": (9.08, 0.0),
-    },
-    "vertical": {
-        "leg_length": (111.52, 0.0),
-        "weight": (19.15, 0.0),
-        "distraction": (3.32, 0.0707),
-        "subject": (8.28, 0.0),
-    },
-    "push_off": {
-        "leg_length": (19.85, 0.0),
-        "weight": (3.29, 0.0407),
-        "distraction": (0.45, 0.505),
-        "subject": (23.2, 0.0),
-    },
-    "braking": {
-        "leg_length": (34.33, 1.30581e-12),
-        "weight": (166.47, 5.70211e-36),
-        "distraction": (16.52, 8.45256e-05),
-        "subject": (13.85, 2.94456e-15),
-    },
+    measure: dict(zip(FACTOR_NAMES, f_and_p, strict=True))
+    for measure, f_and_p in {
+        # leg_length, weight, distraction, subject
+        "step_length": ((65.11, 0.0), (1.94, 0.1486), (0.23, 0.6354), (8.91, 0.0)),
+        "step_time": ((68.67, 0.0), (90.41, 0.0), (1.18, 0.2796), (9.08, 0.0)),
+        "vertical": ((111.52, 0.0), (19.15, 0.0), (3.32, 0.0707), (8.28, 0.0)),
+        "push_off": ((19.85, 0.0), (3.29, 0.0407), (0.45, 0.505), (23.2, 0.0)),
+        "braking": (
+            (34.33, 1.30581e-12),
+            (166.47, 5.70211e-36),
+            (16.52, 8.45256e-05),
+            (13.85, 2.94456e-15),
+        ),
+    }.items()
 }
 
 

@@ -12,6 +12,7 @@ from ...walkers.io import save_walker
 from ...walkers.model import LEFT, RIGHT, Walker
 from ...walkers.paths import SI_UNITS, path_kind
 from ...walkers.published import PRINTED_TABLE_3_5
+from ..cells import computed, percent
 from ..html import Cell, Markup, Section, code, para
 from ..html import units as units_line
 from ..table_3_5 import ours_row, table_3_5
@@ -25,8 +26,6 @@ from .common import (
     TOP,
     Out,
     as_float,
-    computed,
-    pct,
 )
 from .exact import exact_match_section
 
@@ -331,8 +330,8 @@ def section_search(
     tsec.add(
         para(
             Markup(
-                f"Chosen: candidate {cidx}, {how}: KMC residual {pct(as_float(row['kmc_residual']), signed=False)}, "
-                f"gait distance {pct(as_float(row['gait_distance']), signed=False)}, "
+                f"Chosen: candidate {cidx}, {how}: KMC residual {percent(as_float(row['kmc_residual']), signed=False)}, "
+                f"gait distance {percent(as_float(row['gait_distance']), signed=False)}, "
                 f"{'stable' if row['stable'] else 'not stable'} (max |λ| "
                 f"{as_float(row['max_multiplier']):.3g}); walker file {code(rel_w)}. Both walkers start "
                 f"from the base walker's gait state on the left stance leg and walk {STEPS} steps; "
@@ -359,7 +358,7 @@ def section_search(
                     s,
                     computed(t35[s]["base_time_s"]),
                     computed(t35[s]["match_time_s"]),
-                    computed(pct(t35[s]["time_asymmetry"])),
+                    computed(percent(t35[s]["time_asymmetry"])),
                     t35[s]["steps"],
                 ]
                 for s in (LEFT, RIGHT)

@@ -9,28 +9,7 @@ from typing import Any, ClassVar, cast
 
 from typing_extensions import override
 
-from ..cells import computed, printed
-from ..cells import percent as pct
 from ..files import WalkerChapterFiles, plain_value
-
-__all__ = [
-    "BUDGET",
-    "CHUNK",
-    "EXAMPLES",
-    "METHOD",
-    "PROSTHESIS_FACTOR",
-    "SEED",
-    "SEARCH_CLI",
-    "STEPS",
-    "SYM_CLI",
-    "SYM_SCENARIOS",
-    "TOP",
-    "Out",
-    "as_float",
-    "computed",
-    "pct",
-    "printed",
-]
 
 # the package is installed as files, so this Traversable is a pathlib.Path
 EXAMPLES = cast(Path, files("passym") / "examples" / "walkers")

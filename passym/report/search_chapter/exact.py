@@ -9,8 +9,9 @@ import numpy as np
 import pandas as pd
 
 from ...walkers.model import Walker
+from ..cells import computed
 from ..html import Cell, Markup, Section, code, para
-from .common import METHOD, SEED, Out, as_float, computed
+from .common import METHOD, SEED, Out, as_float
 
 __all__ = ["exact_match_section"]
 

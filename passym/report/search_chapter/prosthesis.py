@@ -9,9 +9,10 @@ from typing import Any
 from ...chains.model import PointMass
 from ...walkers.io import save_walker
 from ...walkers.model import LEFT, RIGHT, Leg, Walker
+from ..cells import computed, percent
 from ..html import Cell, Markup, Section, bullet_list, code, para
 from ..html import units as units_line
-from .common import PROSTHESIS_FACTOR, SYM_CLI, SYM_SCENARIOS, Out, as_float, computed, pct
+from .common import PROSTHESIS_FACTOR, SYM_CLI, SYM_SCENARIOS, Out, as_float
 
 __all__ = ["prosthetic_walker", "section_symmetrize"]
 
@@ -157,10 +158,10 @@ def section_symmetrize(out: Out, base: Walker) -> tuple[Section, dict[str, Any]]
                     o.kind,
                     added or "—",
                     computed(o.total_added),
-                    computed(pct(res.before["asym_length"])),
-                    computed(pct(o.asym_length)),
-                    computed(pct(res.before["asym_time"])),
-                    computed(pct(o.asym_time)),
+                    computed(percent(res.before["asym_length"])),
+                    computed(percent(o.asym_length)),
+                    computed(percent(res.before["asym_time"])),
+                    computed(percent(o.asym_time)),
                     o.stable,
                     o.symmetric,
                     remaining,
@@ -174,8 +175,8 @@ def section_symmetrize(out: Out, base: Walker) -> tuple[Section, dict[str, Any]]
         sec.add(
             para(
                 f"Before: the prosthetic walker's own gait limps, step-length asymmetry "
-                f"{pct(before['asym_length'])} and step-time asymmetry "
-                f"{pct(before['asym_time'])}, "
+                f"{percent(before['asym_length'])} and step-time asymmetry "
+                f"{percent(before['asym_time'])}, "
                 f"{'stable' if before['stable'] else 'unstable'} (max |λ| "
                 f"{as_float(before['max_multiplier']):.3g}); {before['note']}."
             )

@@ -209,17 +209,16 @@ def stable_gait(search: cyc.CycleSearch) -> cyc.Cycle:
 
 
 def walker_rows(w: Walker) -> list[list[object]]:
-    """Rows of :data:`WALKER_HEADER`: the hip, then each point mass of each leg.
+    """Rows of :data:`WALKER_HEADER` for ``w``: the hip, then each point mass of each leg.
 
     Parameters
     ----------
-    w : Walker
-        The walker.
+    w : passym.walkers.model.Walker
 
     Returns
     -------
     list of list
-        One row per body.
+        One row per body (kg, m).
     """
     rows = [[w.name, "hip", "", w.hip_mass, 0.0, 0.0, ""]]
     for side in (LEFT, RIGHT):
