@@ -14,8 +14,7 @@ import binascii
 import csv
 import json
 import re
-import struct
-import zlib
+import sys
 from importlib.resources import files
 from pathlib import Path
 
@@ -26,8 +25,13 @@ from passym.chains.io import load_chain
 from passym.report import chains_chapter
 from passym.report.reproduce import reproduce
 
+_TESTS = str(Path(__file__).resolve().parent)
+if _TESTS not in sys.path:  # make ``reference`` importable however pytest imports this file
+    sys.path.insert(0, _TESTS)
+
+from reference.png import png_ok  # noqa: E402
+
 EXAMPLES = files("passym") / "examples" / "chains"
-PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 EXPECTED_HEADINGS = [
     "Rotating chains",
@@ -51,24 +55,6 @@ def report(tmp_path_factory) -> tuple[Path, dict, list[str]]:
     # the chains chapter only: the other chapters have their own tests
     summary = reproduce(out, progress=messages.append, chapters=[chains_chapter.build])
     return out, summary, messages
-
-
-def _png_ok(data: bytes) -> bool:
-    """A valid PNG: signature, then chunks with correct CRCs, IHDR first and IEND last."""
-    if not data.startswith(PNG_SIGNATURE):
-        return False
-    pos, kinds = len(PNG_SIGNATURE), []
-    while pos < len(data):
-        if pos + 8 > len(data):
-            return False
-        length, kind = struct.unpack(">I4s", data[pos : pos + 8])
-        body = data[pos + 8 : pos + 8 + length]
-        (crc,) = struct.unpack(">I", data[pos + 8 + length : pos + 12 + length])
-        if zlib.crc32(kind + body) != crc:
-            return False
-        kinds.append(kind)
-        pos += 12 + length
-    return bool(kinds) and kinds[0] == b"IHDR" and kinds[-1] == b"IEND"
 
 
 def test_index_exists_with_header(report):
@@ -108,7 +94,7 @@ def test_every_image_is_an_embedded_png(report):
         except binascii.Error as exc:  # pragma: no cover - failure path
             pytest.fail(f"bad base64: {exc}")
         assert len(data) > 1000
-        assert _png_ok(data)
+        assert png_ok(data)
 
 
 def test_csvs_parse(report):

@@ -25,8 +25,7 @@ import csv
 import io
 import json
 import re
-import struct
-import zlib
+import sys
 from pathlib import Path
 
 import pytest
@@ -35,7 +34,11 @@ from PIL import Image
 from passym.report import walkers_chapter as wc
 from passym.report.reproduce import reproduce
 
-PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+_TESTS = str(Path(__file__).resolve().parent)
+if _TESTS not in sys.path:  # make ``reference`` importable however pytest imports this file
+    sys.path.insert(0, _TESTS)
+
+from reference.png import png_ok  # noqa: E402
 
 EXPECTED_HEADINGS = [
     "Passive dynamic walkers",
@@ -78,24 +81,6 @@ def report(tmp_path_factory) -> tuple[Path, dict, list[str]]:
 @pytest.fixture(scope="module")
 def chapter(report) -> dict:
     return report[1]["chapters"]["walkers"]
-
-
-def _png_ok(data: bytes) -> bool:
-    """A valid PNG: signature, then chunks with correct CRCs, IHDR first and IEND last."""
-    if not data.startswith(PNG_SIGNATURE):
-        return False
-    pos, kinds = len(PNG_SIGNATURE), []
-    while pos < len(data):
-        if pos + 8 > len(data):
-            return False
-        length, kind = struct.unpack(">I4s", data[pos : pos + 8])
-        body = data[pos + 8 : pos + 8 + length]
-        (crc,) = struct.unpack(">I", data[pos + 8 + length : pos + 12 + length])
-        if zlib.crc32(kind + body) != crc:
-            return False
-        kinds.append(kind)
-        pos += 12 + length
-    return bool(kinds) and kinds[0] == b"IHDR" and kinds[-1] == b"IEND"
 
 
 def _read_csv(path: Path) -> list[dict]:
@@ -143,7 +128,7 @@ def test_embedded_pngs_decode(report):
     uris = re.findall(r'src="data:image/png;base64,([^"]+)"', html)
     assert len(uris) >= 8  # joint angles, phase, difference, 2 x Fig 3.9, sweep, basin, still
     for u in uris:
-        assert _png_ok(base64.b64decode(u, validate=True))
+        assert png_ok(base64.b64decode(u, validate=True))
 
 
 def test_animation_embedded_small_and_linked(report, chapter):
@@ -174,7 +159,7 @@ def test_files_exist_and_csvs_parse(report, chapter):
         assert all(len(r) == len(rows[0]) for r in rows), f
     for f in files:
         if f.endswith(".png"):
-            assert _png_ok((out / f).read_bytes()), f
+            assert png_ok((out / f).read_bytes()), f
     # the walker file written for the 6 kg-left-leg example loads back
     from passym.walkers.io import load_walker
 
