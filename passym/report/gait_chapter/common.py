@@ -1,4 +1,9 @@
-"""Settings, files and small formatters of the gait chapter."""
+"""Settings, files and small formatters of the gait chapter.
+
+``effects`` is always the study's built-in :class:`~passym.gait.synthetic_study.Effects`
+and ``m`` a measure (``"step_length"``, ``"step_time"``, ``"vertical"``, ``"push_off"``,
+``"braking"``).
+"""
 
 from __future__ import annotations
 
@@ -104,9 +109,7 @@ def levels_text(effects: Effects, m: str, f: str) -> str:
     Parameters
     ----------
     effects : Effects
-        The effects.
     m : str
-        The measure.
     f : str
         The factor.
 
@@ -153,9 +156,7 @@ def true_level(effects: Effects, m: str, factor: str, level: str) -> float:
     Parameters
     ----------
     effects : Effects
-        The effects.
     m : str
-        The measure.
     factor, level : str
         The factor and its level.
 

@@ -52,17 +52,15 @@ class Out(WalkerChapterFiles):
 
 
 def as_float(x: Any) -> float:
-    """``x`` as a float, NaN when it is not a number.
+    """``x`` (a value of a search record) as a float, NaN when it is not a number.
 
     Parameters
     ----------
     x : object
-        A value of a record.
 
     Returns
     -------
     float
-        The value.
     """
     try:
         v = float(x)
