@@ -10,12 +10,11 @@ from typing import ClassVar
 import numpy as np
 import sympy as sp
 
-from ...chains.io import save_chain
 from ...chains.model import Chain
 from ...chains.simulate import Trajectory, simulate
 from ...chains.torques import PASSIVE, TorqueModel
 from ..files import ChapterFiles
-from ..html import Cell, Markup, escape, para
+from ..html import Markup, escape, para
 
 # -- settings (SI unless named otherwise) ---------------------------------------------------
 DURATION = 12.0  # s, the thesis's double-pendulum trial length
@@ -72,25 +71,6 @@ class Out(ChapterFiles):
 
     FOLDER: ClassVar[str] = "chains"
 
-    def chain(self, chain: Chain, name: str, comment: str) -> str:
-        """Save a system file into the chapter's folder.
-
-        Parameters
-        ----------
-        chain : passym.chains.model.Chain
-            The system.
-        name : str
-            TOML file name, relative to :attr:`dir`.
-        comment : str
-            Comment written at the top of the file.
-
-        Returns
-        -------
-        str
-            The file's path relative to ``root``.
-        """
-        return self.record(save_chain(chain, self.dir / name, comment=comment))
-
     def csv_note(self, *names: str) -> Markup:
         """A note naming the data files behind a section.
 
@@ -121,24 +101,6 @@ def pct(x: float) -> str:
         E.g. ``"+0.123 %"``.
     """
     return f"{100 * x:+.3f} %"
-
-
-def verdict(ok: bool, yes: str = "within 1 %", no: str = "not within 1 %") -> Cell:
-    """A table cell saying ``yes`` (styled ok) or ``no`` (styled bad).
-
-    Parameters
-    ----------
-    ok : bool
-        The verdict.
-    yes, no : str
-        The texts.
-
-    Returns
-    -------
-    Cell
-        The cell.
-    """
-    return Cell(yes if ok else no, "ok" if ok else "bad")
 
 
 def expr_html(expr: sp.Expr) -> Markup:

@@ -8,11 +8,14 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from ...walkers.io import save_walker
 from ...walkers.model import LEFT, RIGHT, Walker
 from ...walkers.paths import SI_UNITS, path_kind
 from ...walkers.published import PRINTED_TABLE_3_5
+from ..cells import computed, percent
 from ..html import Cell, Markup, Section, code, para
 from ..html import units as units_line
+from ..table_3_5 import ours_row, table_3_5
 from .common import (
     CHUNK,
     EXAMPLES,
@@ -23,9 +26,6 @@ from .common import (
     TOP,
     Out,
     as_float,
-    computed,
-    pct,
-    printed,
 )
 from .exact import exact_match_section
 
@@ -90,7 +90,6 @@ def section_search(
     Parameters
     ----------
     out : Out
-        Where the section's files go.
     base : passym.walkers.model.Walker
         The symmetric base walker (``base.toml``).
     exact : passym.walkers.model.Walker
@@ -309,7 +308,8 @@ def section_search(
 
     # Table 3.5 of the chosen candidate
     cand = space.walker(row[space.names].to_numpy(float), name=f"candidate {cidx}")
-    rel_w = out.walker(
+    rel_w = out.save(
+        save_walker,
         cand,
         "chosen_match.toml",
         f"candidate {cidx} of the report's walker search (run {man['run_id']})\n"
@@ -319,35 +319,19 @@ def section_search(
     ref = S.reference_gait(base, space.t_max())
     walks = S.ten_steps(base, cand, ref)
     t35: dict[str, Any] = {side: walks.side(side) for side in (LEFT, RIGHT)}
-    dash = printed("—")
     trows = [
-        [
-            "thesis's pair (parameters not printed)",
-            dash,
-            dash,
-            printed(f"{PRINTED_TABLE_3_5['left']:g} %"),
-            dash,
-            dash,
-            printed(f"{PRINTED_TABLE_3_5['right']:g} %"),
-            "printed (thesis Table 3.5)",
-        ],
-        [
+        ours_row(
             f"ours: base vs candidate {cidx}",
-            computed(t35[LEFT]["base_m"]),
-            computed(t35[LEFT]["match_m"]),
-            computed(pct(t35[LEFT]["asymmetry"])),
-            computed(t35[RIGHT]["base_m"]),
-            computed(t35[RIGHT]["match_m"]),
-            computed(pct(t35[RIGHT]["asymmetry"])),
+            {s: (t35[s]["base_m"], t35[s]["match_m"], t35[s]["asymmetry"]) for s in t35},
             "computed (passym's search)",
-        ],
+        )
     ]
     tsec = sec.sub("Table 3.5 for the chosen match", id="search-table3-5")
     tsec.add(
         para(
             Markup(
-                f"Chosen: candidate {cidx}, {how}: KMC residual {pct(as_float(row['kmc_residual']), signed=False)}, "
-                f"gait distance {pct(as_float(row['gait_distance']), signed=False)}, "
+                f"Chosen: candidate {cidx}, {how}: KMC residual {percent(as_float(row['kmc_residual']), signed=False)}, "
+                f"gait distance {percent(as_float(row['gait_distance']), signed=False)}, "
                 f"{'stable' if row['stable'] else 'not stable'} (max |λ| "
                 f"{as_float(row['max_multiplier']):.3g}); walker file {code(rel_w)}. Both walkers start "
                 f"from the base walker's gait state on the left stance leg and walk {STEPS} steps; "
@@ -358,23 +342,7 @@ def section_search(
             )
         )
     )
-    tsec.add(
-        out.table(
-            "table3_5.csv",
-            [
-                "systems",
-                "left step A = base (m)",
-                "left step B (m)",
-                "left step asymmetry",
-                "right step A = base (m)",
-                "right step B (m)",
-                "right step asymmetry",
-                "source",
-            ],
-            trows,
-            caption="Table 3.5: printed (thesis) and ours (computed)",
-        )
-    )
+    tsec.add(table_3_5(out, trows))
     tsec.add(
         out.table(
             "table3_5_times.csv",
@@ -390,7 +358,7 @@ def section_search(
                     s,
                     computed(t35[s]["base_time_s"]),
                     computed(t35[s]["match_time_s"]),
-                    computed(pct(t35[s]["time_asymmetry"])),
+                    computed(percent(t35[s]["time_asymmetry"])),
                     t35[s]["steps"],
                 ]
                 for s in (LEFT, RIGHT)

@@ -9,27 +9,7 @@ from typing import Any, ClassVar, cast
 
 from typing_extensions import override
 
-from ..files import WalkerChapterFiles, finite_or_empty
-from ..html import Cell
-
-__all__ = [
-    "BUDGET",
-    "CHUNK",
-    "EXAMPLES",
-    "METHOD",
-    "PROSTHESIS_FACTOR",
-    "SEED",
-    "SEARCH_CLI",
-    "STEPS",
-    "SYM_CLI",
-    "SYM_SCENARIOS",
-    "TOP",
-    "Out",
-    "as_float",
-    "computed",
-    "pct",
-    "printed",
-]
+from ..files import WalkerChapterFiles, plain_value
 
 # the package is installed as files, so this Traversable is a pathlib.Path
 EXAMPLES = cast(Path, files("passym") / "examples" / "walkers")
@@ -68,75 +48,19 @@ class Out(WalkerChapterFiles):
 
     @override
     def csv_value(self, v: object) -> object:
-        return finite_or_empty(v)
-
-
-def computed(v: object) -> Cell:
-    """A cell marked 'computed'.
-
-    Parameters
-    ----------
-    v : object
-        The value.
-
-    Returns
-    -------
-    passym.report.html.Cell
-        The cell.
-    """
-    return Cell(v, "computed")
-
-
-def printed(v: object) -> Cell:
-    """A cell marked 'printed' (the thesis's value).
-
-    Parameters
-    ----------
-    v : object
-        The value.
-
-    Returns
-    -------
-    passym.report.html.Cell
-        The cell.
-    """
-    return Cell(v, "printed")
-
-
-def pct(x: float | None, digits: int = 3, *, signed: bool = True) -> str:
-    """A fraction in % ("—" when missing): signed for asymmetries, unsigned for distances.
-
-    Parameters
-    ----------
-    x : float or None
-        The fraction.
-    digits : int
-        Significant digits.
-    signed : bool
-        Print the sign of positive values.
-
-    Returns
-    -------
-    str
-        The text.
-    """
-    if x is None or not math.isfinite(float(x)):
-        return "—"
-    return f"{100 * float(x):{'+' if signed else ''}.{digits}g} %"
+        return plain_value(v, empty_nonfinite=True)
 
 
 def as_float(x: Any) -> float:
-    """``x`` as a float, NaN when it is not a number.
+    """``x`` (a value of a search record) as a float, NaN when it is not a number.
 
     Parameters
     ----------
     x : object
-        A value of a record.
 
     Returns
     -------
     float
-        The value.
     """
     try:
         v = float(x)

@@ -3,7 +3,6 @@ output files, and the cell and number formats."""
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable, Mapping, Sequence
 from importlib.resources import files
 from pathlib import Path
@@ -11,6 +10,7 @@ from typing import ClassVar, cast
 
 import numpy as np
 from numpy.typing import NDArray
+from typing_extensions import override
 
 from ...walkers import cycle as cyc
 from ...walkers.gait import Step
@@ -104,19 +104,9 @@ class Out(WalkerChapterFiles):
 
     FOLDER: ClassVar[str] = "walkers"
 
+    @override
     def csv_value(self, v: object) -> object:
-        """See :func:`passym.report.files.plain_value`; complex numbers as ``a ± bi``.
-
-        Parameters
-        ----------
-        v : object
-            A header or row value.
-
-        Returns
-        -------
-        object
-            What :mod:`csv` should write.
-        """
+        """:func:`passym.report.files.plain_value`; complex numbers as ``a ± bi``."""
         if isinstance(v, Cell):
             v = v.value
         return complex_text(v, 12) if isinstance(v, complex) else plain_value(v)
@@ -178,74 +168,6 @@ def multipliers_text(lam: Iterable[complex]) -> str:
     return ", ".join(complex_text(z) for z in lam)
 
 
-def published_cell(v: object) -> Cell:
-    """A table cell styled as printed.
-
-    Parameters
-    ----------
-    v : object
-        The value.
-
-    Returns
-    -------
-    Cell
-        The cell (class ``"printed"``).
-    """
-    return Cell(v, "printed")
-
-
-def computed_cell(v: object) -> Cell:
-    """A table cell styled as computed.
-
-    Parameters
-    ----------
-    v : object
-        The value.
-
-    Returns
-    -------
-    Cell
-        The cell (class ``"computed"``).
-    """
-    return Cell(v, "computed")
-
-
-def verdict_cell(ok: bool, yes: str = "agrees", no: str = "does not agree") -> Cell:
-    """A verdict cell: ``yes`` styled ok, or ``no`` styled bad.
-
-    Parameters
-    ----------
-    ok : bool
-        The verdict.
-    yes, no : str
-        The words for either.
-
-    Returns
-    -------
-    Cell
-        The cell.
-    """
-    return Cell(yes if ok else no, "ok" if ok else "bad")
-
-
-def percent_text(x: float | None, digits: int = 3) -> str:
-    """A fraction as signed percent text; a dash when undefined.
-
-    Parameters
-    ----------
-    x : float or None
-        The fraction.
-    digits : int
-        Significant digits.
-
-    Returns
-    -------
-    str
-        E.g. ``+2.51 %``, or ``—`` for None/NaN.
-    """
-    return "—" if x is None or not math.isfinite(x) else f"{100 * x:+.{digits}g} %"
-
-
 def y_next_state(step: Step) -> NDArray[np.float64]:
     """Post-impact state of a step that did not fall (only a fall leaves ``y_next`` None).
 
@@ -287,17 +209,16 @@ def stable_gait(search: cyc.CycleSearch) -> cyc.Cycle:
 
 
 def walker_rows(w: Walker) -> list[list[object]]:
-    """Rows of :data:`WALKER_HEADER`: the hip, then each point mass of each leg.
+    """Rows of :data:`WALKER_HEADER` for ``w``: the hip, then each point mass of each leg.
 
     Parameters
     ----------
-    w : Walker
-        The walker.
+    w : passym.walkers.model.Walker
 
     Returns
     -------
     list of list
-        One row per body.
+        One row per body (kg, m).
     """
     rows = [[w.name, "hip", "", w.hip_mass, 0.0, 0.0, ""]]
     for side in (LEFT, RIGHT):

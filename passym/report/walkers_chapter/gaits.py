@@ -13,6 +13,7 @@ from ...walkers import cycle as cyc
 from ...walkers.gait import StepTrajectory, sample_walk, walk, walker_angles
 from ...walkers.model import Walker
 from ...walkers.sweep import Continuation
+from ..cells import computed, printed, verdict
 from ..html import Cell, Markup, Section, bullet_list, code, para
 from ..html import units as units_line
 from .common import (
@@ -23,14 +24,29 @@ from .common import (
     SOURCES,
     WALKER_HEADER,
     Out,
-    computed_cell,
     multipliers_text,
-    published_cell,
     stable_gait,
-    verdict_cell,
     walker_rows,
     y_next_state,
 )
+
+#: Columns of a gait found: its post-impact walker state, first step and multipliers.
+_GAIT_HEADER = [
+    "φ_st (rad)",
+    "φ_sw (rad)",
+    "φ̇_st (rad/s)",
+    "φ̇_sw (rad/s)",
+    "step length (m)",
+    "step time (s)",
+    "Floquet multipliers λ",
+    "max |λ|",
+]
+
+
+def _gait_cells(c: cyc.Cycle) -> list[object]:
+    """A gait's values under :data:`_GAIT_HEADER`."""
+    step = c.steps[0]
+    return [*c.walker_angles, step.length, step.time, multipliers_text(c.floquet), c.max_multiplier]
 
 
 # -- 1. published gaits -----------------------------------------------------------------------
@@ -47,7 +63,6 @@ def section_published(
     Parameters
     ----------
     out : Out
-        Where the section's files go.
     classic : passym.walkers.model.Walker
         The classic compass-gait walker (Goswami et al. 1998).
     simplest : passym.walkers.model.Walker
@@ -95,7 +110,7 @@ def section_published(
     s_short = next((c for c in ss.cycles if not c.stable), None)
     loss = simplest_cont.loss_of_stability()
     s_pd = simplest_cont.period_doubling()
-    computed = {
+    found = {
         "classic_step_length": c_st.steps[0].length,
         "classic_step_time": c_st.steps[0].time,
         "classic_period_doubling": math.degrees(classic_pd) if classic_pd is not None else math.nan,
@@ -105,7 +120,7 @@ def section_published(
     }
     rows, summary = [], {}
     for key, (model, qty, unit, pub, tol, src) in PUBLISHED.items():
-        v = computed[key]
+        v = found[key]
         ok = bool(math.isfinite(v) and abs(v - pub) <= tol)
         summary[key] = {
             "model": model,
@@ -122,10 +137,10 @@ def section_published(
                 model,
                 qty,
                 unit,
-                published_cell(pub),
-                computed_cell(v),
+                printed(pub),
+                computed(v),
                 f"± {tol:g}",
-                verdict_cell(ok),
+                verdict(ok),
                 src,
             ]
         )
@@ -135,10 +150,10 @@ def section_published(
             "classic compass gait, 3°",
             "stability of the published gait",
             "",
-            published_cell("stable"),
-            computed_cell(stab[0]),
+            printed("stable"),
+            computed(stab[0]),
             "",
-            verdict_cell(c_st.stable),
+            verdict(c_st.stable),
             "G98",
         ]
     )
@@ -147,10 +162,10 @@ def section_published(
             "simplest walking model, γ = 0.009 rad",
             "stability of the long / short gait",
             "",
-            published_cell("stable / unstable"),
-            computed_cell(f"{stab[1]} / {'unstable' if s_short and not s_short.stable else '?'}"),
+            printed("stable / unstable"),
+            computed(f"{stab[1]} / {'unstable' if s_short and not s_short.stable else '?'}"),
             "",
-            verdict_cell(s_long.stable and s_short is not None and not s_short.stable),
+            verdict(s_long.stable and s_short is not None and not s_short.stable),
             "Ga98",
         ]
     )
@@ -160,10 +175,10 @@ def section_published(
                 "simplest walking model",
                 "long gait stable for γ below (rad)",
                 "rad",
-                published_cell(0.015),
-                computed_cell(loss[0]),
+                printed(0.015),
+                computed(loss[0]),
                 "± 0.0002",
-                verdict_cell(abs(loss[0] - 0.015) <= 2e-4),
+                verdict(abs(loss[0] - 0.015) <= 2e-4),
                 "Ga98",
             ]
         )
@@ -206,36 +221,11 @@ def section_published(
     grows = []
     for _label, w, search in (("classic", classic, sc), ("simplest", simplest, ss)):
         for c in search.cycles:
-            a = c.walker_angles
-            grows.append(
-                [
-                    w.name,
-                    "stable" if c.stable else "unstable",
-                    a[0],
-                    a[1],
-                    a[2],
-                    a[3],
-                    c.steps[0].length,
-                    c.steps[0].time,
-                    multipliers_text(c.floquet),
-                    c.max_multiplier,
-                ]
-            )
+            grows.append([w.name, "stable" if c.stable else "unstable", *_gait_cells(c)])
     sec.add(
         out.table(
             "published_gaits.csv",
-            [
-                "walker",
-                "gait",
-                "φ_st (rad)",
-                "φ_sw (rad)",
-                "φ̇_st (rad/s)",
-                "φ̇_sw (rad/s)",
-                "step length (m)",
-                "step time (s)",
-                "Floquet multipliers λ",
-                "max |λ|",
-            ],
+            ["walker", "gait", *_GAIT_HEADER],
             grows,
             caption="Every gait found (computed): post-impact walker state, step, "
             "Floquet multipliers",
@@ -277,7 +267,6 @@ def section_base(
     Parameters
     ----------
     out : Out
-        Where the section's files go.
     base : passym.walkers.model.Walker
         The symmetric base walker (``base.toml``).
     search : passym.walkers.cycle.CycleSearch
@@ -323,36 +312,11 @@ def section_base(
     g = stable_gait(search)
     rows = []
     for c in search.cycles:
-        a = c.walker_angles
-        rows.append(
-            [
-                "stable" if c.stable else "unstable",
-                c.period,
-                a[0],
-                a[1],
-                a[2],
-                a[3],
-                c.steps[0].length,
-                c.steps[0].time,
-                multipliers_text(c.floquet),
-                c.max_multiplier,
-            ]
-        )
+        rows.append(["stable" if c.stable else "unstable", c.period, *_gait_cells(c)])
     sec.add(
         out.table(
             "base_gaits.csv",
-            [
-                "gait",
-                "period (steps)",
-                "φ_st (rad)",
-                "φ_sw (rad)",
-                "φ̇_st (rad/s)",
-                "φ̇_sw (rad/s)",
-                "step length (m)",
-                "step time (s)",
-                "Floquet multipliers λ",
-                "max |λ|",
-            ],
+            ["gait", "period (steps)", *_GAIT_HEADER],
             rows,
             caption="Gaits of the base walker (computed, found from scratch)",
             digits=5,
