@@ -55,8 +55,42 @@ class KmcDiff(Result):
     independent: bool
 
 
+class KmcTable(Result):
+    """What the comparisons of chains and of walkers share: their ``rows`` and ``notes``.
+
+    A mixin of frozen result dataclasses that declare the two fields ``rows`` (tuple of
+    :class:`KmcDiff`) and ``notes`` (tuple of str).
+    """
+
+    rows: tuple[KmcDiff, ...]
+    notes: tuple[str, ...]
+
+    def kmc_table(self) -> dict[str, Any]:
+        """The JSON tail of a comparison: ``units``, the ``kmc`` table and the ``notes``.
+
+        Returns
+        -------
+        dict of str to Any
+            ``{"units": KMC_UNITS, "kmc": kmc_rows_dict(rows), "notes": [...]}``.
+        """
+        return {"units": KMC_UNITS, "kmc": kmc_rows_dict(self.rows), "notes": list(self.notes)}
+
+    def to_frame(self) -> pd.DataFrame:
+        """One row per coefficient: ``name``, ``a``, ``b`` (B unscaled), ``rel_diff``,
+        ``independent``.
+
+        Returns
+        -------
+        pandas.DataFrame
+            The rows, in order.
+        """
+        import pandas as pd
+
+        return pd.DataFrame([r.to_dict() for r in self.rows])
+
+
 @dataclass(frozen=True, repr=False)
-class Comparison(Result):
+class Comparison(KmcTable):
     """Outcome of :func:`compare_chains`. ``b`` values are reported before scaling.
 
     Attributes
@@ -93,23 +127,8 @@ class Comparison(Result):
             "max_rel_diff": self.max_rel_diff,
             "tol": self.tol,
             "passive": self.passive,
-            "units": KMC_UNITS,
-            "kmc": kmc_rows_dict(self.rows),
-            "notes": list(self.notes),
+            **self.kmc_table(),
         }
-
-    def to_frame(self) -> pd.DataFrame:
-        """One row per coefficient: ``name``, ``a``, ``b`` (B unscaled), ``rel_diff``,
-        ``independent``.
-
-        Returns
-        -------
-        pandas.DataFrame
-            The rows, in order.
-        """
-        import pandas as pd
-
-        return pd.DataFrame([r.to_dict() for r in self.rows])
 
 
 def kmc_rows_dict(rows: Sequence[KmcDiff]) -> dict[str, dict[str, Any]]:

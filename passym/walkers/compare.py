@@ -16,25 +16,20 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from typing_extensions import override
 
-from ..chains.coefficients import KMC_UNITS
-from ..chains.compare import KmcDiff, kmc_differences, kmc_rows_dict, rel_diff
-from ..core.results import Result
+from ..chains.compare import KmcDiff, KmcTable, kmc_differences, rel_diff
 from .kmc import has_off_axis, independent_names, kmc_values, relation_residuals
 from .model import Walker
 
 #: One coefficient of a :class:`WalkerComparison` (B unscaled, G without g): the chains' row.
 WalkerKmcDiff = KmcDiff
 
-if TYPE_CHECKING:
-    import pandas as pd
-
 
 @dataclass(frozen=True, repr=False)
-class WalkerComparison(Result):
+class WalkerComparison(KmcTable):
     """Outcome of :func:`compare_walkers`; ``b`` values are reported before scaling.
 
     Attributes
@@ -97,23 +92,8 @@ class WalkerComparison(Result):
                 "rel_diff": self.slope_rel_diff,
                 "unit": "rad",
             },
-            "units": KMC_UNITS,
-            "kmc": kmc_rows_dict(self.rows),
-            "notes": list(self.notes),
+            **self.kmc_table(),
         }
-
-    def to_frame(self) -> pd.DataFrame:
-        """One row per coefficient: ``name``, ``a``, ``b`` (B unscaled), ``rel_diff``,
-        ``independent``.
-
-        Returns
-        -------
-        pandas.DataFrame
-            The rows, in order.
-        """
-        import pandas as pd
-
-        return pd.DataFrame([r.to_dict() for r in self.rows])
 
 
 def compare_walkers(
