@@ -196,12 +196,29 @@ def _generic_chain(x: NDArray[np.float64], n: int, off_axis: bool) -> Chain:
     return Chain(tuple(links))
 
 
-def _rank(J: NDArray[np.float64]) -> tuple[int, NDArray[np.float64]]:
+def numerical_rank(J: NDArray[np.float64], gap: float = 1e-5) -> tuple[int, NDArray[np.float64]]:
+    """Numerical rank of a finite-difference Jacobian: its singular values above ``gap``.
+
+    The default suits the chains: finite differences leave ~1e-8 relative noise in null
+    directions; true directions of a well-conditioned random chain sit far above 1e-5.
+
+    Parameters
+    ----------
+    J : numpy.ndarray, shape (m, k)
+        The Jacobian.
+    gap : float, default 1e-5
+        Smallest singular value, relative to the largest, that counts.
+
+    Returns
+    -------
+    rank : int
+        How many relative singular values exceed ``gap``.
+    singular_values : numpy.ndarray, shape (min(m, k),)
+        The singular values divided by the largest, descending.
+    """
     s = np.linalg.svd(J, compute_uv=False)
     s = s / s[0]
-    # Finite differences leave ~1e-8 relative noise in null directions; true directions of
-    # a well-conditioned random chain sit far above 1e-5.
-    return int(np.sum(s > 1e-5)), s
+    return int(np.sum(s > gap)), s
 
 
 def rank_check(n: int, off_axis: bool = False, *, seed: int = 0, states: int = 12) -> RankCheck:
@@ -256,6 +273,6 @@ def rank_check(n: int, off_axis: bool = False, *, seed: int = 0, states: int = 1
             cols.append((_acc(xp, with_torque) - _acc(xm, with_torque)) / (2 * h) * abs(x0[k]))
         return np.array(cols).T
 
-    r_t, s_t = _rank(_jac(True))
-    r_p, s_p = _rank(_jac(False))
+    r_t, s_t = numerical_rank(_jac(True))
+    r_p, s_p = numerical_rank(_jac(False))
     return RankCheck(n, off_axis, x0.size, r_t, r_p, tuple(s_t), tuple(s_p))

@@ -61,14 +61,27 @@ from typing import Any
 
 import numba
 import numpy as np
-from numba import njit, prange, types
+from numba import njit, prange
 from numpy.typing import ArrayLike, NDArray
 
 from ..chains.simulate import chain_rhs
 from ..chains.two_link import two_link_rhs
 from ..numerics import GUARD_SIG, GUARD_TYPE, RHS_SIG, RHS_TYPE
 from ..numerics.first_class import by_address
-from .batch_core import NOT_RUN, REACHED, near_target, new_outputs
+from .batch_core import (
+    A2,
+    A3,
+    A4,
+    F8,
+    I1,
+    I8,
+    NOT_RUN,
+    OUTPUTS,
+    REACHED,
+    Outputs,
+    near_target,
+    new_outputs,
+)
 from .contact import foot_ahead, guard_heelstrike, guard_midstance, impact
 from .gait import RTOL, Phase, phase
 from .model import LEFT, RIGHT, Walker
@@ -86,34 +99,23 @@ __all__ = [
     "run_batch",
 ]
 
-_F8 = types.float64
-_I8 = types.int64
-_A1 = types.float64[::1]
-_A2 = types.float64[:, ::1]
-_A3 = types.float64[:, :, ::1]
-_A4 = types.float64[:, :, :, ::1]
-_I1 = types.int64[::1]
-_I2 = types.int64[:, ::1]
-
 #: (code (N, K), time (N, K), length (N, K), y_next (N, K, 4), n_done (N,))
-_BATCH_SIG = types.Tuple(  # type: ignore[no-untyped-call]  # numba's types are partly untyped
-    (_I2, _A2, _A2, _A3, _I1)
-)(
+_BATCH_SIG = OUTPUTS(
     RHS_TYPE,
     GUARD_TYPE,
     GUARD_TYPE,
     GUARD_TYPE,  # chain_rhs, mid-stance, heel-strike, emerge
-    _A3,
-    _A4,
-    _A2,  # P (W, 2, n_p), parts (W, 2, n_parts, 4), legs (W, 2)
-    _I1,
-    _I1,
-    _A2,  # walker (N,), stance (N,), y0 (N, 4)
-    _I8,
-    _F8,
-    _F8,  # n_steps K, t_max, rtol
-    _A3,
-    _F8,  # targets (W, T, 5), target_tol
+    A3,
+    A4,
+    A2,  # P (W, 2, n_p), parts (W, 2, n_parts, 4), legs (W, 2)
+    I1,
+    I1,
+    A2,  # walker (N,), stance (N,), y0 (N, 4)
+    I8,
+    F8,
+    F8,  # n_steps K, t_max, rtol
+    A3,
+    F8,  # targets (W, T, 5), target_tol
 )
 
 
@@ -187,13 +189,7 @@ def _batch_kernel(parallel: bool) -> Any:
         rtol: float,
         targets: NDArray[np.float64],
         target_tol: float,
-    ) -> tuple[
-        NDArray[np.int64],
-        NDArray[np.float64],
-        NDArray[np.float64],
-        NDArray[np.float64],
-        NDArray[np.int64],
-    ]:
+    ) -> Outputs:
         """Walk every start for up to ``n_steps`` steps (the module docstring)."""
         code, time, length, y_next, n_done = new_outputs(y0.shape[0], n_steps)
         for i in loop(y0.shape[0]):

@@ -1,14 +1,37 @@
 """What the compiled walker kernels (:mod:`passym.walkers.batch`, :mod:`passym.walkers.lanes`)
-share: the extra step codes, the target check and the output arrays."""
+share: the extra step codes, the target check, the output arrays and the numba types of their
+signatures (``F8``/``I8`` scalars, ``A1``…``A4`` C-contiguous float64 arrays of 1 to 4
+dimensions, ``I1``/``I2`` int64 arrays, ``OUTPUTS`` the tuple a kernel returns)."""
 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import njit, types
 from numpy.typing import NDArray
 
 REACHED = 6  # not a fall: the walk stopped on a target state before this step
 NOT_RUN = -1  # the walk had already ended
+
+F8 = types.float64
+I8 = types.int64
+A1 = types.float64[::1]
+A2 = types.float64[:, ::1]
+A3 = types.float64[:, :, ::1]
+A4 = types.float64[:, :, :, ::1]
+I1 = types.int64[::1]
+I2 = types.int64[:, ::1]
+
+#: (code (N, K), time (N, K), length (N, K), y_next (N, K, 4), n_done (N,))
+OUTPUTS = types.Tuple((I2, A2, A2, A3, I1))  # type: ignore[no-untyped-call]  # numba's types are partly untyped
+
+#: The Python type of :data:`OUTPUTS`.
+Outputs = tuple[
+    NDArray[np.int64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.int64],
+]
 
 
 @njit(cache=True)
@@ -45,15 +68,7 @@ def near_target(
 
 
 @njit(cache=True)
-def new_outputs(
-    N: int, K: int
-) -> tuple[
-    NDArray[np.int64],
-    NDArray[np.float64],
-    NDArray[np.float64],
-    NDArray[np.float64],
-    NDArray[np.int64],
-]:
+def new_outputs(N: int, K: int) -> Outputs:
     """Fresh outputs of a kernel for ``N`` walks of ``K`` steps.
 
     Parameters

@@ -14,6 +14,7 @@ from numpy.typing import NDArray
 from typing_extensions import override
 
 from ..chains.coefficients import coefficients
+from ..chains.independence import numerical_rank
 from ..chains.model import PointMass
 from ..chains.simulate import pack as pack_chain
 from ..chains.torques import TorqueModel
@@ -21,6 +22,9 @@ from ..core.results import Result
 from .gait import Phase, take_step
 from .kmc_algebra import SIDES, kmc_values
 from .model import LEFT, RIGHT, Leg, Walker, other
+
+#: Relative singular value of the stride map's Jacobian that counts in its rank.
+_STRIDE_GAP = 1e-7
 
 
 # ---------------------------------------------------------------------------------------------
@@ -167,14 +171,6 @@ def stride_map(
     return np.concatenate(([a.time, b.time], b.y_next))
 
 
-def _svd_rank(J: NDArray[np.float64], gap: float = 1e-7) -> tuple[int, NDArray[np.float64]]:
-    # finite differences of strides integrated at rtol 1e-12 leave ~1e-11 relative noise in
-    # null directions; the true directions of a generic walker sit above 1e-5
-    s = np.linalg.svd(J, compute_uv=False)
-    s = s / s[0]
-    return int(np.sum(s > gap)), s
-
-
 @lru_cache(maxsize=8)
 def rank_check(
     off_axis: bool = False, *, seed: int = 0, starts: int = 3, hip_torque: float = 0.3
@@ -257,11 +253,13 @@ def rank_check(
             cols.append((fn(xp) - fn(xm)) / (2 * h) * max(abs(x0[i]), 1e-2))
         return np.array(cols).T
 
-    r_c, _ = _svd_rank(_jac(_coef), 1e-8)
+    r_c, _ = numerical_rank(_jac(_coef), 1e-8)
     J_t = _jac(lambda x: _out(x, hip_torque))
     J_p = _jac(lambda x: _out(x, 0.0))
-    r_t, s_t = _svd_rank(J_t)
-    r_p, s_p = _svd_rank(J_p)
+    # finite differences of strides integrated at rtol 1e-12 leave ~1e-11 relative noise in
+    # null directions; the true directions of a generic walker sit above 1e-5
+    r_t, s_t = numerical_rank(J_t, _STRIDE_GAP)
+    r_p, s_p = numerical_rank(J_p, _STRIDE_GAP)
     return WalkerRankCheck(
         off_axis,
         int(x0.size),

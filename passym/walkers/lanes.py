@@ -35,7 +35,7 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-from numba import njit, prange, types
+from numba import njit, prange
 
 from ..chains.two_link import (
     is_passive_two_link,
@@ -64,7 +64,7 @@ from ..numerics.dop853_kernel import (
     select_initial_step,
     sign,
 )
-from .batch_core import REACHED, near_target, new_outputs
+from .batch_core import A2, A3, A4, F8, I1, I8, OUTPUTS, REACHED, Outputs, near_target, new_outputs
 from .contact import (
     foot_ahead,
     foot_height,
@@ -545,39 +545,28 @@ def _lanes_chunk(
                 ENTRY[lane] = _ENDED
 
 
-_F8 = types.float64
-_I8 = types.int64
-_A1 = types.float64[::1]
-_A2 = types.float64[:, ::1]
-_A3 = types.float64[:, :, ::1]
-_A4 = types.float64[:, :, :, ::1]
-_I1 = types.int64[::1]
-_I2 = types.int64[:, ::1]
-
 #: (rhs, mid-stance, heel-strike and emerge guards, P, lane table, parts, legs, walker,
 #:  stance, y0, n_steps, t_max, rtol, targets, target_tol, lanes, chunks)
 #:  -> (code, time, length, y_next, n_done)
-_LANES_SIG = types.Tuple(  # type: ignore[no-untyped-call]  # numba's types are partly untyped
-    (_I2, _A2, _A2, _A3, _I1)
-)(
+_LANES_SIG = OUTPUTS(
     RHS_TYPE,
     GUARD_TYPE,
     GUARD_TYPE,
     GUARD_TYPE,
-    _A3,
-    _A3,
-    _A4,
-    _A2,
-    _I1,
-    _I1,
-    _A2,
-    _I8,
-    _F8,
-    _F8,
-    _A3,
-    _F8,
-    _I8,
-    _I8,
+    A3,
+    A3,
+    A4,
+    A2,
+    I1,
+    I1,
+    A2,
+    I8,
+    F8,
+    F8,
+    A3,
+    F8,
+    I8,
+    I8,
 )
 
 
@@ -606,13 +595,7 @@ def _lanes_kernel(parallel: bool) -> Any:
         target_tol: float,
         lanes: int,
         chunks: int,
-    ) -> tuple[
-        npt.NDArray[np.int64],
-        npt.NDArray[np.float64],
-        npt.NDArray[np.float64],
-        npt.NDArray[np.float64],
-        npt.NDArray[np.int64],
-    ]:
+    ) -> Outputs:
         """Walk every start for up to ``n_steps`` steps on ``lanes`` lanes per chunk."""
         N = y0.shape[0]
         code, time, length, y_next, n_done = new_outputs(N, n_steps)
