@@ -29,7 +29,6 @@ def walker_geometry(p: NDArray[np.float64]) -> tuple[float, float, float, float]
     Parameters
     ----------
     p : numpy.ndarray
-        Parameters (module docstring).
 
     Returns
     -------
@@ -67,11 +66,10 @@ def foot_height(t: float, y: np.ndarray, p: np.ndarray) -> float:
     Parameters
     ----------
     t, y, p : float, numpy.ndarray, numpy.ndarray
-        Time (unused), chain state and parameters: the guard arguments (module docstring).
 
     Returns
     -------
-    float
+    height : float
         Distance of the swing foot from the slope line along its upward normal (m).
     """
     L1, L2, sg, cg = walker_geometry(p)
@@ -86,11 +84,10 @@ def foot_ahead(y: np.ndarray, p: np.ndarray) -> float:
     Parameters
     ----------
     y, p : numpy.ndarray
-        Chain state and parameters (module docstring).
 
     Returns
     -------
-    float
+    ahead : float
         Component of the stance-foot→swing-foot vector along the downhill tangent (m);
         negative while the swing foot is behind.
     """
@@ -106,11 +103,10 @@ def hip_height(y: np.ndarray, p: np.ndarray) -> float:
     Parameters
     ----------
     y, p : numpy.ndarray
-        Chain state and parameters (module docstring).
 
     Returns
     -------
-    float
+    height : float
         Distance of the hip from the slope line along its upward normal (m), i.e.
         ``L_stance cos φ_st``.
     """
@@ -131,7 +127,6 @@ def midstance_margin(p: np.ndarray) -> float:
     Parameters
     ----------
     p : numpy.ndarray
-        Parameters (module docstring).
 
     Returns
     -------
@@ -148,11 +143,10 @@ def guard_midstance(t: float, y: np.ndarray, p: np.ndarray) -> float:
     Parameters
     ----------
     t, y, p : float, numpy.ndarray, numpy.ndarray
-        Time (unused), chain state and parameters: the guard arguments (module docstring).
 
     Returns
     -------
-    float
+    margin : float
         ``min(margin − foot_ahead, hip_height)`` (m), with ``margin`` from
         :func:`midstance_margin`: positive before mid-stance with the hip above the slope.
     """
@@ -166,11 +160,10 @@ def guard_heelstrike(t: float, y: np.ndarray, p: np.ndarray) -> float:
     Parameters
     ----------
     t, y, p : float, numpy.ndarray, numpy.ndarray
-        Time (unused), chain state and parameters: the guard arguments (module docstring).
 
     Returns
     -------
-    float
+    clearance : float
         ``min(foot_height, hip_height)`` (m): positive while both the swing foot and the hip
         are above the slope. The event direction (downward crossings only) is chosen by the
         caller.

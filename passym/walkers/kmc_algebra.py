@@ -1,6 +1,11 @@
 """The walker's KMCs written out: coefficients of both stance chains, the 7 (9 off axis)
 reduced quantities they are made of, their relations and counts, and the impact in
-coefficients. The derivation is in :mod:`passym.walkers.kmc`."""
+coefficients. The derivation is in :mod:`passym.walkers.kmc`.
+
+Arguments, the same for every function here: ``walker`` the walker; ``off_axis`` include the
+off-axis partners (``M1,2s``, ``G1c``, ``G2c``) and the across moments; where it may be
+``None`` (the default), only when a mass sits off its leg's axis (:func:`has_off_axis`).
+"""
 
 from __future__ import annotations
 
@@ -40,7 +45,6 @@ def has_off_axis(walker: Walker) -> bool:
     Parameters
     ----------
     walker : Walker
-        The walker.
 
     Returns
     -------
@@ -56,11 +60,10 @@ def coefficient_names(off_axis: bool = False) -> list[str]:
     Parameters
     ----------
     off_axis : bool
-        Include the off-axis partners (``M1,2s``, ``G1c``, ``G2c``) and the across moments.
 
     Returns
     -------
-    list of str
+    names : list of str
         The 10 (16 off axis) coefficient names, left-stance chain first.
     """
     names = [f"{PREFIX[s]}.{n}" for s in SIDES for n in CHAIN_NAMES]
@@ -74,15 +77,11 @@ def kmc_values(walker: Walker, off_axis: bool | None = None) -> dict[str, float]
 
     Parameters
     ----------
-    walker : Walker
-        The walker.
-    off_axis : bool, optional
-        Include the off-axis partners; by default only when a mass sits off its leg's axis
-        (:func:`has_off_axis`).
+    walker, off_axis : Walker, bool or None
 
     Returns
     -------
-    dict of str to float
+    coefficients : dict of str to float
         Coefficients by name (:func:`coefficient_names` order): M in kg·m², G in kg·m.
     """
     off = has_off_axis(walker) if off_axis is None else off_axis
@@ -128,11 +127,7 @@ def reduced_quantities(walker: Walker, off_axis: bool | None = None) -> dict[str
 
     Parameters
     ----------
-    walker : Walker
-        The walker.
-    off_axis : bool, optional
-        Include the off-axis partners; by default only when a mass sits off its leg's axis
-        (:func:`has_off_axis`).
+    walker, off_axis : Walker, bool or None
 
     Returns
     -------
@@ -228,11 +223,10 @@ def independent_names(off_axis: bool = False) -> list[str]:
     Parameters
     ----------
     off_axis : bool
-        Include the off-axis partners (``M1,2s``, ``G1c``, ``G2c``) and the across moments.
 
     Returns
     -------
-    list of str
+    independent : list of str
         The 7 (9 off axis) coefficient names.
     """
     names = ["L.M1,1", "L.M1,2", "L.M2,2", "L.G1", "L.G2", "R.M1,2", "R.M2,2"]
@@ -247,11 +241,10 @@ def relations(off_axis: bool = False) -> list[str]:
     Parameters
     ----------
     off_axis : bool
-        Include the off-axis partners (``M1,2s``, ``G1c``, ``G2c``) and the across moments.
 
     Returns
     -------
-    list of str
+    identities : list of str
         3 (7 off axis) identities as readable text, each optionally followed by three spaces
         and a comment in parentheses.
     """

@@ -1,5 +1,10 @@
 """The thesis's printed walker formulas (Table 3.4, eqs 3.10-3.28, appendix B) recomputed
-and checked against the derivation of :mod:`passym.walkers.kmc`, with their typos."""
+and checked against the derivation of :mod:`passym.walkers.kmc`, with their typos.
+
+Arguments, the same for every function here: ``walker`` a walker with at most two on-axis
+masses per leg (a :class:`ValueError` otherwise: a leg with more masses or a mass off its
+axis); ``stance`` ``"left"`` or ``"right"``, the stance leg of the step (default left).
+"""
 
 from __future__ import annotations
 
@@ -46,11 +51,10 @@ def thesis_table_3_4(walker: Walker, stance: str = LEFT) -> dict[str, dict[str, 
     walker : Walker
         The walker.
     stance : str
-        ``"left"`` or ``"right"``: the stance leg of the step (default left).
 
     Returns
     -------
-    dict of str to dict
+    table : dict of str to dict
         Per letter ``"a"`` … ``"k"``: ``value`` (float; kg·m for d and e, kg·m² otherwise,
         off-axis partners ignored), ``table_3_4`` (the thesis's entry) and ``kmc`` (the
         expression in our coefficients).
@@ -106,21 +110,12 @@ def printed_formulas(walker: Walker, stance: str = LEFT) -> dict[str, float]:
 
     Parameters
     ----------
-    walker : Walker
-        A walker with at most two on-axis masses per leg.
-    stance : str
-        ``"left"`` or ``"right"``: the stance leg of the step (default left).
+    walker, stance : Walker, str
 
     Returns
     -------
-    dict of str to float
-        Letters ``"a"`` … ``"k"`` (kg·m for d and e, kg·m² otherwise), typos included.
-
-    Raises
-    ------
-    ValueError
-        If a leg has more than two masses or a mass off its axis.
-    """
+    printed : dict of str to float
+        Letters ``"a"`` … ``"k"`` (kg·m for d and e, kg·m² otherwise), typos included.    """
     s = _thesis_symbols(walker, stance)
     mh, LL, LR = s["mh"], s["LL"], s["LR"]
     m11, m12, m21, m22 = s["m11"], s["m12"], s["m21"], s["m22"]
@@ -153,21 +148,12 @@ def appendix_b_formulas(walker: Walker, stance: str = LEFT) -> dict[str, float]:
 
     Parameters
     ----------
-    walker : Walker
-        A walker with at most two on-axis masses per leg.
-    stance : str
-        ``"left"`` or ``"right"``: the stance leg of the step (default left).
+    walker, stance : Walker, str
 
     Returns
     -------
-    dict of str to float
-        Letters ``"f"``, ``"g"``, ``"h"``, ``"j"``, ``"k"``, ``"i"`` (kg·m²).
-
-    Raises
-    ------
-    ValueError
-        If a leg has more than two masses or a mass off its axis.
-    """
+    appendix : dict of str to float
+        Letters ``"f"``, ``"g"``, ``"h"``, ``"j"``, ``"k"``, ``"i"`` (kg·m²).    """
     s = _thesis_symbols(walker, stance)
     mh, LL, LR = s["mh"], s["LL"], s["LR"]
     # stance leg (L): mt1L, mt2L with distances from the hip a2L, a2L + b2L
@@ -197,24 +183,16 @@ def appendix_b_q_post_12(
     Parameters
     ----------
     walker : Walker
-        A walker with at most two on-axis masses per leg.
     q1, q2 : float
         The thesis's leg angles (rad).
     corrected : bool
         Evaluate the corrected form instead of the literal print.
     stance : str
-        ``"left"`` or ``"right"``: the stance leg of the step (default left).
 
     Returns
     -------
     float
-        Q_post1,2 (kg·m²).
-
-    Raises
-    ------
-    ValueError
-        If a leg has more than two masses or a mass off its axis.
-    """
+        Q_post1,2 (kg·m²).    """
     s = _thesis_symbols(walker, stance)
     mh, LR = s["mh"], s["LR"]
     mt1L, mt2L = s["m21"], s["m22"]
@@ -271,22 +249,13 @@ def printed_formula_check(walker: Walker, stance: str = LEFT) -> dict[str, dict[
 
     Parameters
     ----------
-    walker : Walker
-        A walker with at most two on-axis masses per leg.
-    stance : str
-        ``"left"`` or ``"right"``: the stance leg of the step (default left).
+    walker, stance : Walker, str
 
     Returns
     -------
-    dict of str to dict
+    checks : dict of str to dict
         Per letter ``"a"`` … ``"k"`` the entries above (values in kg·m or kg·m², relative
-        differences dimensionless, ``typo`` a str or None).
-
-    Raises
-    ------
-    ValueError
-        If a leg has more than two masses or a mass off its axis.
-    """
+        differences dimensionless, ``typo`` a str or None).    """
     derived = {n: v["value"] for n, v in thesis_table_3_4(walker, stance).items()}
     printed = printed_formulas(walker, stance)
     appb = appendix_b_formulas(walker, stance)
@@ -324,13 +293,7 @@ def printed_formula_mismatch(a: Walker, b: Walker) -> dict[str, dict[str, dict[s
     -------
     dict
         ``out[stance][letter] = {"printed": d_p, "derived": d_d}`` for stance ``"left"``
-        and ``"right"``: relative differences ``|x − y| / max(|x|, |y|)`` (0 when both vanish).
-
-    Raises
-    ------
-    ValueError
-        If a leg has more than two masses or a mass off its axis.
-    """
+        and ``"right"``: relative differences ``|x − y| / max(|x|, |y|)`` (0 when both vanish).    """
     out: dict[str, dict[str, dict[str, float]]] = {}
     for st in SIDES:
         pa, pb = printed_formulas(a, st), printed_formulas(b, st)

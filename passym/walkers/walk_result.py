@@ -86,10 +86,8 @@ def state_dict(walker: Walker, y: NDArray[np.float64]) -> dict[str, float]:
 
     Parameters
     ----------
-    walker : Walker
-        The walker (its slope is used).
-    y : numpy.ndarray, shape (4,)
-        Chain state ``[θ1, θ2, θ̇1, θ̇2]`` (rad, rad/s).
+    walker, y : Walker, numpy.ndarray
+        As for :func:`walker_angles`.
 
     Returns
     -------
@@ -309,7 +307,7 @@ class Walk(Result):
 
         Returns
         -------
-        list of float
+        lengths : list of float
             Step lengths along the slope (m).
         """
         return [s.length for s in self.completed(side)]
@@ -320,11 +318,10 @@ class Walk(Result):
         Parameters
         ----------
         side : str
-            The landing foot.
 
         Returns
         -------
-        list of float
+        times : list of float
             Step times (s).
         """
         return [s.time for s in self.completed(side)]
