@@ -190,7 +190,6 @@ def most_stable_gait(walker: Walker) -> cyc.Cycle:
     Parameters
     ----------
     walker : Walker
-        The walker.
 
     Returns
     -------
@@ -229,7 +228,6 @@ def basin(
     Parameters
     ----------
     walker : Walker
-        The walker.
     gait : passym.walkers.cycle.Cycle or None
         A stable gait of ``walker``; None finds the gaits and takes the most stable one
         (smallest max |λ|).

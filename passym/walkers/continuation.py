@@ -40,7 +40,6 @@ def at_slope(walker: Walker, slope: float) -> Walker:
     Parameters
     ----------
     walker : Walker
-        The walker.
     slope : float
         The new slope angle (rad).
 

@@ -113,7 +113,6 @@ class Cycle(Result):
     residual : float
         ``max|P(x) − x|`` of the fixed point (rad, rad/s).
     walker : Walker
-        The walker.
     """
 
     period: int
@@ -468,7 +467,6 @@ def find_cycles(
     Parameters
     ----------
     walker : Walker
-        The walker.
     period : int, optional
         Steps of the return map (see :func:`section`; 1 symmetric, 2 asymmetric by default).
     max_cycles : int

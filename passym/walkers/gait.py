@@ -87,7 +87,6 @@ def phase(walker: Walker, stance: str) -> Phase:
     Parameters
     ----------
     walker : Walker
-        The walker.
     stance : str
         ``"left"`` or ``"right"``: the leg on the ground.
 
@@ -112,7 +111,6 @@ def phases(walker: Walker) -> dict[str, Phase]:
     Parameters
     ----------
     walker : Walker
-        The walker.
 
     Returns
     -------
@@ -231,7 +229,6 @@ def walk(
     Parameters
     ----------
     walker : Walker
-        The walker.
     y0 : numpy.ndarray, shape (4,)
         Chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the ``stance`` chain just after an impact
         (rad, rad/s), e.g. from :func:`start_state`.
@@ -278,7 +275,6 @@ def start_state(
     Parameters
     ----------
     walker : Walker
-        The walker.
     stance : str
         ``"left"`` or ``"right"``: the leg on the ground.
     phi_st : float

@@ -188,7 +188,6 @@ def walker_to_dict(w: Walker) -> dict[str, Any]:
     Parameters
     ----------
     w : Walker
-        The walker.
 
     Returns
     -------
@@ -227,7 +226,6 @@ def save_walker(w: Walker, path: str | os.PathLike[str], comment: str = "") -> P
     Parameters
     ----------
     w : Walker
-        The walker.
     path : str or os.PathLike
         Destination file; replaced atomically if it exists.
     comment : str

@@ -183,7 +183,6 @@ def walker_kmc(walker: Walker, *, check: bool = True) -> WalkerKmc:
     Parameters
     ----------
     walker : Walker
-        The walker.
     check : bool
         Add ``numerical_check`` (a :func:`rank_check`; takes seconds the first time).
 

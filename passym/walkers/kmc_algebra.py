@@ -111,7 +111,6 @@ def leg_moments(leg: Leg) -> dict[str, float]:
     Parameters
     ----------
     leg : Leg
-        The leg.
 
     Returns
     -------

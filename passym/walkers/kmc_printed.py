@@ -49,7 +49,6 @@ def thesis_table_3_4(walker: Walker, stance: str = LEFT) -> dict[str, dict[str, 
     Parameters
     ----------
     walker : Walker
-        The walker.
     stance : str
 
     Returns
@@ -115,7 +114,7 @@ def printed_formulas(walker: Walker, stance: str = LEFT) -> dict[str, float]:
     Returns
     -------
     printed : dict of str to float
-        Letters ``"a"`` … ``"k"`` (kg·m for d and e, kg·m² otherwise), typos included.    """
+        Letters ``"a"`` … ``"k"`` (kg·m for d and e, kg·m² otherwise), typos included."""
     s = _thesis_symbols(walker, stance)
     mh, LL, LR = s["mh"], s["LL"], s["LR"]
     m11, m12, m21, m22 = s["m11"], s["m12"], s["m21"], s["m22"]
@@ -153,7 +152,7 @@ def appendix_b_formulas(walker: Walker, stance: str = LEFT) -> dict[str, float]:
     Returns
     -------
     appendix : dict of str to float
-        Letters ``"f"``, ``"g"``, ``"h"``, ``"j"``, ``"k"``, ``"i"`` (kg·m²).    """
+        Letters ``"f"``, ``"g"``, ``"h"``, ``"j"``, ``"k"``, ``"i"`` (kg·m²)."""
     s = _thesis_symbols(walker, stance)
     mh, LL, LR = s["mh"], s["LL"], s["LR"]
     # stance leg (L): mt1L, mt2L with distances from the hip a2L, a2L + b2L
@@ -192,7 +191,7 @@ def appendix_b_q_post_12(
     Returns
     -------
     float
-        Q_post1,2 (kg·m²).    """
+        Q_post1,2 (kg·m²)."""
     s = _thesis_symbols(walker, stance)
     mh, LR = s["mh"], s["LR"]
     mt1L, mt2L = s["m21"], s["m22"]
@@ -255,7 +254,7 @@ def printed_formula_check(walker: Walker, stance: str = LEFT) -> dict[str, dict[
     -------
     checks : dict of str to dict
         Per letter ``"a"`` … ``"k"`` the entries above (values in kg·m or kg·m², relative
-        differences dimensionless, ``typo`` a str or None).    """
+        differences dimensionless, ``typo`` a str or None)."""
     derived = {n: v["value"] for n, v in thesis_table_3_4(walker, stance).items()}
     printed = printed_formulas(walker, stance)
     appb = appendix_b_formulas(walker, stance)
@@ -293,7 +292,7 @@ def printed_formula_mismatch(a: Walker, b: Walker) -> dict[str, dict[str, dict[s
     -------
     dict
         ``out[stance][letter] = {"printed": d_p, "derived": d_d}`` for stance ``"left"``
-        and ``"right"``: relative differences ``|x − y| / max(|x|, |y|)`` (0 when both vanish).    """
+        and ``"right"``: relative differences ``|x − y| / max(|x|, |y|)`` (0 when both vanish)."""
     out: dict[str, dict[str, dict[str, float]]] = {}
     for st in SIDES:
         pa, pb = printed_formulas(a, st), printed_formulas(b, st)

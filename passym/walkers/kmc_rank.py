@@ -139,7 +139,6 @@ def stride_map(
     Parameters
     ----------
     walker : Walker
-        The walker.
     y0 : numpy.ndarray, shape (4,)
         Post-impact chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the left-stance chain (rad, rad/s).
     hip_torque : float

@@ -17,6 +17,9 @@ Walker angles (for reports and ``--start``): each leg's angle from the slope nor
 measured from the normal to the leg's foot→hip direction, counter-clockwise positive, so a
 leg leaning back (foot ahead of the hip) is positive: ``φ_st = θ1 − π + γ``,
 ``φ_sw = θ2 + γ`` (wrapped to [−π, π)).
+
+A ``side`` is ``"left"`` or ``"right"`` (:data:`LEFT`, :data:`RIGHT`); a ``stance`` is the
+side of the leg on the ground.
 """
 
 from __future__ import annotations
@@ -38,7 +41,6 @@ def other(side: str) -> str:
     Parameters
     ----------
     side : str
-        ``"left"`` or ``"right"``.
 
     Returns
     -------
@@ -149,7 +151,6 @@ class Walker:
         Parameters
         ----------
         side : str
-            ``"left"`` or ``"right"``.
 
         Returns
         -------
@@ -184,7 +185,6 @@ class Walker:
         Parameters
         ----------
         stance : str
-            ``"left"`` or ``"right"``: the leg on the ground.
 
         Returns
         -------
@@ -209,7 +209,6 @@ class Walker:
         Parameters
         ----------
         stance : str
-            ``"left"`` or ``"right"``: the leg on the ground.
 
         Returns
         -------

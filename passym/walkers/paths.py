@@ -5,7 +5,8 @@ A path names one value of a walker file, lists 1-based: ``slope``, ``gravity``,
 ``legs.<side>.masses.<k>.at`` (distance from the hip along the leg; ``.at.1`` is the same and
 ``.at.2`` the distance across it). :func:`walker_parts` turns a walker into a mutable dict
 (SI) that :func:`set_value`/:func:`get_value` address by path and :func:`build_walker` turns
-back into a walker. Functions taking a ``path`` expect one accepted by :func:`check_path`.
+back into a walker. Functions taking a ``path`` expect one accepted by :func:`check_path`;
+``parts`` is a walker as :func:`walker_parts` gives it.
 """
 
 from __future__ import annotations
@@ -55,7 +56,6 @@ def parse_path(path: str) -> re.Match[str]:
     Parameters
     ----------
     path : str
-        The parameter path.
 
     Returns
     -------
@@ -80,7 +80,6 @@ def walker_parts(w: Walker) -> dict[str, Any]:
     Parameters
     ----------
     w : Walker
-        The walker.
 
     Returns
     -------
@@ -109,9 +108,7 @@ def set_value(parts: dict[str, Any], path: str, value: float) -> None:
     Parameters
     ----------
     parts : dict
-        A walker as :func:`walker_parts` gives it.
     path : str
-        The parameter path.
     value : float
         The value (SI).
     """
@@ -133,9 +130,7 @@ def get_value(parts: dict[str, Any], path: str) -> float:
     Parameters
     ----------
     parts : dict
-        A walker as :func:`walker_parts` gives it.
     path : str
-        The parameter path.
 
     Returns
     -------
@@ -264,7 +259,6 @@ def path_kind(path: str) -> str:
     Parameters
     ----------
     path : str
-        The parameter path.
 
     Returns
     -------

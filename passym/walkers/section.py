@@ -42,7 +42,6 @@ class Section:
     Attributes
     ----------
     walker : Walker
-        The walker.
     period : int
         Steps of the return map (even for an asymmetric walker).
     stance : str
@@ -108,7 +107,6 @@ def section(walker: Walker, period: int | None = None, stance: str = LEFT) -> Se
     Parameters
     ----------
     walker : Walker
-        The walker.
     period : int, optional
         Steps of the return map; 1 for a symmetric walker and 2 otherwise by default.
     stance : str

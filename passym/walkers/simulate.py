@@ -45,7 +45,6 @@ def default_start(walker: Walker, stance: str = LEFT) -> WalkStart:
     Parameters
     ----------
     walker : Walker
-        The walker.
     stance : str
         ``"left"`` or ``"right"``: the stance leg of the first step.
 
@@ -89,7 +88,6 @@ def walk(
     Parameters
     ----------
     walker : Walker
-        The walker.
     start : WalkStart or array_like of shape (4,), optional
         Where to start: a :class:`WalkStart`, or a post-impact chain state ``[θ1, θ2, θ̇1,
         θ̇2]`` of the ``stance`` chain (rad, rad/s; e.g. from

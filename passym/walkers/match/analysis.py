@@ -263,7 +263,6 @@ def can_match_symmetric(walker: Walker, *, rtol: float = RTOL) -> bool:
     Parameters
     ----------
     walker : Walker
-        The walker.
     rtol : float
         Relative difference up to which a matching condition counts as met.
 

@@ -241,7 +241,6 @@ class WalkerDesign(Result):
     Attributes
     ----------
     walker : Walker
-        The walker.
     residuals : dict of str to float
         Coefficient (KMC) name to its relative residual against the target's.
     max_residual : float
@@ -446,7 +445,6 @@ def round_walker(walker: Walker, mass_step: float, length_step: float, name: str
     Parameters
     ----------
     walker : Walker
-        The walker.
     mass_step : float
         Mass rounding step (kg); 0 leaves masses as they are. A leg mass never rounds
         below one step.

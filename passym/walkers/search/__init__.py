@@ -66,7 +66,9 @@ Modules: ``config`` (settings, chunk plan), ``candidates`` (the points), ``refer
 (BASE's gait), ``evaluate`` (records of candidates), ``store`` (run files), ``runners``,
 ``run`` (:func:`run_search`), ``results`` (a run's dataset, matches, Pareto front) and
 ``review`` (the best candidates and the chosen match's Table 3.5); the package exports
-their public names.
+their public names. Arguments, the same across the modules: ``base`` the BASE walker,
+``space`` the search space (:class:`~passym.walkers.space.Space`), ``cfg`` the run's settings
+(:class:`SearchConfig`, from :func:`resolve_config`).
 """
 
 from ..stride_newton import (

@@ -187,9 +187,7 @@ def evaluate_points(
     Parameters
     ----------
     base : Walker
-        The BASE walker.
     space : Space
-        The search space.
     indices : iterable of int or numpy.ndarray of int, shape (n,)
         The candidates' indices (recorded, not used to generate anything).
     values : array_like, shape (n, d)
@@ -349,9 +347,7 @@ def evaluate_chunk(
     Parameters
     ----------
     base : Walker
-        The BASE walker.
     space : Space
-        The search space.
     indices : iterable of int or numpy.ndarray of int, shape (n,)
         The candidates' indices.
     seed : int

@@ -106,7 +106,6 @@ def reference_gait(base: Walker, t_max: float | None = None) -> Reference:
     Parameters
     ----------
     base : Walker
-        The BASE walker.
     t_max : float or None
         Step-time limit (s); default 20 √(L/g), L the mean leg length.
 

@@ -89,9 +89,7 @@ def run_search(
     Parameters
     ----------
     base : Walker
-        The BASE walker.
     space : Space
-        The search space.
     out : str or os.PathLike
         The run's directory (created if missing).
     cfg : SearchConfig

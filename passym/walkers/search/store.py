@@ -133,11 +133,8 @@ def run_id_of(base: Walker, space: Space, cfg: SearchConfig) -> str:
     Parameters
     ----------
     base : Walker
-        The BASE walker.
     space : Space
-        The search space.
     cfg : SearchConfig
-        The run's settings.
 
     Returns
     -------
@@ -160,11 +157,8 @@ def manifest(
     Parameters
     ----------
     base : Walker
-        The BASE walker.
     space : Space
-        The search space.
     cfg : SearchConfig
-        The run's settings.
     run_id : str
         The run's id (:func:`run_id_of`).
     base_file : str

@@ -27,7 +27,6 @@ def moments_of(walker: Walker) -> dict[str, Any]:
     Parameters
     ----------
     walker : Walker
-        The walker.
 
     Returns
     -------
@@ -43,7 +42,6 @@ def matching_conditions(walker: Walker) -> dict[str, Any]:
     Parameters
     ----------
     walker : Walker
-        The walker.
 
     Returns
     -------
@@ -62,7 +60,6 @@ def exact_masses(
     Parameters
     ----------
     walker : Walker
-        The walker.
     adds : list of AddRange
         Where masses may go.
     lengths : dict of str to float
@@ -170,7 +167,6 @@ def analyse_needs(
     Parameters
     ----------
     walker : Walker
-        The walker.
     adds : list of AddRange
         Where masses may go.
     lifts : list of LiftRange

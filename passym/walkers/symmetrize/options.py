@@ -74,7 +74,6 @@ def with_additions(
     Parameters
     ----------
     walker : Walker
-        The walker.
     added : iterable of Added
         The masses to add (those with zero mass are skipped).
     lift : dict of str to float or None
