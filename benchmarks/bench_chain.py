@@ -12,7 +12,6 @@ from __future__ import annotations
 import argparse
 import json
 import platform
-import time
 from importlib.resources import files
 from pathlib import Path
 
@@ -20,7 +19,7 @@ import numpy as np
 from numba import njit
 from scipy.integrate import solve_ivp
 
-from passym.bench.walker import numpy_rhs_factory
+from passym.bench.walker import numpy_rhs_factory, timed
 from passym.chains.coefficients import coefficients
 from passym.chains.io import load_chain
 from passym.chains.simulate import chain_rhs, pack, simulate
@@ -29,38 +28,16 @@ from passym.core.files import write_atomic
 
 
 @njit(cache=True)
-def _loop_rhs(p, y0, count):
+def _loop(rhs, p, y0, count):
+    """``count`` calls of the compiled ``rhs`` (specialised on it) at nearby states."""
     out = np.empty_like(y0)
     y = y0.copy()
     acc = 0.0
     for k in range(count):
         y[0] = y0[0] + 1e-9 * k
-        chain_rhs(0.0, y, p, out)
+        rhs(0.0, y, p, out)
         acc += out[-1]
     return acc
-
-
-@njit(cache=True)
-def _loop_two_link(p, y0, count):
-    out = np.empty_like(y0)
-    y = y0.copy()
-    acc = 0.0
-    for k in range(count):
-        y[0] = y0[0] + 1e-9 * k
-        two_link_rhs(0.0, y, p, out)
-        acc += out[-1]
-    return acc
-
-
-def timed(fn, min_seconds: float):
-    """Repeat ``fn`` until ``min_seconds`` have passed; return (best seconds per call, calls)."""
-    best, total, calls = np.inf, 0.0, 0
-    while total < min_seconds or calls < 3:
-        t0 = time.perf_counter()
-        fn()
-        dt = time.perf_counter() - t0
-        best, total, calls = min(best, dt), total + dt, calls + 1
-    return best, calls
 
 
 def main() -> None:
@@ -80,10 +57,10 @@ def main() -> None:
     chain_rhs(0.0, y0, p, out)  # compile / load cache
     assert np.allclose(out, py_rhs(0.0, y0), rtol=1e-12, atol=1e-12)
     count = 200_000
-    _loop_rhs(p, y0, 10)
-    t_loop, _ = timed(lambda: _loop_rhs(p, y0, count), args.seconds)
-    _loop_two_link(p, y0, 10)
-    t_two, _ = timed(lambda: _loop_two_link(p, y0, count), args.seconds)
+    _loop(chain_rhs, p, y0, 10)
+    t_loop, _ = timed(lambda: _loop(chain_rhs, p, y0, count), args.seconds)
+    _loop(two_link_rhs, p, y0, 10)
+    t_two, _ = timed(lambda: _loop(two_link_rhs, p, y0, count), args.seconds)
     t_call, _ = timed(lambda: [chain_rhs(0.0, y0, p, out) for _ in range(2000)], args.seconds)
     t_py, _ = timed(lambda: [py_rhs(0.0, y0) for _ in range(2000)], args.seconds)
     rhs = {
