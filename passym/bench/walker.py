@@ -69,20 +69,7 @@ def numpy_rhs_factory(c: ChainCoefficients) -> NumpyRhs:
     n = c.n
 
     def rhs(t: float, y: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Chain state derivative.
-
-        Parameters
-        ----------
-        t : float
-            Time (s); unused (autonomous).
-        y : numpy.ndarray, shape (2n,)
-            Angles and rates (rad, rad/s).
-
-        Returns
-        -------
-        numpy.ndarray, shape (2n,)
-            Rates and angular accelerations (rad/s, rad/s²).
-        """
+        """Chain state derivative (the factory's docstring)."""
         th, om = y[:n], y[n:]
         d = th[:, None] - th[None, :]
         M = Mc * np.cos(d) + Ms * np.sin(d)
@@ -120,20 +107,7 @@ def scalar_rhs_factory(c: ChainCoefficients) -> PyRhs:
     sin, cos = math.sin, math.cos
 
     def rhs(t: float, y: NDArray[np.float64]) -> list[float]:
-        """Chain state derivative.
-
-        Parameters
-        ----------
-        t : float
-            Time (s); unused (autonomous).
-        y : numpy.ndarray, shape (4,)
-            Angles and rates (rad, rad/s).
-
-        Returns
-        -------
-        list of float
-            Rates and angular accelerations (rad/s, rad/s²).
-        """
+        """Chain state derivative (the factory's docstring)."""
         th1, th2, w1, w2 = y
         d = th1 - th2
         sd, cd = sin(d), cos(d)

@@ -239,10 +239,8 @@ def integrate_dense(
         State at each output time; rows not reached are NaN.
     status : int
         0 success, -1 ``max_steps`` exceeded, -2 step-size underflow or non-finite state.
-    n_steps : int
-        Accepted steps.
-    n_rhs : int
-        Evaluations of ``rhs``.
+    n_steps, n_rhs : int
+        Accepted steps and evaluations of ``rhs``.
     """
     n = y0.shape[0]
     m = t_out.shape[0]
@@ -359,10 +357,8 @@ def integrate_to_event(
     status : int
         1 event found, 0 reached ``t_max`` without event, -1 ``max_steps`` exceeded,
         -2 step-size underflow or non-finite state.
-    n_steps : int
-        Accepted steps.
-    n_rhs : int
-        Evaluations of ``rhs``.
+    n_steps, n_rhs : int
+        Accepted steps and evaluations of ``rhs``.
     """
     n = y0.shape[0]
     dir_t = 1.0 if t_max >= t0 else -1.0
@@ -497,10 +493,8 @@ def solve_dense(
     status : int
         :data:`STATUS_SUCCESS` (0), :data:`STATUS_MAX_STEPS` (-1) or
         :data:`STATUS_STEP_UNDERFLOW` (-2, also a non-finite state).
-    n_steps : int
-        Accepted steps.
-    n_rhs : int
-        Evaluations of ``rhs``.
+    n_steps, n_rhs : int
+        Accepted steps and evaluations of ``rhs``.
 
     Raises
     ------
@@ -571,10 +565,8 @@ def solve_to_event(
     status : int
         :data:`STATUS_EVENT` (1), :data:`STATUS_SUCCESS` (0), :data:`STATUS_MAX_STEPS` (-1)
         or :data:`STATUS_STEP_UNDERFLOW` (-2).
-    n_steps : int
-        Accepted steps.
-    n_rhs : int
-        Evaluations of ``rhs``.
+    n_steps, n_rhs : int
+        Accepted steps and evaluations of ``rhs``.
     """
     p_arr = np.zeros(0) if p is None else _as_f64(p, "p")
     return integrate_to_event(

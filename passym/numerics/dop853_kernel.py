@@ -3,6 +3,12 @@ tableau and the step-size controller (both as scipy's), one adaptive step, the 7
 continuous extension, and event location on it. :mod:`passym.numerics.dop853` builds the
 integrators from them (and documents the method); other compiled integrators on the same
 method (the SIMD-lane walker kernel, :mod:`passym.walkers.lanes`) use them directly.
+
+Arguments of the continuous extension and the event location, the same everywhere here:
+``F`` (7, n) the step's interpolation coefficients (:func:`dense_coefficients`); ``y_old``
+(n,) the state at the start of the step; ``t_old``, ``h`` its start and signed size;
+``guard`` the event guard (``GUARD_TYPE``) with its parameters ``p``; ``y_buf`` (n,) a
+scratch buffer for ``y(t)``.
 """
 
 from __future__ import annotations
@@ -377,12 +383,7 @@ def dense_eval(F: Mat, y_old: Vec, t_old: float, h: float, t: float, out: Vec) -
 
     Parameters
     ----------
-    F : numpy.ndarray, shape (7, n)
-        The step's interpolation coefficients (:func:`dense_coefficients`).
-    y_old : numpy.ndarray, shape (n,)
-        State at the start of the step.
-    t_old, h : float
-        Start and signed size of the step.
+    F, y_old, t_old, h : numpy.ndarray, numpy.ndarray, float, float
     t : float
         Time within the step.
     out : numpy.ndarray, shape (n,)
@@ -414,19 +415,10 @@ def guard_on_interp(
     Parameters
     ----------
     guard : GUARD_TYPE
-        The event guard, with its parameters ``p``.
     t : float
         Time within the step.
-    F : numpy.ndarray, shape (7, n)
-        The step's interpolation coefficients (:func:`dense_coefficients`).
-    y_old : numpy.ndarray, shape (n,)
-        State at the start of the step.
-    t_old, h : float
-        Start and signed size of the step.
-    p : numpy.ndarray
-        Parameters handed to ``guard``.
-    y_buf : numpy.ndarray, shape (n,)
-        Scratch buffer for ``y(t)``.
+    F, y_old, t_old, h : numpy.ndarray, numpy.ndarray, float, float
+    p, y_buf : numpy.ndarray
 
     Returns
     -------
@@ -461,21 +453,12 @@ def brent_on_interp(
     Parameters
     ----------
     guard : GUARD_TYPE
-        The event guard, with its parameters ``p``.
     ta, ga, tb, gb : float
         The bracket's ends and the guard's values there.
     t_tol : float
         Absolute time tolerance (s).
-    F : numpy.ndarray, shape (7, n)
-        The step's interpolation coefficients (:func:`dense_coefficients`).
-    y_old : numpy.ndarray, shape (n,)
-        State at the start of the step.
-    t_old, h : float
-        Start and signed size of the step.
-    p : numpy.ndarray
-        Parameters handed to ``guard``.
-    y_buf : numpy.ndarray, shape (n,)
-        Scratch buffer.
+    F, y_old, t_old, h : numpy.ndarray, numpy.ndarray, float, float
+    p, y_buf : numpy.ndarray
 
     Returns
     -------
