@@ -522,7 +522,7 @@ def load_space(path: str | os.PathLike[str], base: Walker) -> Space:
     Returns
     -------
     Space
-        The validated space.
+        As :func:`space_from_dict` validates it.
 
     Raises
     ------

@@ -14,7 +14,10 @@ the walker search (:mod:`passym.walkers.search`) and the symmetry prescription
 (:mod:`passym.walkers.symmetrize`) use it. Step pairs are (step 1 on the left leg, landing
 right; step 2 landing left): a ``"left"`` step ends with the left foot landing.
 
-Array shapes: ``W`` walkers, ``n`` points; ``wi`` maps each point to its walker.
+Array shapes: ``W`` walkers, ``n`` points; ``wi`` maps each point to its walker. Arguments,
+the same for every function here: ``pk`` the packed walkers
+(:class:`passym.walkers.batch.Packed`), ``geo`` their section data
+(:class:`SectionGeometry`), ``w`` a walker's number in the batch.
 """
 
 from __future__ import annotations
@@ -201,9 +204,7 @@ def stride_newton(
     Parameters
     ----------
     pk : passym.walkers.batch.Packed
-        The packed walkers.
     geo : SectionGeometry
-        Their section data.
     which : numpy.ndarray of int
         The walkers to solve for.
     x0 : numpy.ndarray, shape (len(which), 3)
@@ -360,9 +361,7 @@ def walk_steps(
     Parameters
     ----------
     pk : passym.walkers.batch.Packed
-        The packed walkers.
     geo : SectionGeometry
-        Their section data.
     wi : numpy.ndarray of int, shape (n,)
         The walker of each point.
     x : numpy.ndarray, shape (n, 3)
@@ -389,11 +388,8 @@ def stride_angles(
     Parameters
     ----------
     pk : passym.walkers.batch.Packed
-        The packed walkers.
     geo : SectionGeometry
-        Their section data.
     w : int
-        The walker.
     x : numpy.ndarray, shape (3,)
         Its stride fixed point.
     y_mid : numpy.ndarray, shape (4,)
@@ -489,7 +485,6 @@ class BatchCycles(Result):
         Parameters
         ----------
         w : int
-            Walker number.
 
         Returns
         -------
@@ -505,7 +500,6 @@ class BatchCycles(Result):
         Parameters
         ----------
         w : int
-            Walker number.
 
         Returns
         -------

@@ -71,7 +71,6 @@ class Designs:
         Parameters
         ----------
         v : numpy.ndarray, shape (n,)
-            A design.
 
         Returns
         -------
@@ -92,7 +91,6 @@ class Designs:
         Parameters
         ----------
         v : numpy.ndarray, shape (n,)
-            A design.
         name : str
             Its name.
 
@@ -150,7 +148,6 @@ class Designs:
         Parameters
         ----------
         v : numpy.ndarray, shape (n,)
-            A design.
 
         Returns
         -------

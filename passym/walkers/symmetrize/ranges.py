@@ -1,4 +1,7 @@
-"""Where masses may go and how a leg may change length: ``SIDE:LOW..HIGH`` with units."""
+"""Where masses may go and how a leg may change length: ``SIDE:LOW..HIGH`` with units.
+
+The parsers take the ``text`` and the command-line ``option`` it came from (named in errors).
+"""
 
 from __future__ import annotations
 
@@ -73,7 +76,6 @@ def parse_add(text: str, option: str = "--add") -> AddRange:
     text : str
         ``SIDE:LOW..HIGH`` with units, e.g. ``"right:0.1 m..0.9 m"``.
     option : str
-        The command-line option the text came from, named in errors.
 
     Returns
     -------
@@ -106,7 +108,6 @@ def parse_lift(text: str, option: str = "--leg-length") -> LiftRange:
     text : str
         ``SIDE:LOW..HIGH`` with units, e.g. ``"right:-3 cm..+3 cm"``.
     option : str
-        The command-line option the text came from, named in errors.
 
     Returns
     -------
