@@ -114,8 +114,8 @@ integrators built on the same method, e.g. the SIMD-lane walker kernel
     ``N_DENSE`` rows of dense-output coefficients; the controller's ``SAFETY``,
     ``MIN_FACTOR``, ``MAX_FACTOR``, ``ERROR_EXPONENT``; ``N_PROBE`` guard samples; and the
     compiled pieces :func:`select_initial_step`, :func:`dense_coefficients`,
-    :func:`dense_eval`, :func:`guard_on_interp`, :func:`brent_on_interp`, :func:`all_finite`,
-    :func:`sign` and :func:`adaptive_step`.
+    :func:`dense_eval`, :func:`guard_on_interp`, :func:`guard_sample`,
+    :func:`brent_on_interp`, :func:`all_finite`, :func:`sign` and :func:`adaptive_step`.
 """
 
 from __future__ import annotations
@@ -158,6 +158,7 @@ from .dop853_kernel import (
     dense_coefficients,
     dense_eval,
     guard_on_interp,
+    guard_sample,
     select_initial_step,
     sign,
 )
@@ -183,6 +184,7 @@ __all__ = [
     "dense_coefficients",
     "dense_eval",
     "guard_on_interp",
+    "guard_sample",
     "select_initial_step",
     "sign",
     "EVENT_SIG",
@@ -403,12 +405,7 @@ def integrate_to_event(
         g_a = g_prev
         n_samples = N_PROBE + 1 if probe else 1
         for i in range(1, n_samples + 1):
-            if i == n_samples:
-                t_c = t_new
-                g_c = guard(t_new, y_new, p)
-            else:
-                t_c = t + h * (i / n_samples)
-                g_c = guard_on_interp(guard, t_c, F, y, t, h, p, y_buf)
+            t_c, g_c = guard_sample(guard, i, n_samples, t_new, y_new, F, y, t, h, p, y_buf)
             s_c = sign(g_c)
             if side != 0 and s_c != side:  # crossed (or reached) zero
                 rising = side < 0

@@ -430,6 +430,47 @@ def guard_on_interp(
 
 
 @njit(cache=True)
+def guard_sample(
+    guard: Any,
+    i: int,
+    n_samples: int,
+    t_new: float,
+    y_new: Vec,
+    F: Mat,
+    y_old: Vec,
+    t_old: float,
+    h: float,
+    p: Vec,
+    y_buf: Vec,
+) -> tuple[float, float]:
+    """Sample ``i`` (1 … ``n_samples``) of the guard over a step, evenly spaced in time.
+
+    The last sample is the step's end, where the guard sees the step's own result ``y_new``;
+    the others are on the continuous extension. This is how the event scans of
+    :mod:`passym.numerics.dop853` and :mod:`passym.walkers.lanes` probe a step.
+
+    Parameters
+    ----------
+    guard : GUARD_TYPE
+    i, n_samples : int
+        The sample and how many there are.
+    t_new, y_new : float, numpy.ndarray
+        The step's end and its state there.
+    F, y_old, t_old, h : numpy.ndarray, numpy.ndarray, float, float
+    p, y_buf : numpy.ndarray
+
+    Returns
+    -------
+    t_c, g_c : float
+        The sample's time and the guard's value there.
+    """
+    if i == n_samples:
+        return t_new, guard(t_new, y_new, p)
+    t_c = t_old + h * (i / n_samples)
+    return t_c, guard_on_interp(guard, t_c, F, y_old, t_old, h, p, y_buf)
+
+
+@njit(cache=True)
 def brent_on_interp(
     guard: Any,
     ta: float,

@@ -60,7 +60,7 @@ from ..numerics.dop853_kernel import (
     brent_on_interp,
     dense_coefficients,
     dense_eval,
-    guard_on_interp,
+    guard_sample,
     select_initial_step,
     sign,
 )
@@ -493,12 +493,7 @@ def _lanes_chunk(
             found = False
             t_ev = 0.0
             for si in range(1, n_samples + 1):
-                if si == n_samples:
-                    t_c = t_new
-                    g_c = guard(t_new, ynl, p)
-                else:
-                    t_c = t + h * (si / n_samples)
-                    g_c = guard_on_interp(guard, t_c, Fl, yl, t, h, p, yb)
+                t_c, g_c = guard_sample(guard, si, n_samples, t_new, ynl, Fl, yl, t, h, p, yb)
                 s_c = sign(g_c)
                 if side != 0 and s_c != side and side > 0:  # a falling crossing (direction -1)
                     if s_c == 0:
