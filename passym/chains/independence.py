@@ -140,8 +140,30 @@ def counts(n: int, off_axis: bool = False) -> dict[str, int]:
 
 
 @dataclass(frozen=True, repr=False)
-class RankCheck(Result):
-    """Numerical rank of ∂θ̈/∂(physical parameters) at random states.
+class TorqueRanks(Result):
+    """The numerical ranks of a motion's sensitivity to the physical parameters, with known
+    applied torques and passive (:func:`numerical_rank`): what the chains' and the walkers'
+    rank checks share.
+
+    Attributes
+    ----------
+    rank_with_torque : int
+        Numerical rank of the Jacobian with applied torques.
+    rank_passive : int
+        Numerical rank with no applied torque.
+    singular_values_with_torque, singular_values_passive : tuple of float
+        Singular values of the two Jacobians, divided by the largest (descending).
+    """
+
+    rank_with_torque: int
+    rank_passive: int
+    singular_values_with_torque: tuple[float, ...]
+    singular_values_passive: tuple[float, ...]
+
+
+@dataclass(frozen=True, repr=False)
+class RankCheck(TorqueRanks):
+    """Numerical rank of ∂θ̈/∂(physical parameters) at random states (random torques).
 
     Attributes
     ----------
@@ -151,21 +173,11 @@ class RankCheck(Result):
         Whether the generic chain had masses off the link axes.
     parameters : int
         Number of physical parameters varied (masses, positions and link lengths).
-    rank_with_torque : int
-        Numerical rank of the Jacobian with random applied torques.
-    rank_passive : int
-        Numerical rank with no applied torque.
-    singular_values_with_torque, singular_values_passive : tuple of float
-        Singular values of the two Jacobians, divided by the largest (descending).
     """
 
     n: int
     off_axis: bool
     parameters: int
-    rank_with_torque: int
-    rank_passive: int
-    singular_values_with_torque: tuple[float, ...]
-    singular_values_passive: tuple[float, ...]
 
     @override
     def to_dict(self) -> dict[str, Any]:
@@ -275,4 +287,12 @@ def rank_check(n: int, off_axis: bool = False, *, seed: int = 0, states: int = 1
 
     r_t, s_t = numerical_rank(_jac(True))
     r_p, s_p = numerical_rank(_jac(False))
-    return RankCheck(n, off_axis, x0.size, r_t, r_p, tuple(s_t), tuple(s_p))
+    return RankCheck(
+        rank_with_torque=r_t,
+        rank_passive=r_p,
+        singular_values_with_torque=tuple(s_t),
+        singular_values_passive=tuple(s_p),
+        n=n,
+        off_axis=off_axis,
+        parameters=x0.size,
+    )

@@ -14,11 +14,10 @@ from numpy.typing import NDArray
 from typing_extensions import override
 
 from ..chains.coefficients import coefficients
-from ..chains.independence import numerical_rank
+from ..chains.independence import TorqueRanks, numerical_rank
 from ..chains.model import PointMass
 from ..chains.simulate import pack as pack_chain
 from ..chains.torques import TorqueModel
-from ..core.results import Result
 from .gait import Phase, take_step
 from .kmc_algebra import SIDES, kmc_values
 from .model import LEFT, RIGHT, Leg, Walker, other
@@ -31,8 +30,11 @@ _STRIDE_GAP = 1e-7
 # numerical check: rank of the stride map's sensitivity to the physical parameters
 # ---------------------------------------------------------------------------------------------
 @dataclass(frozen=True, repr=False)
-class WalkerRankCheck(Result):
+class WalkerRankCheck(TorqueRanks):
     """Numerical ranks at one generic walker (two masses per leg, hip mass, leg lengths).
+
+    The ranks are those of the stride map's Jacobian, with a known hip torque (expected 7,
+    9 off axis) and passive (expected 6, 8 off axis).
 
     Attributes
     ----------
@@ -44,22 +46,12 @@ class WalkerRankCheck(Result):
         Rows of the stride-map Jacobian (6 per start: two step times and the final state).
     rank_coefficients : int
         Rank of the coefficients' Jacobian with respect to the parameters.
-    rank_with_torque : int
-        Rank of the stride map's Jacobian with a known hip torque (expected 7, 9 off axis).
-    rank_passive : int
-        Rank of the passive stride map's Jacobian (expected 6, 8 off axis).
-    singular_values_with_torque, singular_values_passive : tuple of float
-        Singular values of those Jacobians relative to the largest, descending.
     """
 
     off_axis: bool
     parameters: int
     outputs: int
     rank_coefficients: int
-    rank_with_torque: int
-    rank_passive: int
-    singular_values_with_torque: tuple[float, ...]
-    singular_values_passive: tuple[float, ...]
 
     @override
     def to_dict(self) -> dict[str, Any]:
@@ -260,12 +252,12 @@ def rank_check(
     r_t, s_t = numerical_rank(J_t, _STRIDE_GAP)
     r_p, s_p = numerical_rank(J_p, _STRIDE_GAP)
     return WalkerRankCheck(
-        off_axis,
-        int(x0.size),
-        int(J_t.shape[0]),
-        r_c,
-        r_t,
-        r_p,
-        tuple(float(v) for v in s_t),
-        tuple(float(v) for v in s_p),
+        rank_with_torque=r_t,
+        rank_passive=r_p,
+        singular_values_with_torque=tuple(float(v) for v in s_t),
+        singular_values_passive=tuple(float(v) for v in s_p),
+        off_axis=off_axis,
+        parameters=int(x0.size),
+        outputs=int(J_t.shape[0]),
+        rank_coefficients=r_c,
     )
