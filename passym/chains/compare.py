@@ -55,12 +55,34 @@ class KmcDiff(Result):
     independent: bool
 
 
-class KmcTable(Result):
-    """What the comparisons of chains and of walkers share: their ``rows`` and ``notes``.
+@dataclass(frozen=True, repr=False)
+class KmcVerdict(Result):
+    """The verdict of a comparison of chains or of walkers (the first fields of both).
 
-    A mixin of frozen result dataclasses that declare the two fields ``rows`` (tuple of
-    :class:`KmcDiff`) and ``notes`` (tuple of str).
+    Attributes
+    ----------
+    matched : bool
+        ``max_rel_diff <= tol``.
+    scale : float
+        Common factor B's coefficients were multiplied by (1 unless ``passive``).
+    max_rel_diff : float
+        Largest relative difference (dimensionless).
+    tol : float
+        Tolerance on the relative differences.
+    passive : bool
+        Whether the comparison allowed a common scale.
     """
+
+    matched: bool
+    scale: float
+    max_rel_diff: float
+    tol: float
+    passive: bool
+
+
+class KmcTable(KmcVerdict):
+    """A verdict with its ``rows`` (tuple of :class:`KmcDiff`) and ``notes`` (tuple of str):
+    the base of the comparisons, which declare those two fields last."""
 
     rows: tuple[KmcDiff, ...]
     notes: tuple[str, ...]
@@ -95,27 +117,14 @@ class Comparison(KmcTable):
 
     Attributes
     ----------
-    matched : bool
-        ``max_rel_diff <= tol``.
-    scale : float
-        Common factor B's KMCs were multiplied by (1 unless ``passive``).
-    max_rel_diff : float
-        Largest relative difference over all KMCs (dimensionless).
-    tol : float
-        Tolerance on the relative differences.
-    passive : bool
-        Whether the comparison allowed a common scale.
+    matched, scale, max_rel_diff, tol, passive
+        The verdict (:class:`KmcVerdict`), over all KMCs.
     rows : tuple of KmcDiff
         One row per KMC, in :meth:`~passym.chains.coefficients.ChainCoefficients.kmc` order.
     notes : tuple of str, default ()
         Remarks: differing gravity, scaling, violated KMC identities.
     """
 
-    matched: bool
-    scale: float
-    max_rel_diff: float
-    tol: float
-    passive: bool
     rows: tuple[KmcDiff, ...]
     notes: tuple[str, ...] = field(default=())
 

@@ -34,16 +34,10 @@ class WalkerComparison(KmcTable):
 
     Attributes
     ----------
-    matched : bool
-        Whether every relative difference, the slope's included, is within ``tol``.
-    scale : float
-        Common factor applied to B's coefficients (1 when not ``passive``).
-    max_rel_diff : float
-        Largest relative difference (coefficients and slope; dimensionless).
-    tol : float
-        Tolerance on the relative differences.
-    passive : bool
-        Whether a common scale was allowed (passive walkers).
+    matched, scale, max_rel_diff, tol, passive
+        The verdict (:class:`~passym.chains.compare.KmcVerdict`), over the coefficients and
+        the slope: ``matched`` when every relative difference, the slope's included, is
+        within ``tol``.
     slope_a, slope_b : float
         The walkers' slopes (rad).
     slope_rel_diff : float
@@ -54,11 +48,6 @@ class WalkerComparison(KmcTable):
         Remarks: gravity folding, scaling, differing slopes, violated relations.
     """
 
-    matched: bool
-    scale: float
-    max_rel_diff: float
-    tol: float
-    passive: bool
     slope_a: float
     slope_b: float
     slope_rel_diff: float
