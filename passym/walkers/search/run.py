@@ -20,21 +20,13 @@ from ...core.errors import InputError
 from ...core.files import write_atomic
 from ..model import Walker
 from ..space import Space, build_walker, space_from_dict, walker_parts
+from . import store
 from .candidates import cma_optimizer
 from .config import Chunk, SearchConfig, plan
 from .evaluate import STATUSES, columns, evaluate_chunk
 from .reference import Reference, reference_gait
 from .results import SearchSummary, matches, row_summary
 from .runners import Call, Runner, SerialRunner
-from .store import (
-    check_resume,
-    chunk_path,
-    load_manifest,
-    manifest,
-    read_chunk,
-    run_id_of,
-    write_chunk,
-)
 
 __all__ = ["run_search"]
 
@@ -122,11 +114,11 @@ def run_search(
     """
     out = Path(out)
     runner = runner or SerialRunner()
-    run_id = run_id_of(base, space, cfg)
-    new = manifest(base, space, cfg, run_id, base_file, space_file)
+    run_id = store.run_id_of(base, space, cfg)
+    new = store.manifest(base, space, cfg, run_id, base_file, space_file)
     cols = columns(space)
     new["columns"] = cols
-    old = load_manifest(out)
+    old = store.load_manifest(out)
     chunks_dir = out / "chunks"
     if old is not None or (chunks_dir.exists() and any(chunks_dir.glob("chunk_*.parquet"))):
         if not resume:
@@ -136,7 +128,7 @@ def run_search(
                 "already holds a search: pass --resume to finish it, or choose another --out",
             )
         if old is not None:
-            check_resume(old, new, out)
+            store.check_resume(old, new, out)
     write_atomic(out / "search.json", json.dumps(new, indent=2, default=str) + "\n")
     chunks_dir.mkdir(parents=True, exist_ok=True)
     for tmp in chunks_dir.glob(".chunk_*.tmp"):  # left by a killed run
@@ -145,9 +137,9 @@ def run_search(
     done: dict[int, pd.DataFrame] = {}
     bad = 0
     for c in chunks:
-        p = chunk_path(out, c.id)
+        p = store.chunk_path(out, c.id)
         if p.exists():
-            df = read_chunk(p, c, run_id, cols)
+            df = store.read_chunk(p, c, run_id, cols)
             if df is None:
                 bad += 1
                 os.replace(p, p.with_name(p.name + ".bad"))
@@ -197,7 +189,7 @@ def run_search(
         """
         nonlocal computed
         for c, df in runner.run(_task, calls):
-            write_chunk(out, c, df, run_id)
+            store.write_chunk(out, c, df, run_id)
             done[c.id] = df
             computed += len(df)
             if on_chunk:
@@ -219,7 +211,7 @@ def run_search(
                     done[c.id][names].to_numpy(dtype=float), pts[c.id], rtol=1e-12, atol=0.0
                 ):
                     raise InputError(
-                        str(chunk_path(out, c.id)),
+                        str(store.chunk_path(out, c.id)),
                         "",
                         "holds other CMA-ES candidates than the replay gives (was the run "
                         "made with another version of cmaes?): use another --out",
