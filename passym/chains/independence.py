@@ -19,6 +19,7 @@ lengths) and counts the singular values above a gap.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -208,6 +209,44 @@ def _generic_chain(x: NDArray[np.float64], n: int, off_axis: bool) -> Chain:
     return Chain(tuple(links))
 
 
+def scaled_jacobian(
+    fn: Callable[[NDArray[np.float64]], NDArray[np.float64]],
+    x0: NDArray[np.float64],
+    rel_step: float,
+    scale_floor: float = 0.0,
+) -> NDArray[np.float64]:
+    """Central-difference Jacobian of ``fn`` at ``x0``, each column scaled by its parameter.
+
+    Column ``k`` is ``(fn(x0 + h e_k) − fn(x0 − h e_k)) / 2h`` with
+    ``h = rel_step · max(|x0_k|, 1e-2)``, multiplied by ``max(|x0_k|, scale_floor)``: the
+    sensitivity to a relative change of the parameter, as the rank checks want it.
+
+    Parameters
+    ----------
+    fn : callable
+        The outputs of a parameter vector (1-D array to 1-D array).
+    x0 : numpy.ndarray, shape (k,)
+        The parameters (SI).
+    rel_step : float
+        Step relative to each parameter's magnitude.
+    scale_floor : float, default 0.0
+        Smallest column scale.
+
+    Returns
+    -------
+    numpy.ndarray, shape (m, k)
+        The scaled Jacobian.
+    """
+    cols = []
+    for k in range(x0.size):
+        h = rel_step * max(abs(x0[k]), 1e-2)
+        xp, xm = x0.copy(), x0.copy()
+        xp[k] += h
+        xm[k] -= h
+        cols.append((fn(xp) - fn(xm)) / (2 * h) * max(abs(x0[k]), scale_floor))
+    return np.array(cols).T
+
+
 def numerical_rank(J: NDArray[np.float64], gap: float = 1e-5) -> tuple[int, NDArray[np.float64]]:
     """Numerical rank of a finite-difference Jacobian: its singular values above ``gap``.
 
@@ -275,18 +314,8 @@ def rank_check(n: int, off_axis: bool = False, *, seed: int = 0, states: int = 1
             out.append(accelerations(c.Mc, c.Ms, c.Gs, c.Gc, c.gravity, th, om, t))
         return np.concatenate(out)
 
-    def _jac(with_torque: bool) -> NDArray[np.float64]:
-        cols = []
-        for k in range(x0.size):
-            h = 1e-6 * max(abs(x0[k]), 1e-2)
-            xp, xm = x0.copy(), x0.copy()
-            xp[k] += h
-            xm[k] -= h
-            cols.append((_acc(xp, with_torque) - _acc(xm, with_torque)) / (2 * h) * abs(x0[k]))
-        return np.array(cols).T
-
-    r_t, s_t = numerical_rank(_jac(True))
-    r_p, s_p = numerical_rank(_jac(False))
+    r_t, s_t = numerical_rank(scaled_jacobian(lambda x: _acc(x, True), x0, 1e-6))
+    r_p, s_p = numerical_rank(scaled_jacobian(lambda x: _acc(x, False), x0, 1e-6))
     return RankCheck(
         rank_with_torque=r_t,
         rank_passive=r_p,

@@ -14,7 +14,7 @@ from numpy.typing import NDArray
 from typing_extensions import override
 
 from ..chains.coefficients import coefficients
-from ..chains.independence import TorqueRanks, numerical_rank
+from ..chains.independence import TorqueRanks, numerical_rank, scaled_jacobian
 from ..chains.model import PointMass
 from ..chains.simulate import pack as pack_chain
 from ..chains.torques import TorqueModel
@@ -235,14 +235,7 @@ def rank_check(
         return np.array(list(kmc_values(generic_walker(x, off_axis), off_axis).values()))
 
     def _jac(fn: Callable[[NDArray[np.float64]], NDArray[np.float64]]) -> NDArray[np.float64]:
-        cols = []
-        for i in range(x0.size):
-            h = 1e-5 * max(abs(x0[i]), 1e-2)
-            xp, xm = x0.copy(), x0.copy()
-            xp[i] += h
-            xm[i] -= h
-            cols.append((fn(xp) - fn(xm)) / (2 * h) * max(abs(x0[i]), 1e-2))
-        return np.array(cols).T
+        return scaled_jacobian(fn, x0, 1e-5, 1e-2)
 
     r_c, _ = numerical_rank(_jac(_coef), 1e-8)
     J_t = _jac(lambda x: _out(x, hip_torque))
