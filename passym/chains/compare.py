@@ -56,25 +56,21 @@ class KmcDiff(Result):
 
 
 @dataclass(frozen=True, repr=False)
-class Comparison(Result):
-    """Outcome of :func:`compare_chains`. ``b`` values are reported before scaling.
+class KmcVerdict(Result):
+    """The verdict of a comparison of chains or of walkers (the first fields of both).
 
     Attributes
     ----------
     matched : bool
         ``max_rel_diff <= tol``.
     scale : float
-        Common factor B's KMCs were multiplied by (1 unless ``passive``).
+        Common factor B's coefficients were multiplied by (1 unless ``passive``).
     max_rel_diff : float
-        Largest relative difference over all KMCs (dimensionless).
+        Largest relative difference (dimensionless).
     tol : float
         Tolerance on the relative differences.
     passive : bool
         Whether the comparison allowed a common scale.
-    rows : tuple of KmcDiff
-        One row per KMC, in :meth:`~passym.chains.coefficients.ChainCoefficients.kmc` order.
-    notes : tuple of str, default ()
-        Remarks: differing gravity, scaling, violated KMC identities.
     """
 
     matched: bool
@@ -82,21 +78,24 @@ class Comparison(Result):
     max_rel_diff: float
     tol: float
     passive: bool
-    rows: tuple[KmcDiff, ...]
-    notes: tuple[str, ...] = field(default=())
 
-    @override
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "matched": self.matched,
-            "scale": self.scale,
-            "max_rel_diff": self.max_rel_diff,
-            "tol": self.tol,
-            "passive": self.passive,
-            "units": KMC_UNITS,
-            "kmc": kmc_rows_dict(self.rows),
-            "notes": list(self.notes),
-        }
+
+class KmcTable(KmcVerdict):
+    """A verdict with its ``rows`` (tuple of :class:`KmcDiff`) and ``notes`` (tuple of str):
+    the base of the comparisons, which declare those two fields last."""
+
+    rows: tuple[KmcDiff, ...]
+    notes: tuple[str, ...]
+
+    def kmc_table(self) -> dict[str, Any]:
+        """The JSON tail of a comparison: ``units``, the ``kmc`` table and the ``notes``.
+
+        Returns
+        -------
+        dict of str to Any
+            ``{"units": KMC_UNITS, "kmc": kmc_rows_dict(rows), "notes": [...]}``.
+        """
+        return {"units": KMC_UNITS, "kmc": kmc_rows_dict(self.rows), "notes": list(self.notes)}
 
     def to_frame(self) -> pd.DataFrame:
         """One row per coefficient: ``name``, ``a``, ``b`` (B unscaled), ``rel_diff``,
@@ -110,6 +109,35 @@ class Comparison(Result):
         import pandas as pd
 
         return pd.DataFrame([r.to_dict() for r in self.rows])
+
+
+@dataclass(frozen=True, repr=False)
+class Comparison(KmcTable):
+    """Outcome of :func:`compare_chains`. ``b`` values are reported before scaling.
+
+    Attributes
+    ----------
+    matched, scale, max_rel_diff, tol, passive
+        The verdict (:class:`KmcVerdict`), over all KMCs.
+    rows : tuple of KmcDiff
+        One row per KMC, in :meth:`~passym.chains.coefficients.ChainCoefficients.kmc` order.
+    notes : tuple of str, default ()
+        Remarks: differing gravity, scaling, violated KMC identities.
+    """
+
+    rows: tuple[KmcDiff, ...]
+    notes: tuple[str, ...] = field(default=())
+
+    @override
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "matched": self.matched,
+            "scale": self.scale,
+            "max_rel_diff": self.max_rel_diff,
+            "tol": self.tol,
+            "passive": self.passive,
+            **self.kmc_table(),
+        }
 
 
 def kmc_rows_dict(rows: Sequence[KmcDiff]) -> dict[str, dict[str, Any]]:

@@ -19,6 +19,7 @@ lengths) and counts the singular values above a gap.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -140,8 +141,30 @@ def counts(n: int, off_axis: bool = False) -> dict[str, int]:
 
 
 @dataclass(frozen=True, repr=False)
-class RankCheck(Result):
-    """Numerical rank of ∂θ̈/∂(physical parameters) at random states.
+class TorqueRanks(Result):
+    """The numerical ranks of a motion's sensitivity to the physical parameters, with known
+    applied torques and passive (:func:`numerical_rank`): what the chains' and the walkers'
+    rank checks share.
+
+    Attributes
+    ----------
+    rank_with_torque : int
+        Numerical rank of the Jacobian with applied torques.
+    rank_passive : int
+        Numerical rank with no applied torque.
+    singular_values_with_torque, singular_values_passive : tuple of float
+        Singular values of the two Jacobians, divided by the largest (descending).
+    """
+
+    rank_with_torque: int
+    rank_passive: int
+    singular_values_with_torque: tuple[float, ...]
+    singular_values_passive: tuple[float, ...]
+
+
+@dataclass(frozen=True, repr=False)
+class RankCheck(TorqueRanks):
+    """Numerical rank of ∂θ̈/∂(physical parameters) at random states (random torques).
 
     Attributes
     ----------
@@ -151,21 +174,11 @@ class RankCheck(Result):
         Whether the generic chain had masses off the link axes.
     parameters : int
         Number of physical parameters varied (masses, positions and link lengths).
-    rank_with_torque : int
-        Numerical rank of the Jacobian with random applied torques.
-    rank_passive : int
-        Numerical rank with no applied torque.
-    singular_values_with_torque, singular_values_passive : tuple of float
-        Singular values of the two Jacobians, divided by the largest (descending).
     """
 
     n: int
     off_axis: bool
     parameters: int
-    rank_with_torque: int
-    rank_passive: int
-    singular_values_with_torque: tuple[float, ...]
-    singular_values_passive: tuple[float, ...]
 
     @override
     def to_dict(self) -> dict[str, Any]:
@@ -196,12 +209,67 @@ def _generic_chain(x: NDArray[np.float64], n: int, off_axis: bool) -> Chain:
     return Chain(tuple(links))
 
 
-def _rank(J: NDArray[np.float64]) -> tuple[int, NDArray[np.float64]]:
+def scaled_jacobian(
+    fn: Callable[[NDArray[np.float64]], NDArray[np.float64]],
+    x0: NDArray[np.float64],
+    rel_step: float,
+    scale_floor: float = 0.0,
+) -> NDArray[np.float64]:
+    """Central-difference Jacobian of ``fn`` at ``x0``, each column scaled by its parameter.
+
+    Column ``k`` is ``(fn(x0 + h e_k) − fn(x0 − h e_k)) / 2h`` with
+    ``h = rel_step · max(|x0_k|, 1e-2)``, multiplied by ``max(|x0_k|, scale_floor)``: the
+    sensitivity to a relative change of the parameter, as the rank checks want it.
+
+    Parameters
+    ----------
+    fn : callable
+        The outputs of a parameter vector (1-D array to 1-D array).
+    x0 : numpy.ndarray, shape (k,)
+        The parameters (SI).
+    rel_step : float
+        Step relative to each parameter's magnitude.
+    scale_floor : float, default 0.0
+        Smallest column scale.
+
+    Returns
+    -------
+    numpy.ndarray, shape (m, k)
+        The scaled Jacobian.
+    """
+    cols = []
+    for k in range(x0.size):
+        h = rel_step * max(abs(x0[k]), 1e-2)
+        xp, xm = x0.copy(), x0.copy()
+        xp[k] += h
+        xm[k] -= h
+        cols.append((fn(xp) - fn(xm)) / (2 * h) * max(abs(x0[k]), scale_floor))
+    return np.array(cols).T
+
+
+def numerical_rank(J: NDArray[np.float64], gap: float = 1e-5) -> tuple[int, NDArray[np.float64]]:
+    """Numerical rank of a finite-difference Jacobian: its singular values above ``gap``.
+
+    The default suits the chains: finite differences leave ~1e-8 relative noise in null
+    directions; true directions of a well-conditioned random chain sit far above 1e-5.
+
+    Parameters
+    ----------
+    J : numpy.ndarray, shape (m, k)
+        The Jacobian.
+    gap : float, default 1e-5
+        Smallest singular value, relative to the largest, that counts.
+
+    Returns
+    -------
+    rank : int
+        How many relative singular values exceed ``gap``.
+    singular_values : numpy.ndarray, shape (min(m, k),)
+        The singular values divided by the largest, descending.
+    """
     s = np.linalg.svd(J, compute_uv=False)
     s = s / s[0]
-    # Finite differences leave ~1e-8 relative noise in null directions; true directions of
-    # a well-conditioned random chain sit far above 1e-5.
-    return int(np.sum(s > 1e-5)), s
+    return int(np.sum(s > gap)), s
 
 
 def rank_check(n: int, off_axis: bool = False, *, seed: int = 0, states: int = 12) -> RankCheck:
@@ -246,16 +314,14 @@ def rank_check(n: int, off_axis: bool = False, *, seed: int = 0, states: int = 1
             out.append(accelerations(c.Mc, c.Ms, c.Gs, c.Gc, c.gravity, th, om, t))
         return np.concatenate(out)
 
-    def _jac(with_torque: bool) -> NDArray[np.float64]:
-        cols = []
-        for k in range(x0.size):
-            h = 1e-6 * max(abs(x0[k]), 1e-2)
-            xp, xm = x0.copy(), x0.copy()
-            xp[k] += h
-            xm[k] -= h
-            cols.append((_acc(xp, with_torque) - _acc(xm, with_torque)) / (2 * h) * abs(x0[k]))
-        return np.array(cols).T
-
-    r_t, s_t = _rank(_jac(True))
-    r_p, s_p = _rank(_jac(False))
-    return RankCheck(n, off_axis, x0.size, r_t, r_p, tuple(s_t), tuple(s_p))
+    r_t, s_t = numerical_rank(scaled_jacobian(lambda x: _acc(x, True), x0, 1e-6))
+    r_p, s_p = numerical_rank(scaled_jacobian(lambda x: _acc(x, False), x0, 1e-6))
+    return RankCheck(
+        rank_with_torque=r_t,
+        rank_passive=r_p,
+        singular_values_with_torque=tuple(s_t),
+        singular_values_passive=tuple(s_p),
+        n=n,
+        off_axis=off_axis,
+        parameters=x0.size,
+    )

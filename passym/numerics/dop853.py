@@ -114,8 +114,8 @@ integrators built on the same method, e.g. the SIMD-lane walker kernel
     ``N_DENSE`` rows of dense-output coefficients; the controller's ``SAFETY``,
     ``MIN_FACTOR``, ``MAX_FACTOR``, ``ERROR_EXPONENT``; ``N_PROBE`` guard samples; and the
     compiled pieces :func:`select_initial_step`, :func:`dense_coefficients`,
-    :func:`dense_eval`, :func:`guard_on_interp`, :func:`brent_on_interp`, :func:`all_finite`,
-    :func:`sign` and :func:`adaptive_step`.
+    :func:`dense_eval`, :func:`guard_on_interp`, :func:`guard_sample`,
+    :func:`brent_on_interp`, :func:`all_finite`, :func:`sign` and :func:`adaptive_step`.
 """
 
 from __future__ import annotations
@@ -158,6 +158,7 @@ from .dop853_kernel import (
     dense_coefficients,
     dense_eval,
     guard_on_interp,
+    guard_sample,
     select_initial_step,
     sign,
 )
@@ -183,6 +184,7 @@ __all__ = [
     "dense_coefficients",
     "dense_eval",
     "guard_on_interp",
+    "guard_sample",
     "select_initial_step",
     "sign",
     "EVENT_SIG",
@@ -239,10 +241,8 @@ def integrate_dense(
         State at each output time; rows not reached are NaN.
     status : int
         0 success, -1 ``max_steps`` exceeded, -2 step-size underflow or non-finite state.
-    n_steps : int
-        Accepted steps.
-    n_rhs : int
-        Evaluations of ``rhs``.
+    n_steps, n_rhs : int
+        Accepted steps and evaluations of ``rhs``.
     """
     n = y0.shape[0]
     m = t_out.shape[0]
@@ -359,10 +359,8 @@ def integrate_to_event(
     status : int
         1 event found, 0 reached ``t_max`` without event, -1 ``max_steps`` exceeded,
         -2 step-size underflow or non-finite state.
-    n_steps : int
-        Accepted steps.
-    n_rhs : int
-        Evaluations of ``rhs``.
+    n_steps, n_rhs : int
+        Accepted steps and evaluations of ``rhs``.
     """
     n = y0.shape[0]
     dir_t = 1.0 if t_max >= t0 else -1.0
@@ -407,12 +405,7 @@ def integrate_to_event(
         g_a = g_prev
         n_samples = N_PROBE + 1 if probe else 1
         for i in range(1, n_samples + 1):
-            if i == n_samples:
-                t_c = t_new
-                g_c = guard(t_new, y_new, p)
-            else:
-                t_c = t + h * (i / n_samples)
-                g_c = guard_on_interp(guard, t_c, F, y, t, h, p, y_buf)
+            t_c, g_c = guard_sample(guard, i, n_samples, t_new, y_new, F, y, t, h, p, y_buf)
             s_c = sign(g_c)
             if side != 0 and s_c != side:  # crossed (or reached) zero
                 rising = side < 0
@@ -497,10 +490,8 @@ def solve_dense(
     status : int
         :data:`STATUS_SUCCESS` (0), :data:`STATUS_MAX_STEPS` (-1) or
         :data:`STATUS_STEP_UNDERFLOW` (-2, also a non-finite state).
-    n_steps : int
-        Accepted steps.
-    n_rhs : int
-        Evaluations of ``rhs``.
+    n_steps, n_rhs : int
+        Accepted steps and evaluations of ``rhs``.
 
     Raises
     ------
@@ -571,10 +562,8 @@ def solve_to_event(
     status : int
         :data:`STATUS_EVENT` (1), :data:`STATUS_SUCCESS` (0), :data:`STATUS_MAX_STEPS` (-1)
         or :data:`STATUS_STEP_UNDERFLOW` (-2).
-    n_steps : int
-        Accepted steps.
-    n_rhs : int
-        Evaluations of ``rhs``.
+    n_steps, n_rhs : int
+        Accepted steps and evaluations of ``rhs``.
     """
     p_arr = np.zeros(0) if p is None else _as_f64(p, "p")
     return integrate_to_event(

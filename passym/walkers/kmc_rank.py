@@ -14,21 +14,27 @@ from numpy.typing import NDArray
 from typing_extensions import override
 
 from ..chains.coefficients import coefficients
+from ..chains.independence import TorqueRanks, numerical_rank, scaled_jacobian
 from ..chains.model import PointMass
 from ..chains.simulate import pack as pack_chain
 from ..chains.torques import TorqueModel
-from ..core.results import Result
 from .gait import Phase, take_step
 from .kmc_algebra import SIDES, kmc_values
 from .model import LEFT, RIGHT, Leg, Walker, other
+
+#: Relative singular value of the stride map's Jacobian that counts in its rank.
+_STRIDE_GAP = 1e-7
 
 
 # ---------------------------------------------------------------------------------------------
 # numerical check: rank of the stride map's sensitivity to the physical parameters
 # ---------------------------------------------------------------------------------------------
 @dataclass(frozen=True, repr=False)
-class WalkerRankCheck(Result):
+class WalkerRankCheck(TorqueRanks):
     """Numerical ranks at one generic walker (two masses per leg, hip mass, leg lengths).
+
+    The ranks are those of the stride map's Jacobian, with a known hip torque (expected 7,
+    9 off axis) and passive (expected 6, 8 off axis).
 
     Attributes
     ----------
@@ -40,22 +46,12 @@ class WalkerRankCheck(Result):
         Rows of the stride-map Jacobian (6 per start: two step times and the final state).
     rank_coefficients : int
         Rank of the coefficients' Jacobian with respect to the parameters.
-    rank_with_torque : int
-        Rank of the stride map's Jacobian with a known hip torque (expected 7, 9 off axis).
-    rank_passive : int
-        Rank of the passive stride map's Jacobian (expected 6, 8 off axis).
-    singular_values_with_torque, singular_values_passive : tuple of float
-        Singular values of those Jacobians relative to the largest, descending.
     """
 
     off_axis: bool
     parameters: int
     outputs: int
     rank_coefficients: int
-    rank_with_torque: int
-    rank_passive: int
-    singular_values_with_torque: tuple[float, ...]
-    singular_values_passive: tuple[float, ...]
 
     @override
     def to_dict(self) -> dict[str, Any]:
@@ -135,7 +131,6 @@ def stride_map(
     Parameters
     ----------
     walker : Walker
-        The walker.
     y0 : numpy.ndarray, shape (4,)
         Post-impact chain state ``[θ1, θ2, θ̇1, θ̇2]`` of the left-stance chain (rad, rad/s).
     hip_torque : float
@@ -165,14 +160,6 @@ def stride_map(
         raise RuntimeError(f"right step fell: {b.fall_reason}")
     assert b.y_next is not None
     return np.concatenate(([a.time, b.time], b.y_next))
-
-
-def _svd_rank(J: NDArray[np.float64], gap: float = 1e-7) -> tuple[int, NDArray[np.float64]]:
-    # finite differences of strides integrated at rtol 1e-12 leave ~1e-11 relative noise in
-    # null directions; the true directions of a generic walker sit above 1e-5
-    s = np.linalg.svd(J, compute_uv=False)
-    s = s / s[0]
-    return int(np.sum(s > gap)), s
 
 
 @lru_cache(maxsize=8)
@@ -248,27 +235,22 @@ def rank_check(
         return np.array(list(kmc_values(generic_walker(x, off_axis), off_axis).values()))
 
     def _jac(fn: Callable[[NDArray[np.float64]], NDArray[np.float64]]) -> NDArray[np.float64]:
-        cols = []
-        for i in range(x0.size):
-            h = 1e-5 * max(abs(x0[i]), 1e-2)
-            xp, xm = x0.copy(), x0.copy()
-            xp[i] += h
-            xm[i] -= h
-            cols.append((fn(xp) - fn(xm)) / (2 * h) * max(abs(x0[i]), 1e-2))
-        return np.array(cols).T
+        return scaled_jacobian(fn, x0, 1e-5, 1e-2)
 
-    r_c, _ = _svd_rank(_jac(_coef), 1e-8)
+    r_c, _ = numerical_rank(_jac(_coef), 1e-8)
     J_t = _jac(lambda x: _out(x, hip_torque))
     J_p = _jac(lambda x: _out(x, 0.0))
-    r_t, s_t = _svd_rank(J_t)
-    r_p, s_p = _svd_rank(J_p)
+    # finite differences of strides integrated at rtol 1e-12 leave ~1e-11 relative noise in
+    # null directions; the true directions of a generic walker sit above 1e-5
+    r_t, s_t = numerical_rank(J_t, _STRIDE_GAP)
+    r_p, s_p = numerical_rank(J_p, _STRIDE_GAP)
     return WalkerRankCheck(
-        off_axis,
-        int(x0.size),
-        int(J_t.shape[0]),
-        r_c,
-        r_t,
-        r_p,
-        tuple(float(v) for v in s_t),
-        tuple(float(v) for v in s_p),
+        rank_with_torque=r_t,
+        rank_passive=r_p,
+        singular_values_with_torque=tuple(float(v) for v in s_t),
+        singular_values_passive=tuple(float(v) for v in s_p),
+        off_axis=off_axis,
+        parameters=int(x0.size),
+        outputs=int(J_t.shape[0]),
+        rank_coefficients=r_c,
     )
