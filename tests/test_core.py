@@ -10,7 +10,7 @@ from enum import StrEnum
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 from passym.core.files import publish, temp_beside, write_atomic
@@ -21,6 +21,7 @@ finite = st.floats(min_value=-1e6, max_value=1e6, allow_nan=False)
 
 
 @given(finite, finite)
+@example(0.0, 5e-324)  # a subnormal sum: halving it first would underflow to a zero mean
 def test_asymmetry_is_antisymmetric_and_matches_the_formula(a: float, b: float) -> None:
     value = asymmetry(a, b)
     if a == b:

@@ -45,10 +45,10 @@ def asymmetry(
         return math.nan
     if a == b and zero_when_equal:
         return 0.0
-    mean = 0.5 * (a + b)
-    if mean == 0.0:
+    total = a + b  # 2 × the mean (halving first would underflow subnormal sums to 0)
+    if total == 0.0:
         return math.nan
-    value = (a - b) / mean
+    value = 2.0 * (a - b) / total
     return 100.0 * value if percent else value
 
 
@@ -69,9 +69,9 @@ def asymmetry_array(a: ArrayLike, b: ArrayLike, *, percent: bool = False) -> NDA
     """
     x = np.asarray(a, dtype=np.float64)
     y = np.asarray(b, dtype=np.float64)
-    mean = 0.5 * (x + y)
+    total = x + y
     with np.errstate(divide="ignore", invalid="ignore"):
-        value = np.where(mean != 0.0, (x - y) / np.where(mean != 0.0, mean, 1.0), np.nan)
+        value = np.where(total != 0.0, 2.0 * (x - y) / np.where(total != 0.0, total, 1.0), np.nan)
     value = np.where(np.isfinite(x) & np.isfinite(y), value, np.nan)
     value = np.where(np.isfinite(x) & (x == y), 0.0, value)
     return np.asarray(100.0 * value if percent else value, dtype=np.float64)
