@@ -1,0 +1,12 @@
+from .impacts import expand as expand
+from .impacts import heel_strike as heel_strike
+from .impacts import knee_strike as knee_strike
+from .model import KneedLeg as KneedLeg
+from .model import KneedWalker as KneedWalker
+from .model import Segment as Segment
+from .results import KneedStep as KneedStep
+from .results import KneedWalk as KneedWalk
+from .step import KneedPhases as KneedPhases
+from .step import kneed_phases as kneed_phases
+from .step import take_kneed_step as take_kneed_step
+from .step import walk_kneed as walk_kneed
