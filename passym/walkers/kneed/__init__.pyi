@@ -10,3 +10,11 @@ from .step import KneedPhases as KneedPhases
 from .step import kneed_phases as kneed_phases
 from .step import take_kneed_step as take_kneed_step
 from .step import walk_kneed as walk_kneed
+from .gait import KneedGait as KneedGait
+from .gait import KneedGaitStatus as KneedGaitStatus
+from .gait import find_kneed_gait as find_kneed_gait
+from .gait import published_angles as published_angles
+from .gait import section_point as section_point
+from .gait import section_state as section_state
+from .io import kneed_walker_from_dict as kneed_walker_from_dict
+from .io import load_kneed_walker as load_kneed_walker
