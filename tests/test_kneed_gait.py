@@ -1,0 +1,128 @@
+"""Kneed walker: files, the package's API, steps and walks, and the period-1 gait of
+Hsu Chen 2007 (issue #12)."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from importlib.resources import files
+
+import numpy as np
+import pytest
+
+import passym.walkers.kneed as kneed
+from passym.core.errors import InputError
+from passym.walkers.kneed.gait import KneedGaitStatus, find_kneed_gait, published_angles
+from passym.walkers.kneed.io import kneed_walker_from_dict, load_kneed_walker
+from passym.walkers.kneed.step import walk_kneed
+from passym.walkers.walk_result import WalkStatus
+from tests.test_kneed_impacts import HC_Q, HC_QD, hc_start, hsu_chen
+
+EXAMPLE = files("passym.examples") / "walkers" / "kneed_hsu_chen.toml"
+
+
+def _data() -> dict:
+    seg = lambda length, m, at: {"length": length, "masses": [{"mass": m, "at": at}]}  # noqa: E731
+    leg = {"thigh": seg("0.5 m", "0.5 kg", "0.325 m"), "shank": seg("0.5 m", "0.05 kg", "0.125 m")}
+    return {
+        "name": "Hsu Chen 2007",
+        "slope": "0.0504 rad",
+        "gravity": "9.81 m/s^2",
+        "hip": {"mass": "0.5 kg"},
+        "legs": {"left": dict(leg), "right": dict(leg)},
+    }
+
+
+def test_example_file_is_the_hsu_chen_walker() -> None:
+    w = load_kneed_walker(str(EXAMPLE))
+    assert w.left == w.right == hsu_chen().left
+    assert (w.slope, w.hip_mass, w.gravity) == (0.0504, 0.5, 9.81)
+    assert w.total_mass == pytest.approx(1.6)
+
+
+@pytest.mark.parametrize(
+    ("edit", "field", "words"),
+    [
+        (lambda d: d["legs"].update(right={"length": "1 m", "masses": []}), "legs.right", "one side"),
+        (lambda d: d["legs"]["left"].update(foot={"radius": "0.1 m"}), "legs.left.foot.radius", "round feet"),
+        (lambda d: d["legs"]["left"]["shank"]["masses"][0].update(at="0.6 m"), "legs.left.shank.masses[1].at", "not on the segment"),
+        (lambda d: d["legs"]["left"]["thigh"].update(length="0 m"), "legs.left.thigh.length", "positive"),
+        (lambda d: d["legs"]["left"].update(knee="x"), "legs.left.knee", "unknown key"),
+    ],
+)  # fmt: skip
+def test_bad_files_get_one_line_errors(edit, field: str, words: str) -> None:
+    d = _data()
+    edit(d)
+    with pytest.raises(InputError) as err:
+        kneed_walker_from_dict(d, "w.toml")
+    assert err.value.field == field
+    assert words in str(err.value) and "\n" not in str(err.value)
+
+
+def test_zero_foot_radius_is_a_point_foot() -> None:
+    d = _data()
+    d["legs"]["left"]["foot"] = {"radius": "0 m"}
+    assert kneed_walker_from_dict(d) == hsu_chen()
+
+
+def test_package_exports_resolve_without_numba() -> None:
+    for name in kneed.__all__:
+        assert getattr(kneed, name) is not None
+    code = "import sys, passym.walkers.kneed; print('numba' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
+def test_walk_reports_per_step_values() -> None:
+    wk = walk_kneed(hsu_chen(), hc_start(), steps=4)
+    assert wk.status == WalkStatus.COMPLETED and len(wk.steps) == 4
+    frame = wk.to_frame()
+    assert list(frame["stance"]) == ["left", "right", "left", "right"]
+    assert (frame["knee_strike_time_s"] < frame["time_s"]).all()
+    d = wk.to_dict()
+    assert d["status"] == "completed" and d["steps"][0]["knee_strike_time"] > 0
+    assert "KneedWalk" in repr(wk) and len(repr(wk)) < 300
+
+
+def test_a_fall_is_a_result() -> None:
+    y = hc_start()
+    y[3:] = (-0.1, 3.0, 3.0)  # too slow to vault the stance leg
+    wk = walk_kneed(hsu_chen(), y, steps=3)
+    assert wk.status == WalkStatus.FELL and wk.fall_reason
+    assert wk.steps[-1].y_next is None
+
+
+@pytest.fixture(scope="module")
+def gait() -> kneed.KneedGait:
+    return find_kneed_gait(hsu_chen(), hc_start())
+
+
+def test_period_one_gait_is_a_stable_fixed_point(gait: kneed.KneedGait) -> None:
+    assert gait.status == KneedGaitStatus.CONVERGED and gait.residual < 1e-10
+    assert gait.stable
+    # measured: |multipliers| = 0.655, 0.655 (a complex pair), 0.144
+    np.testing.assert_allclose(np.abs(gait.multipliers), [0.655, 0.655, 0.144], atol=2e-3)
+    s = gait.steps[0]
+    assert s.y_next is not None
+    np.testing.assert_allclose(s.y_next[[1, 3, 4]], gait.state[[1, 3, 4]], atol=1e-9)
+
+
+def test_energy_lost_per_step_is_the_gravity_work(gait: kneed.KneedGait) -> None:
+    w, s = hsu_chen(), gait.steps[0]
+    # on a period-1 gait the walker returns to the same state one step length down the slope
+    work = w.total_mass * w.gravity * s.length * math.sin(w.slope)
+    assert s.energy_lost_knee + s.energy_lost_heel == pytest.approx(work, abs=1e-9)
+
+
+def test_gait_near_hsu_chen_published_state(gait: kneed.KneedGait) -> None:
+    """Measured: q = (0.18819, −0.28899, −0.28899) rad vs (0.1877, −0.2884, −0.2884);
+    q̇ = (−1.1096, −0.0571, −0.0571) rad/s vs (−1.1014, −0.0399, −0.0399). The angles agree
+    to 6e-4 rad and the stance rate to 0.8 %: asserted at 1e-3 rad and 1e-2 rad/s. The
+    swing rate differs by 0.017 rad/s and is not asserted: the published point is not a
+    fixed point of the exact map (one step moves it by 0.018 rad/s) — it comes from a
+    fixed-step simulation with a loose stopping rule (see the report of issue #12)."""
+    q, qd = published_angles(gait.state)
+    np.testing.assert_allclose(q, HC_Q, atol=1e-3)
+    assert qd[0] == pytest.approx(HC_QD[0], abs=1e-2)
+    assert qd[1] < 0 and qd[1] == qd[2]  # swing leg straight, moving back, after the strike
