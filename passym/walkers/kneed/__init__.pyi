@@ -1,6 +1,14 @@
+from .gait import KneedGait as KneedGait
+from .gait import KneedGaitStatus as KneedGaitStatus
+from .gait import find_kneed_gait as find_kneed_gait
+from .gait import published_angles as published_angles
+from .gait import section_point as section_point
+from .gait import section_state as section_state
 from .impacts import expand as expand
 from .impacts import heel_strike as heel_strike
 from .impacts import knee_strike as knee_strike
+from .io import kneed_walker_from_dict as kneed_walker_from_dict
+from .io import load_kneed_walker as load_kneed_walker
 from .model import KneedLeg as KneedLeg
 from .model import KneedWalker as KneedWalker
 from .model import Segment as Segment
@@ -10,11 +18,3 @@ from .step import KneedPhases as KneedPhases
 from .step import kneed_phases as kneed_phases
 from .step import take_kneed_step as take_kneed_step
 from .step import walk_kneed as walk_kneed
-from .gait import KneedGait as KneedGait
-from .gait import KneedGaitStatus as KneedGaitStatus
-from .gait import find_kneed_gait as find_kneed_gait
-from .gait import published_angles as published_angles
-from .gait import section_point as section_point
-from .gait import section_state as section_state
-from .io import kneed_walker_from_dict as kneed_walker_from_dict
-from .io import load_kneed_walker as load_kneed_walker

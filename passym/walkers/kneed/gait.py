@@ -272,8 +272,10 @@ def find_kneed_gait(
         if it == max_iterations:
             break
         x = x - np.linalg.solve(J - np.eye(3), F)
-    mult = np.full(3, np.nan, dtype=complex) if J is None else np.linalg.eigvals(J)
-    mult = mult[np.argsort(-np.abs(mult))]
+    mult = np.full(3, np.nan, dtype=np.complex128)
+    if J is not None:
+        ev = np.linalg.eigvals(J).astype(np.complex128)
+        mult = ev[np.argsort(-np.abs(ev))]
     _, taken = _return_map(ph, stance, x, period, rtol)
     return KneedGait(
         status, stance, period, x, section_state(walker, stance, x), residual, it, mult,

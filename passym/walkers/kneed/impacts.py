@@ -180,13 +180,14 @@ def heel_strike_locked(walker: KneedWalker, stance: str, y: FloatArray) -> Float
     """
     locked = walker.locked_walker()
     y = np.ascontiguousarray(y, dtype=float)
-    return impact(  # type: ignore[no-any-return]  # a numba dispatcher is untyped
+    post: FloatArray = impact(
         y,
         locked.particles(stance),
         locked.particles(other(stance)),
         locked.leg(stance).length,
         locked.leg(other(stance)).length,
     )
+    return post
 
 
 def expand(y: FloatArray) -> FloatArray:

@@ -131,7 +131,9 @@ def _segment(spec: SegmentSpec, where: str, source: str) -> Segment:
             raise InputError(source, f"{f}.at", "give one distance or [along, across]")
         along = to_si(at[0], "length", source=source, field=f"{f}.at")
         if not 0 <= along <= length:
-            raise InputError(source, f"{f}.at", f"{at[0]!r} is not on the segment (0 to {spec.length})")
+            raise InputError(
+                source, f"{f}.at", f"{at[0]!r} is not on the segment (0 to {spec.length})"
+            )
         across = to_si(at[1], "length", source=source, field=f"{f}.at") if len(at) == 2 else 0.0
         masses.append(PointMass(m, along, across))
     return Segment(length, tuple(masses))

@@ -102,10 +102,8 @@ class KneedLeg:
 
     @property
     def straight(self) -> Leg:
-        """The leg with its knee locked: one straight :class:`~passym.walkers.model.Leg`,
-        shank masses at ``thigh.length + along`` from the hip."""
-        masses = self.thigh.masses + self.shank.shifted(self.thigh.length)
-        return Leg(self.length, masses)
+        """The leg with its knee locked: shank masses at ``thigh.length + along``."""
+        return Leg(self.length, self.thigh.masses + self.shank.shifted(self.thigh.length))
 
 
 @dataclass(frozen=True)
@@ -170,8 +168,9 @@ class KneedWalker:
     @property
     def total_mass(self) -> float:
         """Hip plus all four segments (kg)."""
-        legs = (self.left, self.right)
-        return self.hip_mass + sum(lg.thigh.mass + lg.shank.mass for lg in legs)
+        return self.hip_mass + sum(
+            s.mass for lg in (self.left, self.right) for s in (lg.thigh, lg.shank)
+        )
 
     def locked_walker(self) -> Walker:
         """The compass-gait walker with both knees locked (the locked-swing phase).

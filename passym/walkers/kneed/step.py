@@ -59,7 +59,7 @@ def guard_knee(t: float, y: FloatArray, p: FloatArray) -> float:
     float
         Knee flexion (rad) or the hip's height above the slope (m), whichever is smaller.
     """
-    return min(y[1] - y[2], hip_height(y, p))
+    return min(float(y[1] - y[2]), hip_height(y, p))
 
 
 @dataclass(frozen=True, eq=False)
@@ -105,7 +105,6 @@ def kneed_phases(walker: KneedWalker) -> KneedPhases:
         geo = [walker.leg(side).length, walker.leg(other(side)).length, sg, cg]
         unlocked[side] = (c, np.concatenate((pack(c), geo)))
     return KneedPhases(walker, unlocked, phases(walker.locked_walker()))
-
 
 
 def _unlocked_energy(c: ChainCoefficients, y: FloatArray) -> float:
