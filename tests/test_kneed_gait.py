@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import passym.walkers.kneed as kneed
+from passym.chains.model import STANDARD_GRAVITY
 from passym.core.errors import InputError
 from passym.walkers.kneed.gait import KneedGaitStatus, find_kneed_gait, published_angles
 from passym.walkers.kneed.io import kneed_walker_from_dict, load_kneed_walker
@@ -28,7 +29,6 @@ def _data() -> dict:
     return {
         "name": "Hsu Chen 2007",
         "slope": "0.0504 rad",
-        "gravity": "9.81 m/s^2",
         "hip": {"mass": "0.5 kg"},
         "legs": {"left": dict(leg), "right": dict(leg)},
     }
@@ -37,7 +37,7 @@ def _data() -> dict:
 def test_example_file_is_the_hsu_chen_walker() -> None:
     w = load_kneed_walker(str(EXAMPLE))
     assert w.left == w.right == hsu_chen().left
-    assert (w.slope, w.hip_mass, w.gravity) == (0.0504, 0.5, 9.81)
+    assert (w.slope, w.hip_mass, w.gravity) == (0.0504, 0.5, STANDARD_GRAVITY)
     assert w.total_mass == pytest.approx(1.6)
 
 
@@ -117,12 +117,55 @@ def test_energy_lost_per_step_is_the_gravity_work(gait: kneed.KneedGait) -> None
 
 def test_gait_near_hsu_chen_published_state(gait: kneed.KneedGait) -> None:
     """Measured: q = (0.18819, −0.28899, −0.28899) rad vs (0.1877, −0.2884, −0.2884);
-    q̇ = (−1.1096, −0.0571, −0.0571) rad/s vs (−1.1014, −0.0399, −0.0399). The angles agree
-    to 6e-4 rad and the stance rate to 0.8 %: asserted at 1e-3 rad and 1e-2 rad/s. The
-    swing rate differs by 0.017 rad/s and is not asserted: the published point is not a
-    fixed point of the exact map (one step moves it by 0.018 rad/s) — it comes from a
-    fixed-step simulation with a loose stopping rule (see the report of issue #12)."""
+    q̇ = (−1.1094, −0.0571, −0.0571) rad/s vs (−1.1014, −0.0399, −0.0399). The angles agree
+    to 6e-4 rad and the stance rate to 0.7 %: asserted at 1e-3 rad and 1e-2 rad/s. The
+    swing rate differs by 0.017 rad/s and is not asserted: the published point is the gait
+    of a 1 ms forward-Euler simulation, not of the exact dynamics (next test)."""
     q, qd = published_angles(gait.state)
     np.testing.assert_allclose(q, HC_Q, atol=1e-3)
     assert qd[0] == pytest.approx(HC_QD[0], abs=1e-2)
     assert qd[1] < 0 and qd[1] == qd[2]  # swing leg straight, moving back, after the strike
+
+
+def _euler_phase(c, y: np.ndarray, struck, dt: float) -> np.ndarray:
+    """Forward Euler of fixed step ``dt`` until ``struck(y)``, the crossing step bisected to
+    1e-15 s (the numerics of the published simulation)."""
+    from passym.chains.simulate import rhs_value
+
+    def euler(y0: np.ndarray, h: float) -> np.ndarray:
+        return y0 + h * rhs_value(c, y0)
+
+    while not struck(y_new := euler(y, dt)):
+        y = y_new
+    h = dt / 2
+    while h > 1e-15:
+        if not struck(y_mid := euler(y, h)):
+            y = y_mid
+        h /= 2
+    return euler(y, h)
+
+
+def test_published_state_is_a_fixed_point_of_a_1ms_euler_map() -> None:
+    """Why the published gait differs from ours: it is the period-1 gait of the same walker
+    and the same impacts, but with g = 9.8 m/s², γ = asin(7.25/144) and the dynamics
+    integrated by forward Euler at 1 ms (the published simulation's numerics, as in the
+    Hsu Chen model's public MATLAB simulation). One such step from the published 15-digit
+    state returns it to 3e-10 (the exact map moves it by 0.018 rad/s); as the Euler step
+    shrinks the fixed point tends to ours (1e-4 s: swing rate −0.0559 vs exact −0.0577)."""
+    from passym.chains.coefficients import coefficients
+    from passym.walkers.kneed.impacts import heel_strike, knee_strike
+    from passym.walkers.kneed.model import KneedWalker
+
+    base = hsu_chen()
+    gam = math.asin(7.25 / 144)
+    w = KneedWalker(gam, base.hip_mass, base.left, base.right, gravity=9.8)
+    pub = np.array([0.187700106303669, -0.288437140111164, -1.101439041094875, -0.039885255927632])
+    y = np.array([math.pi + pub[0], pub[1], pub[1], pub[2], pub[3], pub[3]])
+    unlocked = coefficients(w.unlocked_chain("left"))
+    locked = coefficients(w.locked_walker().swing_chain("left"))
+    y = _euler_phase(unlocked, y, lambda y: y[2] > y[1], 1e-3)
+    y = knee_strike(w, "left", y)
+    heel = lambda y: y[1] > y[0] - math.pi and y[0] - math.pi + y[1] <= -2 * gam  # noqa: E731
+    y = heel_strike(w, "left", _euler_phase(locked, y, heel, 1e-3))
+    after = np.array([y[0] - math.pi, y[1], y[3], y[4]])
+    np.testing.assert_allclose(after, pub, rtol=0, atol=1e-9)

@@ -24,7 +24,7 @@ HC_QD = (-1.1014, -0.0399, -0.0399)
 
 def hsu_chen() -> KneedWalker:
     leg = KneedLeg(Segment(0.5, (PointMass(0.5, 0.325),)), Segment(0.5, (PointMass(0.05, 0.125),)))
-    return KneedWalker(0.0504, 0.5, leg, leg, gravity=9.81, name="Hsu Chen 2007")
+    return KneedWalker(0.0504, 0.5, leg, leg, name="Hsu Chen 2007")
 
 
 def lopsided() -> KneedWalker:
