@@ -169,3 +169,20 @@ def test_published_state_is_a_fixed_point_of_a_1ms_euler_map() -> None:
     y = heel_strike(w, "left", _euler_phase(locked, y, heel, 1e-3))
     after = np.array([y[0] - math.pi, y[1], y[3], y[4]])
     np.testing.assert_allclose(after, pub, rtol=0, atol=1e-9)
+
+
+def test_period_two_gait_of_an_asymmetric_walker() -> None:
+    from passym.chains.model import PointMass
+    from passym.walkers.kneed.model import KneedLeg, KneedWalker, Segment
+
+    base = hsu_chen()
+    right = KneedLeg(
+        Segment(0.5, (PointMass(0.45, 0.325),)), Segment(0.5, (PointMass(0.04, 0.125),))
+    )
+    w = KneedWalker(base.slope, base.hip_mass, base.left, right)
+    g = find_kneed_gait(w, hc_start(), period=2)
+    assert g.status == KneedGaitStatus.CONVERGED and g.stable  # measured |λ| 0.427, 0.427, 0.021
+    first, second = g.steps
+    assert abs(first.length - second.length) > 0.01  # measured 0.4844 m and 0.4645 m
+    work = w.total_mass * w.gravity * (first.length + second.length) * math.sin(w.slope)
+    assert first.energy_lost + second.energy_lost == pytest.approx(work, abs=1e-9)
