@@ -159,11 +159,10 @@ class KneedWalker:
         ValueError
             If ``side`` is neither.
         """
-        if side == LEFT:
-            return self.left
-        if side == RIGHT:
-            return self.right
-        raise ValueError(f"side must be 'left' or 'right', got {side!r}")
+        legs = {LEFT: self.left, RIGHT: self.right}
+        if side not in legs:
+            raise ValueError(f"side must be 'left' or 'right', got {side!r}")
+        return legs[side]
 
     @property
     def total_mass(self) -> float:

@@ -30,14 +30,14 @@ from numba import njit
 from numpy.typing import NDArray
 
 from ...chains.coefficients import ChainCoefficients, coefficients
-from ...chains.dynamics import accelerations, energy
+from ...chains.dynamics import accelerations, energy, mass_matrix
 from ...chains.simulate import chain_rhs, pack
 from ...numerics import STATUS_EVENT, solve_to_event
 from ..constants import RTOL
 from ..contact import hip_height
 from ..gait import Phase, kinetic_energy, phases, take_step
 from ..model import LEFT, RIGHT, other
-from ..stepper import MAX_STEPS, T_TOL
+from ..stepper import FALL_REASONS, HIP_MIDSTANCE, MAX_STEPS, T_TOL
 from .impacts import expand, knee_strike
 from .model import KneedWalker
 from .results import KneedStep, KneedWalk
@@ -144,11 +144,20 @@ def take_kneed_step(
     KneedStep
         The step, ending with the heel strike into the other side's unlocked state, or a
         fall.
+
+    Raises
+    ------
+    ValueError
+        If ``lock_knees`` (or a massless swing shank) meets a bent or moving knee in ``y0``.
     """
     y0 = np.ascontiguousarray(y0, dtype=float)
+    if lock_knees and not (y0[1] == y0[2] and y0[4] == y0[5]):
+        raise ValueError("with lock_knees the swing knee must start straight and rigid")
     c, p = ph.unlocked[stance]
     locked = ph.locked[stance]
     if c is None or p is None:
+        if not (y0[1] == y0[2] and y0[4] == y0[5]):
+            raise ValueError("a massless swing shank's knee must start straight and rigid")
         e0 = float(energy(locked.coeffs, y0[:2], y0[3:5])[0])
         lock_knees = True
     else:
@@ -165,7 +174,7 @@ def take_kneed_step(
             if status != STATUS_EVENT:
                 fall = f"no knee strike within {t_max:g} s" if status == 0 else "integration failed"
             elif hip_height(y_knee, p) <= 1e-9:
-                fall = "hip hit the ground (stance leg past horizontal)"
+                fall = FALL_REASONS[HIP_MIDSTANCE]
             if fall:
                 return KneedStep(
                     stance, t_knee, nan, nan, nan, nan, e0, y0, y_knee, None, None, None, fall
@@ -175,8 +184,7 @@ def take_kneed_step(
         lost_knee = 0.0
     else:
         y_locked = knee_strike(ph.walker, stance, y_knee)
-        ke_before = _unlocked_energy(c, y_knee) - _potential(c, y_knee)
-        lost_knee = ke_before - kinetic_energy(locked, y_locked)
+        lost_knee = _unlocked_kinetic(c, y_knee) - kinetic_energy(locked, y_locked)
     s = take_step(locked, ph.locked[other(stance)], y_locked, t_max=t_max - t_knee, rtol=rtol)
     if s.y_next is None:
         return KneedStep(
@@ -189,9 +197,9 @@ def take_kneed_step(
     )  # fmt: skip
 
 
-def _potential(c: ChainCoefficients, y: FloatArray) -> float:
-    """Potential energy (J) of unlocked state ``y`` (the energy at rest there)."""
-    return float(energy(c, y[:3], np.zeros(3))[0])
+def _unlocked_kinetic(c: ChainCoefficients, y: FloatArray) -> float:
+    """Kinetic energy ``½ θ̇ᵀ M θ̇`` (J) of unlocked state ``y``."""
+    return 0.5 * float(y[3:] @ mass_matrix(c.Mc, c.Ms, y[:3]) @ y[3:])
 
 
 def walk_kneed(
