@@ -235,3 +235,12 @@ def test_default_start_falls_back_when_no_cycle(monkeypatch, result) -> None:
     note = data["start"]["note"]
     assert ("did not converge" in note) if result == "raise" else ("every start falls" in note)
     assert data["steps"][0]["length"] > 0
+
+
+def test_a_kneed_walker_file_gets_a_one_line_pointer_to_the_kneed_api() -> None:
+    kneed = files("passym") / "examples" / "walkers" / "kneed_hsu_chen.toml"
+    r = runner.invoke(app, ["walker", "simulate", str(kneed), "--steps", "2"])
+    assert r.exit_code == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "legs.left: a kneed leg" in lines[0]
+    assert "passym.walkers.kneed" in lines[0]

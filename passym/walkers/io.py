@@ -141,6 +141,15 @@ def walker_from_dict(data: dict[str, Any], source: str = "<input>") -> Walker:
         length or mass, a mass beyond the ends of its leg, or a walker :class:`Walker`
         refuses.
     """
+    legs = data.get("legs") if isinstance(data, dict) else None
+    for side, leg in (legs or {}).items() if isinstance(legs, dict) else ():
+        if isinstance(leg, dict) and ("thigh" in leg or "shank" in leg):
+            raise InputError(
+                source,
+                f"legs.{side}",
+                "a kneed leg (thigh + shank): the walker commands take compass-gait walkers "
+                "only so far; load it with passym.walkers.kneed.load_kneed_walker",
+            )
     spec: WalkerSpec = validate(WalkerSpec, data, source)
     slope = to_si(spec.slope, "angle", source=source, field="slope")
     hip = to_si(spec.hip.mass, "mass", source=source, field="hip.mass")
