@@ -19,7 +19,9 @@ Exported (loaded on first use):
   :func:`max_state_difference`, :func:`angle_differences`;
 * comparing and matching: :func:`compare_walkers`, :func:`matching_analysis`,
   :func:`design_matched_walker`, :func:`round_walker`;
-* symmetrizing and searching: :func:`symmetrize`, :func:`run_search`, :func:`load_results`.
+* symmetrizing and searching: :func:`symmetrize`, :func:`run_search`, :func:`load_results`;
+* kneed walkers (thighs, shanks, knee strike; the library foundation of issue #12, not yet
+  in the CLI): the subpackage :mod:`passym.walkers.kneed`.
 """
 
 import lazy_loader

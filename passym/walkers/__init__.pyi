@@ -1,4 +1,5 @@
 # Re-exports (``name as name``) that lazy_loader loads on first use.
+from . import kneed as kneed
 from .basin import BasinMap as BasinMap
 from .basin import basin as basin
 from .basin import most_stable_gait as most_stable_gait
