@@ -18,3 +18,8 @@ from .step import KneedPhases as KneedPhases
 from .step import kneed_phases as kneed_phases
 from .step import take_kneed_step as take_kneed_step
 from .step import walk_kneed as walk_kneed
+from .kmc import KneedKmc as KneedKmc
+from .kmc import kneed_kmc as kneed_kmc
+from .kmc import kneed_twin as kneed_twin
+from .kmc_rank import KneedRankCheck as KneedRankCheck
+from .kmc_rank import kneed_rank_check as kneed_rank_check
