@@ -15,12 +15,11 @@ from passym.walkers.kmc import impact_from_kmc, kmc_values
 from passym.walkers.kmc_printed import thesis_table_3_4
 from passym.walkers.kneed.gait import section_state
 from passym.walkers.kneed.impacts import heel_strike_locked, knee_strike
-from passym.walkers.kneed.kmc import (
+from passym.walkers.kneed.kmc import kneed_kmc, kneed_twin
+from passym.walkers.kneed.kmc_algebra import (
     counts,
     independent_names,
     knee_strike_from_kmc,
-    kneed_kmc,
-    kneed_twin,
     locked_from_unlocked,
     reduced_from_kmc,
     reduced_quantities,

@@ -9,6 +9,11 @@ from .impacts import heel_strike as heel_strike
 from .impacts import knee_strike as knee_strike
 from .io import kneed_walker_from_dict as kneed_walker_from_dict
 from .io import load_kneed_walker as load_kneed_walker
+from .kmc import KneedKmc as KneedKmc
+from .kmc import kneed_kmc as kneed_kmc
+from .kmc import kneed_twin as kneed_twin
+from .kmc_rank import KneedRankCheck as KneedRankCheck
+from .kmc_rank import kneed_rank_check as kneed_rank_check
 from .model import KneedLeg as KneedLeg
 from .model import KneedWalker as KneedWalker
 from .model import Segment as Segment
@@ -18,8 +23,3 @@ from .step import KneedPhases as KneedPhases
 from .step import kneed_phases as kneed_phases
 from .step import take_kneed_step as take_kneed_step
 from .step import walk_kneed as walk_kneed
-from .kmc import KneedKmc as KneedKmc
-from .kmc import kneed_kmc as kneed_kmc
-from .kmc import kneed_twin as kneed_twin
-from .kmc_rank import KneedRankCheck as KneedRankCheck
-from .kmc_rank import kneed_rank_check as kneed_rank_check

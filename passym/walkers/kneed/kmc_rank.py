@@ -18,7 +18,7 @@ from ...chains.simulate import pack
 from ...chains.torques import TorqueModel
 from ..model import LEFT, RIGHT
 from .gait import section_state
-from .kmc import SIDES, counts, locked_from_unlocked, unlocked_kmc
+from .kmc_algebra import SIDES, counts, locked_from_unlocked, unlocked_kmc
 from .model import KneedLeg, KneedWalker, Segment
 from .step import KneedPhases, kneed_phases, take_kneed_step
 
