@@ -15,7 +15,7 @@ from passym.walkers.kmc import impact_from_kmc, kmc_values
 from passym.walkers.kmc_printed import thesis_table_3_4
 from passym.walkers.kneed.gait import section_state
 from passym.walkers.kneed.impacts import heel_strike_locked, knee_strike
-from passym.walkers.kneed.kmc import kneed_kmc, kneed_twin
+from passym.walkers.kneed.kmc import kneed_kmc, kneed_twin, kneed_walker_from_reduced
 from passym.walkers.kneed.kmc_algebra import (
     counts,
     independent_names,
@@ -121,10 +121,12 @@ def test_twins_walk_alike_and_a_changed_moment_does_not(make) -> None:
     _close(reduced_quantities(twin), reduced_quantities(w), 1e-12)
     a, b = _walk(w), _walk(twin)
     np.testing.assert_allclose(b, a, rtol=0, atol=1e-10)
-    # one reduced quantity changed (the left shank's S2s: its mass moved 1 cm down)
-    sh = w.left.shank
-    moved = Segment(sh.length, tuple(PointMass(p.mass, p.along + 0.01) for p in sh.masses))
-    other = KneedWalker(w.slope, w.hip_mass, KneedLeg(w.left.thigh, moved), w.right)
+    # one reduced quantity changed (the left shank's S2s, +2 %), all others kept
+    q = reduced_quantities(w)
+    q["S2s_l"] *= 1.02
+    other = kneed_walker_from_reduced(q, w.slope, thigh_at=(0.2, 0.44), shank_at=(0.05, 0.3))
+    changed = {n for n, v in reduced_quantities(other).items() if abs(v - q[n]) > 1e-12}
+    assert changed == set() and reduced_quantities(other)["S2s_l"] != reduced_quantities(w)["S2s_l"]
     assert np.max(np.abs(_walk(other) - a)) > 1e-4
 
 
@@ -150,5 +152,7 @@ def test_result_per_phase_and_json() -> None:
 
 
 def test_package_exports() -> None:
-    for name in ("KneedKmc", "kneed_kmc", "kneed_twin", "KneedRankCheck", "kneed_rank_check"):
+    names = ("KneedKmc", "kneed_kmc", "kneed_twin", "kneed_walker_from_reduced", "KneedRankCheck",
+             "kneed_rank_check")  # fmt: skip
+    for name in names:
         assert getattr(kneed, name) is not None

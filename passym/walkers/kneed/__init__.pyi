@@ -12,6 +12,7 @@ from .io import load_kneed_walker as load_kneed_walker
 from .kmc import KneedKmc as KneedKmc
 from .kmc import kneed_kmc as kneed_kmc
 from .kmc import kneed_twin as kneed_twin
+from .kmc import kneed_walker_from_reduced as kneed_walker_from_reduced
 from .kmc_rank import KneedRankCheck as KneedRankCheck
 from .kmc_rank import kneed_rank_check as kneed_rank_check
 from .model import KneedLeg as KneedLeg

@@ -51,7 +51,10 @@ So the two unlocked chains' 18 coefficients (30 off axis) with γ and g·G decid
 step; they depend on **13 quantities** (M_tot and per leg L, Lt, S1t, S2t, S1s, S2s; 17 off
 axis with Ct, Cs), obey 5 relations (13 off axis), and a passive walker drops the common
 mass scale: 12 (16) ratios. Checked numerically by
-:func:`passym.walkers.kneed.kmc_rank.kneed_rank_check`.
+:func:`passym.walkers.kneed.kmc_rank.kneed_rank_check`: the stride map of a generic walker
+(21 physical parameters, 29 off axis) has rank 13 with a known hip torque and 12 passive
+(17 and 16 off axis), each with a gap of four orders of magnitude or more in its singular
+values; the coefficients' own Jacobian has rank 13 (17).
 
 **Freedom** (walkers that walk exactly alike, :func:`kneed_twin`): the hip mass and each
 segment's total mass enter only through M_tot and the moments above. Mass may move between
@@ -70,7 +73,7 @@ from typing import Any
 import numpy as np
 from typing_extensions import override
 
-from ...chains.model import PointMass
+from ...chains.model import STANDARD_GRAVITY, PointMass
 from ...core.results import Result
 from ..kmc import walker_kmc
 from ..kmc_printed import thesis_table_3_4
@@ -97,8 +100,65 @@ def _two_masses(s1: float, s2: float, at: tuple[float, float], what: str) -> tup
     a, b = at
     m = np.linalg.solve(np.array([[a, b], [a * a, b * b]]), np.array([s1, s2]))
     if not np.all(m > 0):
-        raise ValueError(f"the {what}'s twin needs a non-positive mass ({m[0]:.4g}, {m[1]:.4g} kg)")
+        raise ValueError(f"the {what} needs a non-positive mass ({m[0]:.4g}, {m[1]:.4g} kg)")
     return (PointMass(float(m[0]), a), PointMass(float(m[1]), b))
+
+
+def kneed_walker_from_reduced(
+    q: dict[str, float],
+    slope: float,
+    *,
+    thigh_at: tuple[float, float],
+    shank_at: tuple[float, float],
+    gravity: float = STANDARD_GRAVITY,
+    name: str = "",
+) -> KneedWalker:
+    """An on-axis walker with the given reduced quantities: two masses per segment.
+
+    Each shank gets two masses at ``shank_at`` (from the knee) with its (S1s, S2s); each
+    thigh two masses at ``thigh_at`` (from the hip) with its (S1t, S2t), which count the
+    shank's mass at the knee; the hip mass is what is left of M_tot.
+
+    Parameters
+    ----------
+    q : dict of str to float
+        On-axis reduced quantities, as :func:`passym.walkers.kneed.kmc_algebra.reduced_quantities`.
+    slope : float
+        γ (rad).
+    thigh_at, shank_at : tuple of float
+        Two distinct non-zero positions on each segment (m), both legs alike.
+    gravity : float
+        g (m/s²).
+    name : str
+        The walker's name.
+
+    Returns
+    -------
+    KneedWalker
+        The walker; :func:`reduced_quantities` of it returns ``q``.
+
+    Raises
+    ------
+    ValueError
+        When a segment mass would not be positive, the hip mass negative, or a position
+        off its segment.
+    """
+    legs = {}
+    for side in SIDES:
+        s = SUFFIX[side]
+        shank = _two_masses(q[f"S1s_{s}"], q[f"S2s_{s}"], shank_at, f"{side} shank")
+        m_sh = sum(p.mass for p in shank)
+        lt = q[f"Lt_{s}"]
+        thigh = _two_masses(
+            q[f"S1t_{s}"] - lt * m_sh, q[f"S2t_{s}"] - lt**2 * m_sh, thigh_at, f"{side} thigh"
+        )
+        legs[side] = KneedLeg(Segment(lt, thigh), Segment(q[f"L_{s}"] - lt, shank))
+    hip = q["M_tot"] - sum(
+        p.mass for lg in legs.values() for seg in (lg.thigh, lg.shank) for p in seg.masses
+    )
+    if hip < 0:
+        raise ValueError(f"the walker needs a negative hip mass ({hip:.4g} kg)")
+    return KneedWalker(slope, hip, legs[LEFT], legs[RIGHT], gravity, name)
 
 
 def kneed_twin(
@@ -108,10 +168,9 @@ def kneed_twin(
 ) -> KneedWalker:
     """A physically different walker with the same reduced quantities: it walks alike.
 
-    Each segment's masses are replaced by two masses at the given positions (from the hip
-    on the thigh, from the knee on the shank) that keep the shank's (S1s, S2s) and the
-    thigh's (S1t, S2t) (which counts the new shank mass at the knee); the hip mass takes
-    up the change of the total. Both legs are treated alike.
+    :func:`kneed_walker_from_reduced` of the walker's own reduced quantities: each
+    segment's masses become two masses at the given positions, the hip mass takes up the
+    change of the total.
 
     Parameters
     ----------
@@ -128,30 +187,15 @@ def kneed_twin(
     Raises
     ------
     ValueError
-        For an off-axis walker, or when a segment mass would not be positive, the hip mass
-        negative, or a position off its segment.
+        For an off-axis walker, and as :func:`kneed_walker_from_reduced`.
     """
     if has_off_axis(walker):
         raise ValueError("kneed_twin moves on-axis masses only")
     q = reduced_quantities(walker, off_axis=False)
-    legs = {}
-    for side in SIDES:
-        s, leg = SUFFIX[side], walker.leg(side)
-        shank = _two_masses(q[f"S1s_{s}"], q[f"S2s_{s}"], shank_at, f"{side} shank")
-        m_sh = sum(p.mass for p in shank)
-        lt = leg.thigh.length
-        thigh = _two_masses(
-            q[f"S1t_{s}"] - lt * m_sh, q[f"S2t_{s}"] - lt**2 * m_sh, thigh_at, f"{side} thigh"
-        )
-        legs[side] = KneedLeg(Segment(lt, thigh), Segment(leg.shank.length, shank))
-    hip = q["M_tot"] - sum(
-        p.mass for lg in legs.values() for seg in (lg.thigh, lg.shank) for p in seg.masses
-    )
-    if hip < 0:
-        raise ValueError(f"the twin needs a non-positive hip mass ({hip:.4g} kg)")
-    return KneedWalker(
-        walker.slope, hip, legs[LEFT], legs[RIGHT], walker.gravity, f"{walker.name} twin"
-    )
+    return kneed_walker_from_reduced(
+        q, walker.slope, thigh_at=thigh_at, shank_at=shank_at, gravity=walker.gravity,
+        name=f"{walker.name} twin",
+    )  # fmt: skip
 
 
 # ---------------------------------------------------------------------------------------------
