@@ -264,6 +264,11 @@ def kneed_kmc(walker: KneedWalker, *, check: bool = False) -> KneedKmc:
     -------
     KneedKmc
         The result (module docstring for the algebra).
+
+    Raises
+    ------
+    ValueError
+        If a shank is massless (that knee can only walk locked: no unlocked phase).
     """
     off = has_off_axis(walker)
     locked = walker.locked_walker()

@@ -78,6 +78,11 @@ def unlocked_kmc(walker: KneedWalker, off_axis: bool | None = None) -> dict[str,
     -------
     dict of str to float
         9 coefficients per stance side (15 off axis), M in kg·m², G in kg·m.
+
+    Raises
+    ------
+    ValueError
+        If a shank is massless (:meth:`KneedWalker.unlocked_chain`).
     """
     off = has_off_axis(walker) if off_axis is None else off_axis
     out: dict[str, float] = {}
