@@ -133,6 +133,12 @@ def test_twins_walk_alike_and_a_changed_moment_does_not(make) -> None:
 def test_twin_refuses_negative_masses() -> None:
     with pytest.raises(ValueError, match="non-positive"):
         kneed_twin(hsu_chen(), thigh_at=(0.01, 0.02), shank_at=(0.05, 0.3))
+    with pytest.raises(ValueError, match="on-axis"):
+        kneed_twin(lopsided(), thigh_at=(0.2, 0.4), shank_at=(0.05, 0.3))
+    base = hsu_chen()
+    bare = KneedLeg(base.left.thigh, Segment(0.5))
+    with pytest.raises(ValueError, match="no mass"):
+        kneed_kmc(KneedWalker(base.slope, base.hip_mass, base.left, bare))
 
 
 def test_result_per_phase_and_json() -> None:
