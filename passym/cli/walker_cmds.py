@@ -96,10 +96,10 @@ def _pct(entry: dict[str, Any]) -> str:
     return "-" if entry["percent"] is None else f"{entry['percent']:+.3f} %"
 
 
-def _print_human(file: Path, walker: Walker, data: dict[str, Any]) -> None:
+def _print_human(file: Path, name: str, data: dict[str, Any]) -> None:
     console.print(f"start: {data['start']['note']}", highlight=False)
     table = Table(
-        title=f"{walker.name or file}: {len(data['steps'])} steps",
+        title=f"{name or file}: {len(data['steps'])} steps",
         box=box.SIMPLE_HEAD,
         padding=(0, 1),
         collapse_padding=True,
@@ -107,11 +107,13 @@ def _print_human(file: Path, walker: Walker, data: dict[str, Any]) -> None:
         caption="after each heel strike: walker angles (rad) and rates (rad/s) of "
         "the new stance (st) and swing (sw) legs",
     )
+    kneed = data.get("model") == "kneed"
     for col in (
         "#",
         "stance",
         "length m",
         "time s",
+        *(("knee s",) if kneed else ()),
         "φ_st",
         "φ_sw",
         "φ̇_st",
@@ -127,6 +129,7 @@ def _print_human(file: Path, walker: Walker, data: dict[str, Any]) -> None:
             s["stance"],
             f"{s['length']:.4f}",
             f"{s['time']:.4f}",
+            *((f"{s['knee_strike_time']:.4f}",) if kneed else ()),
             f"{a['phi_st']:+.4f}",
             f"{a['phi_sw']:+.4f}",
             f"{a['rate_st']:+.4f}",
@@ -179,13 +182,17 @@ def simulate(
     fps: float = typer.Option(30.0, "--fps", help="Frames per second of --animate (real time)."),
     out: Path | None = typer.Option(None, "--out", help="CSV of the steps (SI units)."),
 ) -> None:
-    """Walk a compass-gait walker down its slope and report every step.
+    """Walk a walker (compass gait or kneed) down its slope and report every step.
+
+    Kneed walkers (thigh + shank legs) also report the knee strike time of each step; the
+    start is then their stable period-1 gait (or a given --start, knees straight).
 
     Angles are walker angles: each leg's foot→hip direction from the slope normal, CCW
     positive (a leg whose foot is ahead of the hip is positive); lengths along the slope.
     """
     from ..walkers.gait import sample_walk, start_state
-    from ..walkers.io import load_walker
+    from ..walkers.kneed.io import load_any_walker
+    from ..walkers.kneed.simulate import simulate_kneed
     from ..walkers.simulate import walk
     from ..walkers.walk_result import WalkStart
 
@@ -197,15 +204,31 @@ def simulate(
         raise InputError("--rtol", "", f"must be between 0 and 1, got {rtol}")
     if not (math.isfinite(fps) and 0 < fps <= 100):
         raise InputError("--fps", "", f"must be between 0 and 100, got {fps}")
-    walker = load_walker(file)
+    any_walker = load_any_walker(file)
+    locked = any_walker if isinstance(any_walker, Walker) else any_walker.locked_walker()
     given = None
     if start is not None:
         phi_st, phi_sw, r_st, r_sw = parse_start(start)
         try:
-            y0 = start_state(walker, stance, phi_st, r_st, r_sw, phi_sw=phi_sw)
+            y0 = start_state(locked, stance, phi_st, r_st, r_sw, phi_sw=phi_sw)
         except ValueError as exc:
             raise InputError("--start", "", str(exc)) from None
         given = WalkStart("given", f"given --start {start!r}", stance, y0)
+    if not isinstance(any_walker, Walker):
+        for opt, val in (("--plot", plot), ("--animate", animate)):
+            if val is not None:
+                raise InputError(str(file), "legs", f"{opt} is not available for kneed walkers yet")
+        kw = simulate_kneed(any_walker, given, stance=stance, steps=steps, rtol=rtol)
+        kdata: dict[str, Any] = {"file": str(file), **kw.to_dict(), "files": {}}
+        if out is not None:
+            write_atomic(out, _csv(kdata))
+            kdata["files"]["csv"] = str(out)
+        if json_out:
+            print_json(kdata)
+            return
+        _print_human(file, any_walker.name, kdata)
+        return
+    walker = any_walker
     w = walk(walker, given, stance=stance, steps=steps, rtol=rtol)
     data: dict[str, Any] = {"file": str(file), **w.to_dict(), "files": {}}
     if plot is not None or animate is not None:
@@ -226,4 +249,4 @@ def simulate(
     if json_out:
         print_json(data)
         return
-    _print_human(file, walker, data)
+    _print_human(file, walker.name, data)

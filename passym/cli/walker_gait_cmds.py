@@ -30,6 +30,7 @@ from .app import console, handle_errors, print_json, walker_app
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
+    from ..walkers.kneed.model import KneedWalker
     from ..walkers.model import Walker
 
 
@@ -92,7 +93,7 @@ def _load(file: Path) -> Walker:
     return load_walker(file)
 
 
-def _check_period(walker: Walker, period: int | None) -> None:
+def _check_period(walker: Walker | KneedWalker, period: int | None) -> None:
     if period is None:
         return
     if period < 1:
@@ -138,11 +139,17 @@ def cycle(
 ) -> None:
     """Find the walker's gaits (limit cycles) from scratch, with Floquet multipliers."""
     from ..walkers.cycle import find_cycles
+    from ..walkers.kneed.io import load_any_walker
+    from ..walkers.kneed.model import KneedWalker
 
-    w = _load(file)
-    _check_period(w, period)
+    any_walker = load_any_walker(file)
+    _check_period(any_walker, period)
     if max_cycles < 1:
         raise InputError("--max-cycles", "", f"must be at least 1, got {max_cycles}")
+    if isinstance(any_walker, KneedWalker):
+        _kneed_cycle(file, any_walker, period, max_cycles, json_out)
+        return
+    w = any_walker
     res = find_cycles(w, period=period, max_cycles=max_cycles)
     data = {"file": str(file), **res.to_dict()}
     if json_out:
@@ -173,6 +180,37 @@ def cycle(
             f"{a[2]:.5f}",
             f"{a[3]:.5f}",
             ", ".join(f"{abs(z):.4f}" for z in c.floquet),
+        )
+    console.print(t)
+
+
+def _kneed_cycle(
+    file: Path, walker: KneedWalker, period: int | None, max_cycles: int, json_out: bool
+) -> None:
+    """``walker cycle`` of a kneed walker file: its gaits, a table or JSON."""
+    from ..walkers.kneed.cycle import find_kneed_cycles
+
+    res = find_kneed_cycles(walker, period=period, max_cycles=max_cycles)
+    if json_out:
+        print_json({"file": str(file), **res.to_dict()})
+        return
+    console.print(f"{walker.name or file}: {res.message}", highlight=False)
+    if not res.gaits:
+        return
+    t = Table(box=box.SIMPLE)
+    for col in ("#", "stable", "length m / time s / knee s", "φ_st rad", "θ̇1 rad/s",
+                "θ̇2 rad/s", "|λ| (Floquet)"):  # fmt: skip
+        t.add_column(col)
+    for k, g in enumerate(res.gaits, 1):
+        steps = ", ".join(
+            f"{s.length:.5f} / {s.time:.5f} / {s.knee_strike_time:.5f}" for s in g.steps
+        )
+        t.add_row(
+            str(k),
+            "yes" if g.stable else "no",
+            steps,
+            *(f"{v:.5f}" for v in g.section),
+            ", ".join(f"{abs(z):.4f}" for z in g.multipliers),
         )
     console.print(t)
 

@@ -147,8 +147,9 @@ def walker_from_dict(data: dict[str, Any], source: str = "<input>") -> Walker:
             raise InputError(
                 source,
                 f"legs.{side}",
-                "a kneed leg (thigh + shank): the walker commands take compass-gait walkers "
-                "only so far; load it with passym.walkers.kneed.load_kneed_walker",
+                "a kneed leg (thigh + shank): this takes compass-gait walkers only so far "
+                "(kneed walkers: `passym walker simulate` and `cycle`, or "
+                "passym.walkers.kneed.load_any_walker)",
             )
     spec: WalkerSpec = validate(WalkerSpec, data, source)
     slope = to_si(spec.slope, "angle", source=source, field="slope")

@@ -1,3 +1,8 @@
+from .cycle import KneedCycleSearch as KneedCycleSearch
+from .cycle import default_period as default_period
+from .cycle import find_kneed_cycles as find_kneed_cycles
+from .cycle import kneed_guesses as kneed_guesses
+from .cycle import published_guess as published_guess
 from .gait import KneedGait as KneedGait
 from .gait import KneedGaitStatus as KneedGaitStatus
 from .gait import find_kneed_gait as find_kneed_gait
@@ -7,13 +12,17 @@ from .gait import section_state as section_state
 from .impacts import expand as expand
 from .impacts import heel_strike as heel_strike
 from .impacts import knee_strike as knee_strike
+from .io import is_kneed_file as is_kneed_file
 from .io import kneed_walker_from_dict as kneed_walker_from_dict
+from .io import load_any_walker as load_any_walker
 from .io import load_kneed_walker as load_kneed_walker
 from .model import KneedLeg as KneedLeg
 from .model import KneedWalker as KneedWalker
 from .model import Segment as Segment
 from .results import KneedStep as KneedStep
 from .results import KneedWalk as KneedWalk
+from .simulate import default_kneed_start as default_kneed_start
+from .simulate import simulate_kneed as simulate_kneed
 from .step import KneedPhases as KneedPhases
 from .step import kneed_phases as kneed_phases
 from .step import take_kneed_step as take_kneed_step

@@ -193,6 +193,8 @@ class KneedGait(Result):
                 "imag": self.multipliers.imag.tolist(),
                 "modulus": np.abs(self.multipliers).tolist(),
             },
+            "floquet": [[float(z.real), float(z.imag)] for z in self.multipliers],
+            "floquet_abs": np.abs(self.multipliers).tolist(),
             "steps": [s.to_dict() for s in self.steps],
         }
 

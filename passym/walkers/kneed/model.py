@@ -171,6 +171,11 @@ class KneedWalker:
             s.mass for lg in (self.left, self.right) for s in (lg.thigh, lg.shank)
         )
 
+    @property
+    def is_symmetric(self) -> bool:
+        """Same leg on both sides (exactly): thighs and shanks compare equal."""
+        return self.left == self.right
+
     def locked_walker(self) -> Walker:
         """The compass-gait walker with both knees locked (the locked-swing phase).
 

@@ -19,8 +19,9 @@ from numpy.typing import NDArray
 from typing_extensions import override
 
 from ...core.results import Result
-from ..model import other
-from ..walk_result import StepOutcome, WalkStatus
+from ...core.symmetry import asymmetry
+from ..model import LEFT, RIGHT, other
+from ..walk_result import ASYMMETRY_FORMULA, StepOutcome, WalkStart, WalkStatus, state_dict
 from .model import KneedWalker
 
 if TYPE_CHECKING:
@@ -28,6 +29,17 @@ if TYPE_CHECKING:
 
 FloatArray = NDArray[np.float64]
 
+#: units of a kneed walk's report (:meth:`KneedWalk.to_dict`)
+UNITS = {
+    "length": "m",
+    "advance": "m",
+    "time": "s",
+    "knee_strike_time": "s after the heel strike that began the step",
+    "angle": "rad",
+    "rate": "rad/s",
+    "energy": "J",
+    "asymmetry": "fraction (and percent)",
+}
 #: columns of :meth:`KneedWalk.to_frame`
 FRAME_COLUMNS = (
     "step",
@@ -109,6 +121,45 @@ class KneedStep(Result):
         """Kinetic energy lost in the step's two impacts (J)."""
         return self.energy_lost_knee + self.energy_lost_heel
 
+    @property
+    def advance(self) -> float:
+        """How far the walker moves along the slope in the step (m): the new stance foot's
+        distance ahead of the old one; equals :attr:`length` for point feet."""
+        return self.length
+
+    def report(self, walker: KneedWalker, number: int) -> dict[str, Any]:
+        """The step as ``passym walker simulate --json`` lists it (a completed step).
+
+        Parameters
+        ----------
+        walker : KneedWalker
+            The walker (its slope turns the state into walker angles).
+        number : int
+            The step's number in its walk, from 1.
+
+        Returns
+        -------
+        dict of str to Any
+            The keys of :meth:`passym.walkers.walk_result.Step.report` (``energy`` at the
+            start of the step; ``energy_lost`` both impacts), plus ``knee_strike_time``,
+            ``advance``, ``energy_lost_knee`` and ``energy_lost_heel``.
+        """
+        assert self.y_next is not None  # only a fall has no next state
+        return {
+            "step": number,
+            "stance": self.stance,
+            "landing": self.landing,
+            "length": self.length,
+            "advance": self.advance,
+            "time": self.time,
+            "knee_strike_time": self.knee_strike_time,
+            "energy": self.energy,
+            "energy_lost": self.energy_lost,
+            "energy_lost_knee": self.energy_lost_knee,
+            "energy_lost_heel": self.energy_lost_heel,
+            "state_after_impact": state_dict(walker.locked_walker(), self.y_next[[0, 1, 3, 4]]),
+        }
+
     @override
     def summary(self) -> dict[str, Any]:
         return {
@@ -128,6 +179,7 @@ class KneedStep(Result):
             "time": self.time,
             "knee_strike_time": self.knee_strike_time,
             "length": self.length,
+            "advance": self.advance,
             "energy": self.energy,
             "energy_lost_knee": self.energy_lost_knee,
             "energy_lost_heel": self.energy_lost_heel,
@@ -150,12 +202,16 @@ class KneedWalk(Result):
         ``"left"`` or ``"right"``: the stance leg of the first step.
     rtol : float
         Relative tolerance of the integrator.
+    start : passym.walkers.walk_result.WalkStart or None
+        Where the walk started and why (locked post-heel-strike state); None when a state
+        was given to :func:`passym.walkers.kneed.step.walk_kneed`.
     """
 
     walker: KneedWalker
     steps: tuple[KneedStep, ...]
     start_stance: str
     rtol: float
+    start: WalkStart | None = None
 
     @property
     def status(self) -> WalkStatus:
@@ -177,15 +233,72 @@ class KneedWalk(Result):
             "mean_length": float(np.mean([s.length for s in done])) if done else float("nan"),
         }
 
+    def asymmetry_report(self) -> dict[str, Any]:
+        """Thesis eq. 3.29 of the mean lengths and times of left and right steps.
+
+        Returns
+        -------
+        dict of str to Any
+            As :meth:`passym.walkers.walk_result.Walk.asymmetry_report`: ``formula``, and
+            per ``"length"``/``"time"``: ``fraction, percent, left_mean, right_mean,
+            left_steps, right_steps`` (None where a side has no completed step).
+        """
+        out: dict[str, Any] = {"formula": ASYMMETRY_FORMULA}
+        done = [s for s in self.steps if not s.fell]
+        for what in ("length", "time"):
+            side = {
+                leg: [float(getattr(s, what)) for s in done if s.landing == leg]
+                for leg in (LEFT, RIGHT)
+            }
+            means = {leg: float(np.mean(v)) if v else None for leg, v in side.items()}
+            lm, rm = means[LEFT], means[RIGHT]
+            f = asymmetry(lm, rm) if lm is not None and rm is not None else None
+            out[what] = {
+                "fraction": f,
+                "percent": None if f is None else 100.0 * f,
+                "left_mean": lm,
+                "right_mean": rm,
+                "left_steps": len(side[LEFT]),
+                "right_steps": len(side[RIGHT]),
+            }
+        return out
+
     @override
     def to_dict(self) -> dict[str, Any]:
+        """The report ``passym walker simulate --json`` prints for a kneed walker.
+
+        Returns
+        -------
+        dict of str to Any
+            The keys of :meth:`passym.walkers.walk_result.Walk.to_dict` (completed steps
+            as :meth:`KneedStep.report`), plus ``model`` (``"kneed"``), ``status`` and
+            ``start_stance``.
+        """
+        steps = [s.report(self.walker, k) for k, s in enumerate(self.steps, 1) if not s.fell]
+        fell = self.status == WalkStatus.FELL
+        fall = None
+        if fell:
+            last = self.steps[-1]
+            fall = {
+                "step": len(self.steps),
+                "stance": last.stance,
+                "time": float(last.time) if np.isfinite(last.time) else None,
+                "reason": self.fall_reason,
+            }
+        head: dict[str, Any] = {"name": self.walker.name, "model": "kneed"}
+        if self.start is not None:
+            head["start"] = self.start.report(self.walker.locked_walker())
         return {
-            "walker": self.walker.name,
+            **head,
             "status": self.status.value,
-            "fall_reason": self.fall_reason,
             "start_stance": self.start_stance,
+            "steps": steps,
+            "fell": fell,
+            "fall_reason": self.fall_reason or None,
+            "fall": fall,
+            "asymmetry": self.asymmetry_report(),
+            "units": UNITS,
             "rtol": self.rtol,
-            "steps": [s.to_dict() for s in self.steps],
         }
 
     def to_frame(self) -> pd.DataFrame:
