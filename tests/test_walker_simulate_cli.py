@@ -238,8 +238,9 @@ def test_default_start_falls_back_when_no_cycle(monkeypatch, result) -> None:
 
 
 def test_a_kneed_walker_file_gets_a_one_line_pointer_to_the_kneed_api() -> None:
+    # simulate and cycle take kneed walkers (tests/test_kneed_cli.py); sweep does not yet
     kneed = files("passym") / "examples" / "walkers" / "kneed_hsu_chen.toml"
-    r = runner.invoke(app, ["walker", "simulate", str(kneed), "--steps", "2"])
+    r = runner.invoke(app, ["walker", "sweep", str(kneed), "--slope", "1 deg:2 deg:3"])
     assert r.exit_code == 2
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and "legs.left: a kneed leg" in lines[0]
