@@ -119,6 +119,30 @@ def _leg(spec: LegSpec, side: str, source: str) -> Leg:
     return Leg(length, tuple(masses))
 
 
+def kneed_legs(data: dict[str, Any]) -> list[str]:
+    """The sides whose ``[legs.*]`` table in parsed walker-file ``data`` is a kneed leg.
+
+    Parameters
+    ----------
+    data : dict of str to Any
+        Parsed TOML of a walker file.
+
+    Returns
+    -------
+    list of str
+        The sides, in file order, whose table has a ``thigh`` or a ``shank`` (a kneed walker
+        file, :mod:`passym.walkers.kneed.io`, when not empty).
+    """
+    legs = data.get("legs") if isinstance(data, dict) else None
+    if not isinstance(legs, dict):
+        return []
+    return [
+        side
+        for side, leg in legs.items()
+        if isinstance(leg, dict) and ("thigh" in leg or "shank" in leg)
+    ]
+
+
 def walker_from_dict(data: dict[str, Any], source: str = "<input>") -> Walker:
     """Build a validated :class:`Walker` from parsed TOML ``data``; errors name ``source``.
 
@@ -141,16 +165,15 @@ def walker_from_dict(data: dict[str, Any], source: str = "<input>") -> Walker:
         length or mass, a mass beyond the ends of its leg, or a walker :class:`Walker`
         refuses.
     """
-    legs = data.get("legs") if isinstance(data, dict) else None
-    for side, leg in (legs or {}).items() if isinstance(legs, dict) else ():
-        if isinstance(leg, dict) and ("thigh" in leg or "shank" in leg):
-            raise InputError(
-                source,
-                f"legs.{side}",
-                "a kneed leg (thigh + shank): this takes compass-gait walkers only so far "
-                "(kneed walkers: `passym walker simulate` and `cycle`, or "
-                "passym.walkers.kneed.load_any_walker)",
-            )
+    kneed = kneed_legs(data)
+    if kneed:
+        raise InputError(
+            source,
+            f"legs.{kneed[0]}",
+            "a kneed leg (thigh + shank): this takes compass-gait walkers only so far "
+            "(kneed walkers: `passym walker simulate` and `cycle`, or "
+            "passym.walkers.kneed.load_any_walker)",
+        )
     spec: WalkerSpec = validate(WalkerSpec, data, source)
     slope = to_si(spec.slope, "angle", source=source, field="slope")
     hip = to_si(spec.hip.mass, "mass", source=source, field="hip.mass")

@@ -12,7 +12,6 @@ from .gait import section_state as section_state
 from .impacts import expand as expand
 from .impacts import heel_strike as heel_strike
 from .impacts import knee_strike as knee_strike
-from .io import is_kneed_file as is_kneed_file
 from .io import kneed_walker_from_dict as kneed_walker_from_dict
 from .io import load_any_walker as load_any_walker
 from .io import load_kneed_walker as load_kneed_walker

@@ -30,7 +30,7 @@ from ...chains.model import STANDARD_GRAVITY, PointMass
 from ...core.errors import InputError
 from ...core.files import StrictModel, read_toml, validate
 from ...core.units import to_si
-from ..io import HipSpec, walker_from_dict
+from ..io import HipSpec, kneed_legs, walker_from_dict
 from ..model import LEFT, RIGHT, Walker
 from .model import KneedLeg, KneedWalker, Segment
 
@@ -228,28 +228,6 @@ def load_kneed_walker(path: str | os.PathLike[str]) -> KneedWalker:
     return kneed_walker_from_dict(read_toml(path), source=str(path))
 
 
-def is_kneed_file(data: dict[str, Any]) -> bool:
-    """Whether parsed walker-file ``data`` has a kneed leg (a ``thigh`` or ``shank`` key).
-
-    Parameters
-    ----------
-    data : dict of str to Any
-        Parsed TOML of a walker file.
-
-    Returns
-    -------
-    bool
-        True if any ``[legs.*]`` table has a thigh or a shank (then the file is read, and
-        validated, as a kneed walker file: a straight other leg is refused there).
-    """
-    legs = data.get("legs") if isinstance(data, dict) else None
-    if not isinstance(legs, dict):
-        return False
-    return any(
-        isinstance(leg, dict) and ("thigh" in leg or "shank" in leg) for leg in legs.values()
-    )
-
-
 def load_any_walker(path: str | os.PathLike[str]) -> Walker | KneedWalker:
     """Load a walker file of either kind: a compass-gait :class:`~passym.walkers.model.Walker`
     (straight legs) or a :class:`KneedWalker` (thigh + shank legs), by its legs.
@@ -270,6 +248,6 @@ def load_any_walker(path: str | os.PathLike[str]) -> Walker | KneedWalker:
         If the file is missing, not valid TOML or not a valid walker file of its kind.
     """
     data = read_toml(path)
-    if is_kneed_file(data):
+    if kneed_legs(data):
         return kneed_walker_from_dict(data, source=str(path))
     return walker_from_dict(data, source=str(path))
