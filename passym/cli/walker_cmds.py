@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import typer
 from rich import box
@@ -22,6 +22,9 @@ from ..walkers.constants import RTOL
 from ..walkers.model import LEFT, RIGHT, Walker
 from .app import console, handle_errors, print_json, walker_app
 from .parse import split_list
+
+if TYPE_CHECKING:
+    from ..walkers.walk_result import WalkStart
 
 
 def parse_start(text: str) -> tuple[float, float | None, float, float]:
@@ -156,6 +159,38 @@ def _print_human(file: Path, name: str, data: dict[str, Any]) -> None:
             console.print(f"written {data['files'][key]}", highlight=False)
 
 
+def _simulate_compass(
+    file: Path,
+    walker: Walker,
+    given: WalkStart | None,
+    stance: str,
+    steps: int,
+    rtol: float,
+    plot: Path | None,
+    animate: Path | None,
+    fps: float,
+) -> dict[str, Any]:
+    """The compass-gait walk's report, with the figure and GIF written when asked."""
+    from ..walkers.gait import sample_walk
+    from ..walkers.simulate import walk
+
+    w = walk(walker, given, stance=stance, steps=steps, rtol=rtol)
+    data: dict[str, Any] = {"file": str(file), **w.to_dict(), "files": {}}
+    if plot is not None or animate is not None:
+        from ..plots.chains import to_png  # noqa: PLC0415 (matplotlib only when asked)
+        from ..plots.walkers import animate_walk, joint_angle_figure  # noqa: PLC0415
+
+        trajs = sample_walk(walker, w, rtol=rtol)
+        if plot is not None:
+            fig = joint_angle_figure(walker, trajs, title=f"joint angles: {walker.name or file}")
+            write_atomic(plot, to_png(fig, dpi=110))
+            data["files"]["plot"] = str(plot)
+        if animate is not None:
+            animate_walk(walker, trajs, animate, fps=fps)  # a falling last step shows the fall
+            data["files"]["animation"] = str(animate)
+    return data
+
+
 @walker_app.command("simulate")
 @handle_errors
 def simulate(
@@ -185,15 +220,14 @@ def simulate(
     """Walk a walker (compass gait or kneed) down its slope and report every step.
 
     Kneed walkers (thigh + shank legs) also report the knee strike time of each step; the
-    start is then their stable period-1 gait (or a given --start, knees straight).
+    start is then their stable gait (or a given --start, knees straight).
 
     Angles are walker angles: each leg's foot→hip direction from the slope normal, CCW
     positive (a leg whose foot is ahead of the hip is positive); lengths along the slope.
     """
-    from ..walkers.gait import sample_walk, start_state
+    from ..walkers.gait import start_state
     from ..walkers.kneed.io import load_any_walker
     from ..walkers.kneed.simulate import simulate_kneed
-    from ..walkers.simulate import walk
     from ..walkers.walk_result import WalkStart
 
     if steps < 1:
@@ -214,39 +248,18 @@ def simulate(
         except ValueError as exc:
             raise InputError("--start", "", str(exc)) from None
         given = WalkStart("given", f"given --start {start!r}", stance, y0)
-    if not isinstance(any_walker, Walker):
+    if isinstance(any_walker, Walker):
+        data = _simulate_compass(file, any_walker, given, stance, steps, rtol, plot, animate, fps)
+    else:
         for opt, val in (("--plot", plot), ("--animate", animate)):
             if val is not None:
                 raise InputError(str(file), "legs", f"{opt} is not available for kneed walkers yet")
         kw = simulate_kneed(any_walker, given, stance=stance, steps=steps, rtol=rtol)
-        kdata: dict[str, Any] = {"file": str(file), **kw.to_dict(), "files": {}}
-        if out is not None:
-            write_atomic(out, _csv(kdata))
-            kdata["files"]["csv"] = str(out)
-        if json_out:
-            print_json(kdata)
-            return
-        _print_human(file, any_walker.name, kdata)
-        return
-    walker = any_walker
-    w = walk(walker, given, stance=stance, steps=steps, rtol=rtol)
-    data: dict[str, Any] = {"file": str(file), **w.to_dict(), "files": {}}
-    if plot is not None or animate is not None:
-        from ..plots.chains import to_png  # noqa: PLC0415 (matplotlib only when asked)
-        from ..plots.walkers import animate_walk, joint_angle_figure  # noqa: PLC0415
-
-        trajs = sample_walk(walker, w, rtol=rtol)
-        if plot is not None:
-            fig = joint_angle_figure(walker, trajs, title=f"joint angles: {walker.name or file}")
-            write_atomic(plot, to_png(fig, dpi=110))
-            data["files"]["plot"] = str(plot)
-        if animate is not None:
-            animate_walk(walker, trajs, animate, fps=fps)  # a falling last step shows the fall
-            data["files"]["animation"] = str(animate)
+        data = {"file": str(file), **kw.to_dict(), "files": {}}
     if out is not None:
         write_atomic(out, _csv(data))
         data["files"]["csv"] = str(out)
     if json_out:
         print_json(data)
         return
-    _print_human(file, walker.name, data)
+    _print_human(file, any_walker.name, data)
