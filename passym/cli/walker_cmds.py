@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import typer
 from rich import box
@@ -22,6 +22,9 @@ from ..walkers.constants import RTOL
 from ..walkers.model import LEFT, RIGHT, Walker
 from .app import console, handle_errors, print_json, walker_app
 from .parse import split_list
+
+if TYPE_CHECKING:
+    from ..walkers.walk_result import WalkStart
 
 
 def parse_start(text: str) -> tuple[float, float | None, float, float]:
@@ -96,10 +99,10 @@ def _pct(entry: dict[str, Any]) -> str:
     return "-" if entry["percent"] is None else f"{entry['percent']:+.3f} %"
 
 
-def _print_human(file: Path, walker: Walker, data: dict[str, Any]) -> None:
+def _print_human(file: Path, name: str, data: dict[str, Any]) -> None:
     console.print(f"start: {data['start']['note']}", highlight=False)
     table = Table(
-        title=f"{walker.name or file}: {len(data['steps'])} steps",
+        title=f"{name or file}: {len(data['steps'])} steps",
         box=box.SIMPLE_HEAD,
         padding=(0, 1),
         collapse_padding=True,
@@ -107,11 +110,13 @@ def _print_human(file: Path, walker: Walker, data: dict[str, Any]) -> None:
         caption="after each heel strike: walker angles (rad) and rates (rad/s) of "
         "the new stance (st) and swing (sw) legs",
     )
+    kneed = data.get("model") == "kneed"
     for col in (
         "#",
         "stance",
         "length m",
         "time s",
+        *(("knee s",) if kneed else ()),
         "φ_st",
         "φ_sw",
         "φ̇_st",
@@ -127,6 +132,7 @@ def _print_human(file: Path, walker: Walker, data: dict[str, Any]) -> None:
             s["stance"],
             f"{s['length']:.4f}",
             f"{s['time']:.4f}",
+            *((f"{s['knee_strike_time']:.4f}",) if kneed else ()),
             f"{a['phi_st']:+.4f}",
             f"{a['phi_sw']:+.4f}",
             f"{a['rate_st']:+.4f}",
@@ -151,6 +157,38 @@ def _print_human(file: Path, walker: Walker, data: dict[str, Any]) -> None:
     for key in ("plot", "animation", "csv"):
         if key in data["files"]:
             console.print(f"written {data['files'][key]}", highlight=False)
+
+
+def _simulate_compass(
+    file: Path,
+    walker: Walker,
+    given: WalkStart | None,
+    stance: str,
+    steps: int,
+    rtol: float,
+    plot: Path | None,
+    animate: Path | None,
+    fps: float,
+) -> dict[str, Any]:
+    """The compass-gait walk's report, with the figure and GIF written when asked."""
+    from ..walkers.gait import sample_walk
+    from ..walkers.simulate import walk
+
+    w = walk(walker, given, stance=stance, steps=steps, rtol=rtol)
+    data: dict[str, Any] = {"file": str(file), **w.to_dict(), "files": {}}
+    if plot is not None or animate is not None:
+        from ..plots.chains import to_png  # noqa: PLC0415 (matplotlib only when asked)
+        from ..plots.walkers import animate_walk, joint_angle_figure  # noqa: PLC0415
+
+        trajs = sample_walk(walker, w, rtol=rtol)
+        if plot is not None:
+            fig = joint_angle_figure(walker, trajs, title=f"joint angles: {walker.name or file}")
+            write_atomic(plot, to_png(fig, dpi=110))
+            data["files"]["plot"] = str(plot)
+        if animate is not None:
+            animate_walk(walker, trajs, animate, fps=fps)  # a falling last step shows the fall
+            data["files"]["animation"] = str(animate)
+    return data
 
 
 @walker_app.command("simulate")
@@ -179,14 +217,17 @@ def simulate(
     fps: float = typer.Option(30.0, "--fps", help="Frames per second of --animate (real time)."),
     out: Path | None = typer.Option(None, "--out", help="CSV of the steps (SI units)."),
 ) -> None:
-    """Walk a compass-gait walker down its slope and report every step.
+    """Walk a walker (compass gait or kneed) down its slope and report every step.
+
+    Kneed walkers (thigh + shank legs) also report the knee strike time of each step; the
+    start is then their stable gait (or a given --start, knees straight).
 
     Angles are walker angles: each leg's foot→hip direction from the slope normal, CCW
     positive (a leg whose foot is ahead of the hip is positive); lengths along the slope.
     """
-    from ..walkers.gait import sample_walk, start_state
-    from ..walkers.io import load_walker
-    from ..walkers.simulate import walk
+    from ..walkers.gait import start_state
+    from ..walkers.kneed.io import load_any_walker
+    from ..walkers.kneed.simulate import simulate_kneed
     from ..walkers.walk_result import WalkStart
 
     if steps < 1:
@@ -197,33 +238,28 @@ def simulate(
         raise InputError("--rtol", "", f"must be between 0 and 1, got {rtol}")
     if not (math.isfinite(fps) and 0 < fps <= 100):
         raise InputError("--fps", "", f"must be between 0 and 100, got {fps}")
-    walker = load_walker(file)
+    any_walker = load_any_walker(file)
+    locked = any_walker if isinstance(any_walker, Walker) else any_walker.locked_walker()
     given = None
     if start is not None:
         phi_st, phi_sw, r_st, r_sw = parse_start(start)
         try:
-            y0 = start_state(walker, stance, phi_st, r_st, r_sw, phi_sw=phi_sw)
+            y0 = start_state(locked, stance, phi_st, r_st, r_sw, phi_sw=phi_sw)
         except ValueError as exc:
             raise InputError("--start", "", str(exc)) from None
         given = WalkStart("given", f"given --start {start!r}", stance, y0)
-    w = walk(walker, given, stance=stance, steps=steps, rtol=rtol)
-    data: dict[str, Any] = {"file": str(file), **w.to_dict(), "files": {}}
-    if plot is not None or animate is not None:
-        from ..plots.chains import to_png  # noqa: PLC0415 (matplotlib only when asked)
-        from ..plots.walkers import animate_walk, joint_angle_figure  # noqa: PLC0415
-
-        trajs = sample_walk(walker, w, rtol=rtol)
-        if plot is not None:
-            fig = joint_angle_figure(walker, trajs, title=f"joint angles: {walker.name or file}")
-            write_atomic(plot, to_png(fig, dpi=110))
-            data["files"]["plot"] = str(plot)
-        if animate is not None:
-            animate_walk(walker, trajs, animate, fps=fps)  # a falling last step shows the fall
-            data["files"]["animation"] = str(animate)
+    if isinstance(any_walker, Walker):
+        data = _simulate_compass(file, any_walker, given, stance, steps, rtol, plot, animate, fps)
+    else:
+        for opt, val in (("--plot", plot), ("--animate", animate)):
+            if val is not None:
+                raise InputError(str(file), "legs", f"{opt} is not available for kneed walkers yet")
+        kw = simulate_kneed(any_walker, given, stance=stance, steps=steps, rtol=rtol)
+        data = {"file": str(file), **kw.to_dict(), "files": {}}
     if out is not None:
         write_atomic(out, _csv(data))
         data["files"]["csv"] = str(out)
     if json_out:
         print_json(data)
         return
-    _print_human(file, walker, data)
+    _print_human(file, any_walker.name, data)

@@ -30,8 +30,8 @@ from ...chains.model import STANDARD_GRAVITY, PointMass
 from ...core.errors import InputError
 from ...core.files import StrictModel, read_toml, validate
 from ...core.units import to_si
-from ..io import HipSpec
-from ..model import LEFT, RIGHT
+from ..io import HipSpec, kneed_legs, walker_from_dict
+from ..model import LEFT, RIGHT, Walker
 from .model import KneedLeg, KneedWalker, Segment
 
 
@@ -226,3 +226,28 @@ def load_kneed_walker(path: str | os.PathLike[str]) -> KneedWalker:
         If the file is missing, not valid TOML or not a valid kneed walker file.
     """
     return kneed_walker_from_dict(read_toml(path), source=str(path))
+
+
+def load_any_walker(path: str | os.PathLike[str]) -> Walker | KneedWalker:
+    """Load a walker file of either kind: a compass-gait :class:`~passym.walkers.model.Walker`
+    (straight legs) or a :class:`KneedWalker` (thigh + shank legs), by its legs.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML file (:mod:`passym.walkers.io` or this module's schema).
+
+    Returns
+    -------
+    passym.walkers.model.Walker or KneedWalker
+        The walker in SI units.
+
+    Raises
+    ------
+    passym.core.errors.InputError
+        If the file is missing, not valid TOML or not a valid walker file of its kind.
+    """
+    data = read_toml(path)
+    if kneed_legs(data):
+        return kneed_walker_from_dict(data, source=str(path))
+    return walker_from_dict(data, source=str(path))
