@@ -20,8 +20,8 @@ Exported (loaded on first use):
 * comparing and matching: :func:`compare_walkers`, :func:`matching_analysis`,
   :func:`design_matched_walker`, :func:`round_walker`;
 * symmetrizing and searching: :func:`symmetrize`, :func:`run_search`, :func:`load_results`;
-* kneed walkers (thighs, shanks, knee strike; the library foundation of issue #12, not yet
-  in the CLI): the subpackage :mod:`passym.walkers.kneed`.
+* kneed walkers (thighs, shanks, knee strike; point feet): the subpackage
+  :mod:`passym.walkers.kneed` (``passym walker simulate`` and ``cycle`` take kneed files).
 """
 
 import lazy_loader

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import enum
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -240,6 +241,38 @@ class Step(Result):
         }
 
 
+def asymmetry_report(per_side: Mapping[str, Mapping[str, Sequence[float]]]) -> dict[str, Any]:
+    """Eq. 3.29 (left against right) of the mean of each quantity's per-side step values.
+
+    Parameters
+    ----------
+    per_side : mapping of str to mapping of str to sequence of float
+        Per quantity (``"length"`` in m, ``"time"`` in s), per side (``"left"``,
+        ``"right"``, the landing foot), the completed steps' values.
+
+    Returns
+    -------
+    dict of str to Any
+        ``formula``, and per quantity: ``fraction, percent, left_mean, right_mean,
+        left_steps, right_steps`` (None where a side has no step).
+    """
+    out: dict[str, Any] = {"formula": ASYMMETRY_FORMULA}
+    for what, sides in per_side.items():
+        left, right = sides[LEFT], sides[RIGHT]
+        lm = float(np.mean(left)) if len(left) else None
+        rm = float(np.mean(right)) if len(right) else None
+        f = asymmetry(lm, rm) if lm is not None and rm is not None else None
+        out[what] = {
+            "fraction": f,
+            "percent": None if f is None else 100.0 * f,
+            "left_mean": lm,
+            "right_mean": rm,
+            "left_steps": len(left),
+            "right_steps": len(right),
+        }
+    return out
+
+
 @dataclass(frozen=True, repr=False)
 class Walk(Result):
     """A walk of several steps; ``fell`` and ``fall_reason`` describe how it ended.
@@ -348,23 +381,14 @@ class Walk(Result):
         Returns
         -------
         dict of str to Any
-            ``formula``, and per ``"length"``/``"time"``: ``fraction, percent, left_mean,
-            right_mean, left_steps, right_steps`` (None where undefined).
+            As :func:`asymmetry_report` of the completed steps' lengths and times.
         """
-        frac = self.asymmetry()
-        out: dict[str, Any] = {"formula": ASYMMETRY_FORMULA}
-        for what, get in (("length", self.lengths), ("time", self.times)):
-            left, right = get(LEFT), get(RIGHT)
-            f = frac[what]
-            out[what] = {
-                "fraction": f,
-                "percent": None if f is None else 100.0 * f,
-                "left_mean": float(np.mean(left)) if left else None,
-                "right_mean": float(np.mean(right)) if right else None,
-                "left_steps": len(left),
-                "right_steps": len(right),
+        return asymmetry_report(
+            {
+                "length": {side: self.lengths(side) for side in (LEFT, RIGHT)},
+                "time": {side: self.times(side) for side in (LEFT, RIGHT)},
             }
-        return out
+        )
 
     @override
     def summary(self) -> dict[str, Any]:

@@ -1,10 +1,26 @@
-"""Kneed walkers (issue #12): the model, its impacts, steps and walks, period-1 gaits.
+"""Kneed walkers (issue #12, appendix B's nine-mass model): thighs, shanks, knee strike.
 
-Model: ``KneedWalker``, ``KneedLeg``, ``Segment``; files: ``load_kneed_walker``,
-``kneed_walker_from_dict``; impacts: ``knee_strike``, ``heel_strike``, ``expand``; steps and
-walks: ``KneedPhases``, ``kneed_phases``, ``take_kneed_step``, ``walk_kneed``, ``KneedStep``,
-``KneedWalk``; gaits: ``find_kneed_gait``, ``KneedGait``, ``KneedGaitStatus``,
-``published_start``.
+A step is a sequence of phases, each a planar chain: unlocked swing (3 links: the straight
+stance leg, swing thigh, swing shank) → knee strike (plastic, locks the knee) → locked swing
+(the compass chain of the composite legs) → heel strike (plastic; legs swap; the new swing
+knee released straight). Point feet only so far (a foot radius is refused).
+
+Exported (loaded on first use):
+
+* model and files: :class:`KneedWalker`, :class:`KneedLeg`, :class:`Segment`,
+  :func:`load_kneed_walker`, :func:`kneed_walker_from_dict`, :func:`load_any_walker`
+  (a compass :class:`~passym.walkers.Walker` or a kneed walker, by the file's legs);
+* impacts: :func:`knee_strike`, :func:`heel_strike`, :func:`expand`;
+* steps and walks: :class:`KneedPhases`, :func:`kneed_phases`, :func:`take_kneed_step`,
+  :func:`walk_kneed`, :func:`simulate_kneed`, :func:`default_kneed_start`,
+  :class:`KneedStep`, :class:`KneedWalk`;
+* gaits: :func:`find_kneed_gait`, :class:`KneedGait`, :class:`KneedGaitStatus`,
+  :func:`find_kneed_cycles`, :class:`KneedCycleSearch`, :func:`default_period`,
+  :func:`kneed_guesses`, :func:`published_guess`, :func:`published_angles`,
+  :func:`section_state`, :func:`section_point`;
+* coefficients: :func:`kneed_kmc` (:class:`KneedKmc`; 13 independent quantities, 17 off
+  axis), :func:`kneed_rank_check` (:class:`KneedRankCheck`), :func:`kneed_twin`,
+  :func:`kneed_walker_from_reduced`.
 """
 
 import lazy_loader

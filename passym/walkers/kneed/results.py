@@ -19,9 +19,8 @@ from numpy.typing import NDArray
 from typing_extensions import override
 
 from ...core.results import Result
-from ...core.symmetry import asymmetry
 from ..model import LEFT, RIGHT, other
-from ..walk_result import ASYMMETRY_FORMULA, StepOutcome, WalkStart, WalkStatus, state_dict
+from ..walk_result import StepOutcome, WalkStart, WalkStatus, asymmetry_report, state_dict
 from .model import KneedWalker
 
 if TYPE_CHECKING:
@@ -234,34 +233,23 @@ class KneedWalk(Result):
         }
 
     def asymmetry_report(self) -> dict[str, Any]:
-        """Thesis eq. 3.29 of the mean lengths and times of left and right steps.
+        """Eq. 3.29 of left and right steps, as :meth:`passym.walkers.walk_result.Walk.asymmetry_report`.
 
         Returns
         -------
         dict of str to Any
-            As :meth:`passym.walkers.walk_result.Walk.asymmetry_report`: ``formula``, and
-            per ``"length"``/``"time"``: ``fraction, percent, left_mean, right_mean,
-            left_steps, right_steps`` (None where a side has no completed step).
+            :func:`passym.walkers.walk_result.asymmetry_report` of the completed steps.
         """
-        out: dict[str, Any] = {"formula": ASYMMETRY_FORMULA}
         done = [s for s in self.steps if not s.fell]
-        for what in ("length", "time"):
-            side = {
-                leg: [float(getattr(s, what)) for s in done if s.landing == leg]
-                for leg in (LEFT, RIGHT)
+        return asymmetry_report(
+            {
+                what: {
+                    leg: [float(getattr(s, what)) for s in done if s.landing == leg]
+                    for leg in (LEFT, RIGHT)
+                }
+                for what in ("length", "time")
             }
-            means = {leg: float(np.mean(v)) if v else None for leg, v in side.items()}
-            lm, rm = means[LEFT], means[RIGHT]
-            f = asymmetry(lm, rm) if lm is not None and rm is not None else None
-            out[what] = {
-                "fraction": f,
-                "percent": None if f is None else 100.0 * f,
-                "left_mean": lm,
-                "right_mean": rm,
-                "left_steps": len(side[LEFT]),
-                "right_steps": len(side[RIGHT]),
-            }
-        return out
+        )
 
     @override
     def to_dict(self) -> dict[str, Any]:
