@@ -143,6 +143,31 @@ def kneed_legs(data: dict[str, Any]) -> list[str]:
     ]
 
 
+def walker_scalars(spec: Any, source: str) -> tuple[float, float, float]:
+    """A validated walker file's slope (rad), hip mass (kg) and gravity (m/s²), in SI.
+
+    Parameters
+    ----------
+    spec : WalkerSpec or passym.walkers.kneed.io.KneedWalkerSpec
+        The validated file (any schema with ``slope``, ``hip.mass`` and ``gravity``).
+    source : str
+        Where it came from, for error messages.
+
+    Returns
+    -------
+    tuple of float
+        ``(slope, hip_mass, gravity)``; gravity is standard gravity when the file gives none.
+    """
+    slope = to_si(spec.slope, "angle", source=source, field="slope")
+    hip = to_si(spec.hip.mass, "mass", source=source, field="hip.mass")
+    if hip < 0:
+        raise InputError(source, "hip.mass", f"must not be negative, got {spec.hip.mass!r}")
+    g = STANDARD_GRAVITY
+    if spec.gravity is not None:
+        g = to_si(spec.gravity, "acceleration", source=source, field="gravity")
+    return slope, hip, g
+
+
 def walker_from_dict(data: dict[str, Any], source: str = "<input>") -> Walker:
     """Build a validated :class:`Walker` from parsed TOML ``data``; errors name ``source``.
 
@@ -175,13 +200,7 @@ def walker_from_dict(data: dict[str, Any], source: str = "<input>") -> Walker:
             "passym.walkers.kneed.load_any_walker)",
         )
     spec: WalkerSpec = validate(WalkerSpec, data, source)
-    slope = to_si(spec.slope, "angle", source=source, field="slope")
-    hip = to_si(spec.hip.mass, "mass", source=source, field="hip.mass")
-    if hip < 0:
-        raise InputError(source, "hip.mass", f"must not be negative, got {spec.hip.mass!r}")
-    g = STANDARD_GRAVITY
-    if spec.gravity is not None:
-        g = to_si(spec.gravity, "acceleration", source=source, field="gravity")
+    slope, hip, g = walker_scalars(spec, source)
     left = _leg(spec.legs.left, LEFT, source)
     right = _leg(spec.legs.right, RIGHT, source)
     try:

@@ -26,11 +26,11 @@ import os
 from typing import Any
 
 from ...chains.io import MassSpec, QuantityStr
-from ...chains.model import STANDARD_GRAVITY, PointMass
+from ...chains.model import PointMass
 from ...core.errors import InputError
 from ...core.files import StrictModel, read_toml, validate
 from ...core.units import to_si
-from ..io import HipSpec, kneed_legs, walker_from_dict
+from ..io import HipSpec, kneed_legs, walker_from_dict, walker_scalars
 from ..model import LEFT, RIGHT, Walker
 from .model import KneedLeg, KneedWalker, Segment
 
@@ -194,11 +194,7 @@ def kneed_walker_from_dict(data: dict[str, Any], source: str = "<input>") -> Kne
                 "(a straight leg, length + masses, is a compass-gait walker file)",
             )
     spec: KneedWalkerSpec = validate(KneedWalkerSpec, data, source)
-    slope = to_si(spec.slope, "angle", source=source, field="slope")
-    hip = to_si(spec.hip.mass, "mass", source=source, field="hip.mass")
-    g = STANDARD_GRAVITY
-    if spec.gravity is not None:
-        g = to_si(spec.gravity, "acceleration", source=source, field="gravity")
+    slope, hip, g = walker_scalars(spec, source)
     left = _leg(spec.legs.left, LEFT, source)
     right = _leg(spec.legs.right, RIGHT, source)
     try:
