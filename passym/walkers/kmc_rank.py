@@ -234,23 +234,55 @@ def rank_check(
     def _coef(x: NDArray[np.float64]) -> NDArray[np.float64]:
         return np.array(list(kmc_values(generic_walker(x, off_axis), off_axis).values()))
 
+    # finite differences of strides integrated at rtol 1e-12 leave ~1e-11 relative noise in
+    # null directions; the true directions of a generic walker sit above 1e-5
+    ranks = torque_ranks(_coef, _out, x0, hip_torque, _STRIDE_GAP)
+    return WalkerRankCheck(off_axis=off_axis, **ranks)
+
+
+def torque_ranks(
+    coef: Callable[[NDArray[np.float64]], NDArray[np.float64]],
+    out: Callable[[NDArray[np.float64], float], NDArray[np.float64]],
+    x0: NDArray[np.float64],
+    hip_torque: float,
+    gap: float,
+) -> dict[str, Any]:
+    """The numerical ranks of a walker's coefficients and of its strides, with and without a
+    hip torque, with respect to its physical parameters (the fields of ``TorqueRanks``).
+
+    Parameters
+    ----------
+    coef : callable
+        Parameters ``x`` → the walker's coefficients (one array).
+    out : callable
+        ``(x, hip_torque)`` → the stride outputs (times, states) from fixed starts.
+    x0 : numpy.ndarray
+        The physical parameters (masses, positions, lengths) of the generic walker.
+    hip_torque : float
+        The small hip torque (N·m) that makes the mass scale visible.
+    gap : float
+        Relative singular-value cutoff of the stride ranks (the coefficients' is 1e-8).
+
+    Returns
+    -------
+    dict of str to Any
+        ``rank_with_torque, rank_passive``, their singular values, ``parameters``,
+        ``outputs`` and ``rank_coefficients``.
+    """
+
     def _jac(fn: Callable[[NDArray[np.float64]], NDArray[np.float64]]) -> NDArray[np.float64]:
         return scaled_jacobian(fn, x0, 1e-5, 1e-2)
 
-    r_c, _ = numerical_rank(_jac(_coef), 1e-8)
-    J_t = _jac(lambda x: _out(x, hip_torque))
-    J_p = _jac(lambda x: _out(x, 0.0))
-    # finite differences of strides integrated at rtol 1e-12 leave ~1e-11 relative noise in
-    # null directions; the true directions of a generic walker sit above 1e-5
-    r_t, s_t = numerical_rank(J_t, _STRIDE_GAP)
-    r_p, s_p = numerical_rank(J_p, _STRIDE_GAP)
-    return WalkerRankCheck(
-        rank_with_torque=r_t,
-        rank_passive=r_p,
-        singular_values_with_torque=tuple(float(v) for v in s_t),
-        singular_values_passive=tuple(float(v) for v in s_p),
-        off_axis=off_axis,
-        parameters=int(x0.size),
-        outputs=int(J_t.shape[0]),
-        rank_coefficients=r_c,
-    )
+    r_c, _ = numerical_rank(_jac(coef), 1e-8)
+    J_t = _jac(lambda x: out(x, hip_torque))
+    r_t, s_t = numerical_rank(J_t, gap)
+    r_p, s_p = numerical_rank(_jac(lambda x: out(x, 0.0)), gap)
+    return {
+        "rank_with_torque": r_t,
+        "rank_passive": r_p,
+        "singular_values_with_torque": tuple(float(v) for v in s_t),
+        "singular_values_passive": tuple(float(v) for v in s_p),
+        "parameters": int(x0.size),
+        "outputs": int(J_t.shape[0]),
+        "rank_coefficients": r_c,
+    }

@@ -3,7 +3,6 @@ of a generic kneed walker's stride map's sensitivity to every physical parameter
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass, replace
 from functools import lru_cache
 from typing import Any
@@ -12,10 +11,11 @@ import numpy as np
 from numpy.typing import NDArray
 from typing_extensions import override
 
-from ...chains.independence import TorqueRanks, numerical_rank, scaled_jacobian
+from ...chains.independence import TorqueRanks
 from ...chains.model import PointMass
 from ...chains.simulate import pack
 from ...chains.torques import TorqueModel
+from ..kmc_rank import torque_ranks
 from ..model import LEFT, RIGHT
 from .gait import section_state
 from .kmc_algebra import SIDES, counts, locked_from_unlocked, unlocked_kmc
@@ -255,25 +255,14 @@ def kneed_rank_check(
         u = unlocked_kmc(generic_kneed_walker(x, off_axis), off_axis)
         return np.array([*u.values(), *locked_from_unlocked(u).values()])
 
-    def _jac(fn: Callable[[FloatArray], FloatArray]) -> FloatArray:
-        return scaled_jacobian(fn, x0, 1e-5, 1e-2)
-
-    r_c, _ = numerical_rank(_jac(_coef), 1e-8)
-    J_t = _jac(lambda x: _out(x, hip_torque))
-    J_p = _jac(lambda x: _out(x, 0.0))
-    r_t, s_t = numerical_rank(J_t, _STRIDE_GAP)
-    r_p, s_p = numerical_rank(J_p, _STRIDE_GAP)
+    ranks = torque_ranks(_coef, _out, x0, hip_torque, _STRIDE_GAP)
+    s_t = np.asarray(ranks["singular_values_with_torque"])
+    s_p = np.asarray(ranks["singular_values_passive"])
     return KneedRankCheck(
-        rank_with_torque=r_t,
-        rank_passive=r_p,
-        singular_values_with_torque=tuple(float(v) for v in s_t),
-        singular_values_passive=tuple(float(v) for v in s_p),
         off_axis=off_axis,
-        parameters=int(x0.size),
-        outputs=int(J_t.shape[0]),
-        rank_coefficients=r_c,
-        margins=(_margin(s_t, r_t), _margin(s_p, r_p)),
+        margins=(_margin(s_t, ranks["rank_with_torque"]), _margin(s_p, ranks["rank_passive"])),
         expected=counts(off_axis)["independent"],
+        **ranks,
     )
 
 
