@@ -58,7 +58,7 @@ def default_period(walker: KneedWalker) -> int:
     Parameters
     ----------
     walker : KneedWalker
-        The walker.
+        Symmetric when its legs are equal (:attr:`KneedWalker.is_symmetric`).
 
     Returns
     -------

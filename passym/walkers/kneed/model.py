@@ -108,21 +108,18 @@ class KneedLeg:
 
 @dataclass(frozen=True)
 class KneedWalker:
-    """A kneed walker: hip point mass, two kneed legs, a slope (rad) and gravity (m/s²).
+    """A kneed walker: as :class:`passym.walkers.model.Walker` (slope, hip mass, gravity,
+    name: same units, signs and checks), with :class:`KneedLeg` legs.
+
+    A shank may be massless, but then its knee can only walk locked (:meth:`unlocked_chain`
+    refuses it).
 
     Attributes
     ----------
-    slope : float
-        Slope angle γ (rad), positive downhill in +x; ``|γ| < π/2``.
-    hip_mass : float
-        Point mass at the hip (kg), non-negative.
+    slope, hip_mass, gravity, name
+        As :class:`passym.walkers.model.Walker`.
     left, right : KneedLeg
-        The two legs. A shank may be massless, but then its knee can only walk locked
-        (:meth:`unlocked_chain` refuses it).
-    gravity : float
-        Gravitational acceleration (m/s²), positive.
-    name : str
-        Free-text name.
+        The two legs.
 
     Raises
     ------

@@ -131,10 +131,8 @@ class KneedStep(Result):
 
         Parameters
         ----------
-        walker : KneedWalker
-            The walker (its slope turns the state into walker angles).
-        number : int
-            The step's number in its walk, from 1.
+        walker, number
+            As :meth:`passym.walkers.walk_result.Step.report`.
 
         Returns
         -------

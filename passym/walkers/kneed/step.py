@@ -88,7 +88,7 @@ def kneed_phases(walker: KneedWalker) -> KneedPhases:
     Parameters
     ----------
     walker : KneedWalker
-        The walker.
+        The walker whose left- and right-stance phases are made.
 
     Returns
     -------
