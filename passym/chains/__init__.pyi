@@ -1,4 +1,3 @@
-from .coefficients import KMC_UNITS as KMC_UNITS
 from .coefficients import ChainCoefficients as ChainCoefficients
 from .coefficients import coefficients as coefficients
 from .coefficients import kmc_values as kmc_values
@@ -7,6 +6,7 @@ from .compare import Comparison as Comparison
 from .compare import KmcDiff as KmcDiff
 from .compare import best_common_scale as best_common_scale
 from .compare import compare_chains as compare_chains
+from .constants import KMC_UNITS as KMC_UNITS
 from .design import Addition as Addition
 from .design import AdditionResult as AdditionResult
 from .design import AdditionStatus as AdditionStatus

@@ -39,9 +39,6 @@ from .model import Chain
 
 FloatArray = NDArray[np.float64]
 
-#: Units of the M and G coefficients, as the JSON outputs name them.
-KMC_UNITS = {"M": "kg*m^2", "G": "kg*m"}
-
 
 @dataclass(frozen=True, eq=False)
 class ChainCoefficients:

@@ -23,7 +23,8 @@ from typing import TYPE_CHECKING, Any
 from typing_extensions import override
 
 from ..core.results import Result
-from .coefficients import KMC_UNITS, coefficients, partner_of
+from .coefficients import coefficients, partner_of
+from .constants import KMC_UNITS
 from .independence import independent_names, relation_residuals
 from .model import Chain
 

@@ -23,7 +23,8 @@ import tomli_w
 from pydantic import Field
 
 from ..core.errors import InputError
-from ..core.files import StrictModel, read_toml, validate, write_atomic
+from ..core.files import read_toml, write_atomic
+from ..core.schema import StrictModel, validate
 from ..core.units import to_si, to_unit
 from .model import STANDARD_GRAVITY, Chain, Link, PointMass, Rod
 

@@ -8,7 +8,8 @@ from typing import Any
 from typing_extensions import override
 
 from ..core.results import Result
-from .coefficients import KMC_UNITS, coefficients
+from .coefficients import coefficients
+from .constants import KMC_UNITS
 from .independence import RankCheck, counts, independent_names, rank_check, relations
 from .model import Chain
 

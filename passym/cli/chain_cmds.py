@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 import typer
 from rich.table import Table
 
-from ..chains.coefficients import KMC_UNITS
+from ..chains.constants import KMC_UNITS
 from ..core.errors import InputError
 from ..core.files import write_atomic
 from ..core.units import to_si

@@ -27,7 +27,8 @@ from pydantic import Field
 from ..chains.io import MassSpec, QuantityStr
 from ..chains.model import STANDARD_GRAVITY, PointMass
 from ..core.errors import InputError
-from ..core.files import StrictModel, read_toml, validate, write_atomic
+from ..core.files import read_toml, write_atomic
+from ..core.schema import StrictModel, validate
 from ..core.units import to_si, to_unit
 from .model import LEFT, RIGHT, Leg, Walker
 

@@ -28,7 +28,8 @@ from typing import Any
 from ...chains.io import MassSpec, QuantityStr
 from ...chains.model import PointMass
 from ...core.errors import InputError
-from ...core.files import StrictModel, read_toml, validate
+from ...core.files import read_toml
+from ...core.schema import StrictModel, validate
 from ...core.units import to_si
 from ..io import HipSpec, kneed_legs, walker_from_dict, walker_scalars
 from ..model import LEFT, RIGHT, Walker
