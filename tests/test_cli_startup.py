@@ -9,7 +9,21 @@ from __future__ import annotations
 import subprocess
 import sys
 
-HEAVY = {"statsmodels", "sympy", "cv2", "ezc3d", "dask", "distributed", "pandas", "pyarrow"}
+HEAVY = {
+    "statsmodels",
+    "sympy",
+    "cv2",
+    "ezc3d",
+    "dask",
+    "distributed",
+    "pandas",
+    "pyarrow",
+    "pydantic",
+    "numba",
+    "pint",
+    "scipy",
+    "matplotlib",
+}
 
 
 def test_cli_import_loads_no_heavy_library() -> None:
