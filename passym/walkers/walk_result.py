@@ -12,7 +12,7 @@ import enum
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -241,6 +241,58 @@ class Step(Result):
         }
 
 
+class _WalkLike(Protocol):
+    @property
+    def steps(self) -> Sequence[Any]: ...
+    @property
+    def fell(self) -> bool: ...
+    @property
+    def fall_reason(self) -> str: ...
+    @property
+    def rtol(self) -> float: ...
+    def asymmetry_report(self) -> dict[str, Any]: ...
+
+
+def walk_report_tail(
+    walk: _WalkLike, steps: list[dict[str, Any]], units: dict[str, str] = UNITS
+) -> dict[str, Any]:
+    """The part of a walk's ``--json`` report that compass and kneed walks share.
+
+    Parameters
+    ----------
+    walk : Walk or passym.walkers.kneed.KneedWalk
+        The walk (its last step is the fall, if it fell).
+    steps : list of dict
+        Its completed steps as their ``report`` gives them.
+    units : dict of str to str
+        The units of the report's fields (kneed walks add theirs).
+
+    Returns
+    -------
+    dict of str to Any
+        ``steps, fell, fall_reason, fall`` (step, stance, time, reason; or None),
+        ``asymmetry``, ``units`` and ``rtol``.
+    """
+    fall = None
+    if walk.fell:
+        last = walk.steps[-1]
+        fall = {
+            "step": len(walk.steps),
+            "stance": last.stance,
+            "time": float(last.time) if math.isfinite(last.time) else None,
+            "reason": walk.fall_reason,
+        }
+    return {
+        "steps": steps,
+        "fell": walk.fell,
+        "fall_reason": walk.fall_reason or None,
+        "fall": fall,
+        "asymmetry": walk.asymmetry_report(),
+        "units": units,
+        "rtol": walk.rtol,
+    }
+
+
 def asymmetry_report(per_side: Mapping[str, Mapping[str, Sequence[float]]]) -> dict[str, Any]:
     """Eq. 3.29 (left against right) of the mean of each quantity's per-side step values.
 
@@ -414,28 +466,10 @@ class Walk(Result):
             ``asymmetry`` (:meth:`asymmetry_report`), ``units`` and ``rtol``.
         """
         steps = [s.report(self.walker, k) for k, s in enumerate(self.steps, 1) if not s.fell]
-        fall = None
-        if self.fell:
-            last = self.steps[-1]
-            fall = {
-                "step": len(self.steps),
-                "stance": last.stance,
-                "time": float(last.time) if math.isfinite(last.time) else None,
-                "reason": self.fall_reason,
-            }
         head: dict[str, Any] = {"name": self.walker.name}
         if self.start is not None:
             head["start"] = self.start.report(self.walker)
-        return {
-            **head,
-            "steps": steps,
-            "fell": self.fell,
-            "fall_reason": self.fall_reason or None,
-            "fall": fall,
-            "asymmetry": self.asymmetry_report(),
-            "units": UNITS,
-            "rtol": self.rtol,
-        }
+        return {**head, **walk_report_tail(self, steps)}
 
     def to_frame(self) -> pd.DataFrame:
         """One row per completed step (SI units), the columns of ``simulate --out``.

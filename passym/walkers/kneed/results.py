@@ -20,7 +20,14 @@ from typing_extensions import override
 
 from ...core.results import Result
 from ..model import LEFT, RIGHT, other
-from ..walk_result import StepOutcome, WalkStart, WalkStatus, asymmetry_report, state_dict
+from ..walk_result import (
+    StepOutcome,
+    WalkStart,
+    WalkStatus,
+    asymmetry_report,
+    state_dict,
+    walk_report_tail,
+)
 from .model import KneedWalker
 
 if TYPE_CHECKING:
@@ -213,7 +220,12 @@ class KneedWalk(Result):
     @property
     def status(self) -> WalkStatus:
         """Whether the walk took every step or fell."""
-        return WalkStatus.FELL if self.steps and self.steps[-1].fell else WalkStatus.COMPLETED
+        return WalkStatus.FELL if self.fell else WalkStatus.COMPLETED
+
+    @property
+    def fell(self) -> bool:
+        """Whether the last step is a fall."""
+        return bool(self.steps) and self.steps[-1].fell
 
     @property
     def fall_reason(self) -> str:
@@ -261,31 +273,11 @@ class KneedWalk(Result):
             ``start_stance``.
         """
         steps = [s.report(self.walker, k) for k, s in enumerate(self.steps, 1) if not s.fell]
-        fell = self.status == WalkStatus.FELL
-        fall = None
-        if fell:
-            last = self.steps[-1]
-            fall = {
-                "step": len(self.steps),
-                "stance": last.stance,
-                "time": float(last.time) if np.isfinite(last.time) else None,
-                "reason": self.fall_reason,
-            }
         head: dict[str, Any] = {"name": self.walker.name, "model": "kneed"}
         if self.start is not None:
             head["start"] = self.start.report(self.walker.locked_walker())
-        return {
-            **head,
-            "status": self.status.value,
-            "start_stance": self.start_stance,
-            "steps": steps,
-            "fell": fell,
-            "fall_reason": self.fall_reason or None,
-            "fall": fall,
-            "asymmetry": self.asymmetry_report(),
-            "units": UNITS,
-            "rtol": self.rtol,
-        }
+        head.update(status=self.status.value, start_stance=self.start_stance)
+        return {**head, **walk_report_tail(self, steps, UNITS)}
 
     def to_frame(self) -> pd.DataFrame:
         """One row per step (columns :data:`FRAME_COLUMNS`; SI units in the names).
