@@ -33,9 +33,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 from numpy.typing import NDArray
 
-from .model import Chain
+from .model import Chain, Link
 
 FloatArray = NDArray[np.float64]
 
@@ -163,18 +164,119 @@ def reduced_parameters(chain: Chain) -> tuple[FloatArray, FloatArray, FloatArray
         Across first moment ``Q_i`` of the link's own masses (kg·m).
     l : numpy.ndarray, shape (n - 1,)
         Link lengths, pivot to next pivot (m).
+
+    Notes
+    -----
+    :func:`particle_reduced` of the chain's point masses, its rods as the extra moments.
     """
-    n = chain.n
-    J, P, Q = np.zeros(n), np.zeros(n), np.zeros(n)
-    lengths = np.array([link.length for link in chain.links[:-1]], dtype=float)
+    rows = [
+        (float(j), p.along, p.across, p.mass)
+        for j, link in enumerate(chain.links)
+        for p in link.masses
+    ]
+    extra = np.zeros((chain.n, 3))
     for j, link in enumerate(chain.links):
-        beyond = chain.mass_beyond(j)
-        a, c = link.own_first_moment
-        lj = (link.length or 0.0) if j < n - 1 else 0.0  # Chain checks the length is set
-        J[j] = link.own_second_moment + lj**2 * beyond
-        P[j] = a + lj * beyond
-        Q[j] = c
+        if link.rod is not None:  # the rod's own moments, as the link states them
+            rod = Link((), link.length, rod=link.rod)
+            extra[j] = rod.own_mass, rod.own_first_moment[0], rod.own_second_moment
+    # Chain checks every length but the last link's is set
+    lengths = np.array([link.length or 0.0 for link in chain.links[:-1]], dtype=float)
+    J, P, Q = particle_reduced(np.array(rows, dtype=float).reshape(-1, 4), lengths, extra)
     return J, P, Q, lengths
+
+
+def particle_reduced(
+    parts: npt.ArrayLike, lengths: npt.ArrayLike, extra: npt.ArrayLike | None = None
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """(J, P, Q) of chains given by their point masses, many chains at once.
+
+    ``J_j = Σ_j m (a² + c²) + l_j² m_{>j}``, ``P_j = Σ_j m a + l_j m_{>j}``,
+    ``Q_j = Σ_j m c`` (module docstring); the sums run over the rows in order, as a Python
+    loop would (the same floats for one chain).
+
+    Parameters
+    ----------
+    parts : array_like, shape (..., m, 4)
+        Point masses of each chain, rows ``(link, along, across, mass)``: the 0-based link
+        index, the position on that link (m) and the mass (kg); zero-mass rows are padding.
+    lengths : array_like, shape (..., n - 1)
+        Link lengths, pivot to next pivot (m) (n links).
+    extra : array_like, shape (..., n, 3), or None
+        Further own moments of each link added after its point masses (its rod): mass (kg),
+        along first moment (kg·m) and second moment (kg·m²).
+
+    Returns
+    -------
+    J, P, Q : numpy.ndarray, shape (..., n)
+        As :func:`reduced_parameters` (kg·m², kg·m, kg·m).
+    """
+    rows = np.asarray(parts, dtype=float)
+    l_joint = np.asarray(lengths, dtype=float)
+    n = l_joint.shape[-1] + 1
+    lead = np.broadcast_shapes(rows.shape[:-2], l_joint.shape[:-1])
+    on = rows[..., 0, None] == np.arange(n)  # (..., m, n): the row's link
+
+    def _own(x: FloatArray) -> FloatArray:
+        """Per link, the sum over its rows of ``x`` (..., m), in row order."""
+        if rows.shape[-2] == 0:
+            return np.zeros((*lead, n))
+        out: FloatArray = np.cumsum(np.where(on, x[..., None], 0.0), axis=-2)[..., -1, :]
+        return out
+
+    a, c, m = rows[..., 1], rows[..., 2], rows[..., 3]
+    own_m, own_a, own_c = _own(m), _own(m * a), _own(m * c)
+    own_2 = _own(m * (_square(a) + _square(c)))
+    if extra is not None:
+        e = np.asarray(extra, dtype=float)
+        own_m, own_a, own_2 = own_m + e[..., 0], own_a + e[..., 1], own_2 + e[..., 2]
+    J, P = np.empty((*lead, n)), np.empty((*lead, n))
+    for j in range(n):
+        beyond = np.zeros(lead)
+        for k in range(j + 1, n):
+            beyond = beyond + own_m[..., k]
+        lj = l_joint[..., j] if j < n - 1 else np.zeros(lead)
+        J[..., j] = own_2[..., j] + _square(lj) * beyond
+        P[..., j] = own_a[..., j] + lj * beyond
+    return J, P, np.broadcast_to(own_c, (*lead, n)).copy()
+
+
+def _square(x: FloatArray) -> FloatArray:
+    """``x**2`` elementwise as Python floats square (C ``pow``; NumPy's ``x*x`` can differ
+    in the last bit), so one chain's arrays equal its scalar moments exactly."""
+    flat = [v**2 for v in np.asarray(x, dtype=float).ravel().tolist()]
+    return np.array(flat, dtype=float).reshape(np.shape(x))
+
+
+def coefficient_matrices(
+    J: npt.ArrayLike, P: npt.ArrayLike, Q: npt.ArrayLike, lengths: npt.ArrayLike
+) -> tuple[FloatArray, FloatArray]:
+    """``Mc`` and ``Ms`` from the reduced parameters, many chains at once.
+
+    Parameters
+    ----------
+    J, P, Q : array_like, shape (..., n)
+        As :func:`reduced_parameters` (kg·m², kg·m, kg·m).
+    lengths : array_like, shape (..., n - 1)
+        Link lengths (m).
+
+    Returns
+    -------
+    Mc, Ms : numpy.ndarray, shape (..., n, n)
+        ``Mc`` symmetric with ``J`` on the diagonal and ``Mc_ij = l_i P_j`` (i < j), ``Ms``
+        antisymmetric with ``Ms_ij = l_i Q_j`` (kg·m²).
+    """
+    J, P, Q = (np.asarray(v, dtype=float) for v in (J, P, Q))
+    lens = np.asarray(lengths, dtype=float)
+    n = J.shape[-1]
+    lead = np.broadcast_shapes(J.shape[:-1], lens.shape[:-1])
+    Mc, Ms = np.zeros((*lead, n, n)), np.zeros((*lead, n, n))
+    for i in range(n):
+        Mc[..., i, i] = J[..., i]
+        for j in range(i + 1, n):
+            Mc[..., i, j] = Mc[..., j, i] = lens[..., i] * P[..., j]
+            Ms[..., i, j] = lens[..., i] * Q[..., j]
+            Ms[..., j, i] = -Ms[..., i, j]
+    return Mc, Ms
 
 
 def coefficients(chain: Chain) -> ChainCoefficients:
@@ -192,13 +294,7 @@ def coefficients(chain: Chain) -> ChainCoefficients:
         when a mass sits off its link's axis.
     """
     J, P, Q, lengths = reduced_parameters(chain)
-    n = chain.n
-    Mc, Ms = np.diag(J), np.zeros((n, n))
-    for i in range(n):
-        for j in range(i + 1, n):
-            Mc[i, j] = Mc[j, i] = lengths[i] * P[j]
-            Ms[i, j] = lengths[i] * Q[j]
-            Ms[j, i] = -Ms[i, j]
+    Mc, Ms = coefficient_matrices(J, P, Q, lengths)
     return ChainCoefficients(Mc, Ms, P.copy(), Q.copy(), chain.gravity, chain.has_off_axis)
 
 

@@ -22,6 +22,8 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
 from typing_extensions import override
 
 from ..core.results import Result
@@ -33,6 +35,7 @@ from .model import Chain
 if TYPE_CHECKING:
     import pandas as pd
 
+FloatArray = NDArray[np.float64]
 NEGLIGIBLE = 1e-6  #: a partner below this fraction of its pair's magnitude has no own rel. diff
 
 
@@ -199,12 +202,41 @@ def best_common_scale(a: dict[str, float], b: dict[str, float], names: list[str]
     Returns
     -------
     float
-        The scale (1.0 when no coefficient pair is usable).
+        The scale (1.0 when no coefficient pair is usable); :func:`best_common_scales`
+        of one pair.
     """
-    ratios = [b[k] / a[k] for k in names if a[k] != 0 and b[k] != 0]
-    if not ratios:
-        return 1.0
-    return sum(ratios) / sum(r * r for r in ratios)
+    return float(best_common_scales(a, b, names))
+
+
+def best_common_scales(
+    a: Mapping[str, ArrayLike], b: Mapping[str, ArrayLike], names: Sequence[str]
+) -> FloatArray:
+    """:func:`best_common_scale` of many pairs at once (values broadcast together).
+
+    The sums run over ``names`` in order, as a Python loop would (the same floats).
+
+    Parameters
+    ----------
+    a, b : mapping of str to array_like
+        Coefficients by name (SI), each a float or an array of one common shape.
+    names : sequence of str
+        The coefficients to fit.
+
+    Returns
+    -------
+    numpy.ndarray
+        The scale of each pair (1 where no coefficient pair is usable).
+    """
+    s1: FloatArray = np.zeros(())
+    s2: FloatArray = np.zeros(())
+    usable: NDArray[np.bool_] = np.zeros((), dtype=bool)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for k in names:
+            ak, bk = np.asarray(a[k], dtype=float), np.asarray(b[k], dtype=float)
+            ok = (ak != 0) & (bk != 0)
+            r = np.where(ok, bk / np.where(ok, ak, 1.0), 0.0)
+            s1, s2, usable = s1 + r, s2 + r * r, usable | ok
+        return np.where(usable, s1 / np.where(usable, s2, 1.0), 1.0)
 
 
 def rel_diff(
@@ -223,10 +255,93 @@ def rel_diff(
     Returns
     -------
     float
-        ``|a − b| / max(scale_a, scale_b)`` (dimensionless); 0 when the denominator is 0.
+        ``|a − b| / max(scale_a, scale_b)`` (dimensionless); 0 when the denominator is 0
+        (:func:`rel_diffs` of one pair).
     """
-    den = max(abs(a) if scale_a is None else scale_a, abs(b) if scale_b is None else scale_b)
-    return 0.0 if den == 0 else abs(a - b) / den
+    return float(rel_diffs(a, b, scale_a, scale_b))
+
+
+def rel_diffs(
+    a: ArrayLike,
+    b: ArrayLike,
+    scale_a: ArrayLike | None = None,
+    scale_b: ArrayLike | None = None,
+) -> FloatArray:
+    """:func:`rel_diff` elementwise on arrays (broadcast together).
+
+    Parameters
+    ----------
+    a, b : array_like
+        The values (same unit).
+    scale_a, scale_b : array_like or None
+        Magnitudes to measure against instead of ``|a|`` and ``|b|``.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``|a − b| / max(scale_a, scale_b)`` (dimensionless; 0 where the denominator is 0).
+    """
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    den = np.maximum(
+        np.abs(a) if scale_a is None else np.asarray(scale_a, dtype=float),
+        np.abs(b) if scale_b is None else np.asarray(scale_b, dtype=float),
+    )
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(den == 0, 0.0, np.abs(a - b) / np.where(den == 0, 1.0, den))
+
+
+def scaled_differences(
+    ka: Mapping[str, ArrayLike],
+    kb: Mapping[str, ArrayLike],
+    *,
+    gravity_ratio: ArrayLike,
+    is_gravity: Callable[[str], bool],
+    passive: bool,
+) -> tuple[FloatArray, dict[str, FloatArray], dict[str, FloatArray]]:
+    """The relative differences of :func:`kmc_differences`, for many B at once.
+
+    Parameters
+    ----------
+    ka, kb : mapping of str to array_like
+        The coefficients of A and B by name (SI; the names of ``ka`` are compared), each a
+        float or an array of one common shape (one entry per pair).
+    gravity_ratio : array_like
+        ``g_B / g_A`` of each pair (B's G coefficients are multiplied by it: 1 when the
+        gravities agree).
+    is_gravity : callable
+        Whether a name is a gravity (G) coefficient.
+    passive : bool
+        Allow a common scale on B (:func:`best_common_scales`).
+
+    Returns
+    -------
+    scale : numpy.ndarray
+        B's common factor (1 unless ``passive``).
+    diffs : dict of str to numpy.ndarray
+        Name to the relative difference (a partner against its pair's magnitude).
+    own : dict of str to numpy.ndarray
+        Partner name to its own relative difference (NaN where it is negligible).
+    """
+    ratio = np.asarray(gravity_ratio, dtype=float)
+    kb_eff = {
+        k: np.asarray(v, dtype=float) * (ratio if is_gravity(k) else 1.0) for k, v in kb.items()
+    }
+    names = list(ka)
+    scale = best_common_scales(ka, kb_eff, names) if passive else np.ones(ratio.shape)
+    diffs: dict[str, FloatArray] = {}
+    own: dict[str, FloatArray] = {}
+    for k in names:
+        ak, bs = np.asarray(ka[k], dtype=float), kb_eff[k] * scale
+        p = partner_of(k)
+        if p is None:
+            diffs[k] = rel_diffs(ak, bs)
+            continue
+        pair_a = np.hypot(np.asarray(ka[p], dtype=float), ak)
+        pair_b = np.hypot(kb_eff[p] * scale, bs)
+        diffs[k] = rel_diffs(ak, bs, pair_a, pair_b)
+        big = np.maximum(np.abs(ak), np.abs(bs)) > NEGLIGIBLE * np.maximum(pair_a, pair_b)
+        own[k] = np.where(big, rel_diffs(ak, bs), np.nan)
+    return scale, diffs, own
 
 
 def kmc_differences(
@@ -244,7 +359,7 @@ def kmc_differences(
     The measures of the module docstring, shared by chains and walkers: B's G coefficients
     (``is_gravity``) become g·G scaled to A's g when the gravities differ; with ``passive``
     B is scaled by :func:`best_common_scale`; partners (:func:`partner_of`) are measured
-    against their pair's magnitude.
+    against their pair's magnitude (:func:`scaled_differences` of one pair).
 
     Parameters
     ----------
@@ -269,30 +384,24 @@ def kmc_differences(
         The gravity note, when the gravities differ.
     """
     notes: list[str] = []
-    kb_eff = dict(kb)
     if gravity_a != gravity_b:
-        for k in kb_eff:
-            if is_gravity(k):
-                kb_eff[k] *= gravity_b / gravity_a
         notes.append(f"gravity differs (A {gravity_a:g}, B {gravity_b:g} m/s^2): G compared as g*G")
-    names = list(ka)
-    scale = best_common_scale(dict(ka), kb_eff, names) if passive else 1.0
+    scale, diffs, own = scaled_differences(
+        ka, kb, gravity_ratio=gravity_b / gravity_a, is_gravity=is_gravity, passive=passive
+    )
     rows = []
-    for k in names:
-        bs = kb_eff[k] * scale
+    for k in ka:
         p = partner_of(k)
+        d = float(diffs[k])
         if p is not None:
-            pair_a, pair_b = math.hypot(ka[p], ka[k]), math.hypot(kb_eff[p] * scale, bs)
-            d = rel_diff(ka[k], bs, pair_a, pair_b)
-            own = (
-                rel_diff(ka[k], bs)
-                if max(abs(ka[k]), abs(bs)) > NEGLIGIBLE * max(pair_a, pair_b)
-                else None
-            )
-            rows.append(KmcDiff(k, ka[k], kb[k], d, k in independent, f"hypot({p}, {k})", own))
+            o = float(own[k])
+            rows.append(
+                KmcDiff(k, ka[k], kb[k], d, k in independent, f"hypot({p}, {k})",
+                        None if math.isnan(o) else o)
+            )  # fmt: skip
         else:
-            rows.append(KmcDiff(k, ka[k], kb[k], rel_diff(ka[k], bs), k in independent))
-    return scale, tuple(rows), notes
+            rows.append(KmcDiff(k, ka[k], kb[k], d, k in independent))
+    return float(scale), tuple(rows), notes
 
 
 def compare_chains(a: Chain, b: Chain, *, tol: float = 0.01, passive: bool = True) -> Comparison:

@@ -239,6 +239,18 @@ class BatchResult:
         c = int(self.fall_code[i])
         return FALL_REASONS[c].format(t_max=self.t_max) if c else ""
 
+    def fall_reasons(self) -> list[str]:
+        """:meth:`fall_reason` of every walk (the fall codes found once).
+
+        Returns
+        -------
+        list of str
+            One text per walk, ``""`` where it did not fall.
+        """
+        return [
+            FALL_REASONS[c].format(t_max=self.t_max) if c else "" for c in self.fall_code.tolist()
+        ]
+
     def final_state(self) -> NDArray[np.float64]:
         """(N, 4) last post-impact state reached (NaN where no step completed).
 

@@ -30,11 +30,21 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+from numpy.typing import NDArray
 from typing_extensions import override
 
-from ..chains.compare import KmcDiff, KmcTable, kmc_differences, rel_diff
+from ..chains.compare import (
+    KmcDiff,
+    KmcTable,
+    kmc_differences,
+    rel_diff,
+    rel_diffs,
+    scaled_differences,
+)
 from ..core.results import Result
 from .kmc import has_off_axis, independent_names, kmc_values, relation_residuals
+from .kmc_algebra import kmc_arrays
 from .kneed import kmc_algebra as kneed_algebra
 from .kneed.kmc_phases import phase_coefficients
 from .kneed.model import KneedWalker
@@ -326,3 +336,79 @@ def compare_walkers(
         walks,
         None if phase_names is None else _phase_summary(rows, phase_names),
     )
+
+
+@dataclass(frozen=True, repr=False)
+class KmcResiduals(Result):
+    """The verdicts of :func:`compare_walkers` of one walker A with many walkers B.
+
+    Attributes
+    ----------
+    max_rel_diff : numpy.ndarray, shape (W,)
+        Each B's :attr:`WalkerComparison.max_rel_diff` (dimensionless; the slope counts).
+    worst : tuple of str
+        Each B's :attr:`WalkerComparison.worst` (a coefficient name or ``"slope"``).
+    scale : numpy.ndarray, shape (W,)
+        Each B's common factor (:attr:`WalkerComparison.scale`).
+    """
+
+    max_rel_diff: NDArray[np.float64]
+    worst: tuple[str, ...]
+    scale: NDArray[np.float64]
+
+    @override
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "max_rel_diff": self.max_rel_diff.tolist(),
+            "worst": list(self.worst),
+            "scale": self.scale.tolist(),
+        }
+
+
+def kmc_residuals(a: Walker, walkers: list[Walker], *, passive: bool = True) -> KmcResiduals:
+    """:func:`compare_walkers` of ``a`` with each of ``walkers``, the verdicts only, at once.
+
+    The same measures (and floats) as :func:`compare_walkers`, computed on arrays over the
+    walkers (:func:`passym.walkers.kmc_algebra.kmc_arrays`,
+    :func:`passym.chains.compare.scaled_differences`); a walker search compares BASE with
+    every candidate this way.
+
+    Parameters
+    ----------
+    a : Walker
+        Walker A, the reference.
+    walkers : list of Walker
+        The walkers B (compass-gait walkers, W of them).
+    passive : bool
+        Allow one common factor on each B's coefficients (see :func:`compare_walkers`).
+
+    Returns
+    -------
+    KmcResiduals
+        Per B: the largest relative difference, where, and the common factor.
+    """
+    W = len(walkers)
+    worst_rd = np.zeros(W)
+    scale = np.ones(W)
+    worst: list[str] = [""] * W
+    off_a = has_off_axis(a)
+    groups: dict[tuple[bool, bool], list[int]] = {}
+    for i, b in enumerate(walkers):
+        key = (off_a or has_off_axis(b), a.round_feet or b.round_feet)
+        groups.setdefault(key, []).append(i)
+    for (off, rf), idx in groups.items():
+        bs = [walkers[i] for i in idx]
+        ka, kb = kmc_values(a, off, rf), kmc_arrays(bs, off, rf)
+        g_b = np.array([b.gravity for b in bs], dtype=float)
+        sc, diffs, _ = scaled_differences(
+            ka, kb, gravity_ratio=g_b / a.gravity, is_gravity=_is_gravity, passive=passive
+        )
+        slope_d = rel_diffs(a.slope, np.array([b.slope for b in bs], dtype=float))
+        names = [*ka, "slope"]
+        table = np.column_stack([*(diffs[k] for k in ka), slope_d])
+        at = np.argmax(table, axis=1)  # the first largest, as max() over the rows
+        worst_rd[idx] = table[np.arange(len(idx)), at]
+        scale[idx] = sc
+        for j, i in enumerate(idx):
+            worst[i] = names[int(at[j])]
+    return KmcResiduals(worst_rd, tuple(worst), scale)

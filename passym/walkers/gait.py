@@ -123,7 +123,6 @@ def phase(walker: Walker, stance: str) -> Phase:
         The swing chain's packed parameters with the walker's geometry, its particles and
         coefficients (passive: no torques).
     """
-    chain = walker.swing_chain(stance)
     c = walker.swing_coefficients(stance)
     st, sw = walker.leg(stance), walker.leg(other(stance))
     L_st, L_sw = st.length, sw.length
@@ -134,7 +133,7 @@ def phase(walker: Walker, stance: str) -> Phase:
     R_st, R_sw = st.foot_radius, sw.foot_radius
     p = np.concatenate(
         (
-            pack_rolling(c, chain.total_mass, R_st, walker.slope),
+            pack_rolling(c, walker.swing_chain(stance).total_mass, R_st, walker.slope),
             [R_st, R_sw, st.to_foot_centre, sw.to_foot_centre, sg, cg],
         )
     )

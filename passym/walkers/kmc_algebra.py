@@ -15,12 +15,13 @@ ratios ``M1,2/G2`` are ``l = L − R`` (hip to foot centre); at R = 0 nothing ch
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
 
 from .constants import KMC_UNITS
-from .model import LEFT, RIGHT, Leg, Walker, other
+from .model import LEFT, RIGHT, Leg, Walker, other, swing_coefficient_arrays
 
 SIDES = (LEFT, RIGHT)
 PREFIX = {LEFT: "L", RIGHT: "R"}
@@ -103,36 +104,59 @@ def kmc_values(
     -------
     coefficients : dict of str to float
         Coefficients by name (:func:`coefficient_names` order): M (and MR) in kg·m², G (and
-        GR) in kg·m.
+        GR) in kg·m; :func:`kmc_arrays` of the one walker.
     """
     off = has_off_axis(walker) if off_axis is None else off_axis
     rf = walker.round_feet if round_feet is None else round_feet
     for last in tuple(_LAST_KMC):  # a snapshot: safe against another thread's write
         if last[0] is walker and last[1] == (off, rf):
             return dict(last[2])
-    out: dict[str, float] = {}
-    partners: dict[str, float] = {}
-    for side in SIDES:
-        c = walker.swing_coefficients(side)
-        p = PREFIX[side]
-        out[f"{p}.M1,1"] = float(c.Mc[0, 0])
-        out[f"{p}.M1,2"] = float(c.Mc[0, 1])
-        out[f"{p}.M2,2"] = float(c.Mc[1, 1])
-        out[f"{p}.G1"] = float(c.Gs[0])
-        out[f"{p}.G2"] = float(c.Gs[1])
-        partners[f"{p}.M1,2s"] = float(c.Ms[0, 1])
-        partners[f"{p}.G1c"] = float(c.Gc[0])
-        partners[f"{p}.G2c"] = float(c.Gc[1])
-    if off:
-        for side in SIDES:
-            for n in PARTNER_NAMES:
-                out[f"{PREFIX[side]}.{n}"] = partners[f"{PREFIX[side]}.{n}"]
-    if rf:
-        for side in SIDES:
-            R = walker.leg(side).foot_radius
-            out[f"{PREFIX[side]}.GR"] = walker.total_mass * R
-            out[f"{PREFIX[side]}.MR"] = walker.total_mass * R**2
+    out = {k: float(v[0]) for k, v in kmc_arrays([walker], off, rf).items()}
     _LAST_KMC[:] = [(walker, (off, rf), dict(out)), *_LAST_KMC[:1]]
+    return out
+
+
+def kmc_arrays(
+    walkers: Sequence[Walker], off_axis: bool = False, round_feet: bool = False
+) -> dict[str, NDArray[np.float64]]:
+    """:func:`kmc_values` of many walkers at once, one array entry per walker.
+
+    The values are the walkers' swing-chain coefficients, computed on arrays for all
+    walkers at once (:func:`passym.walkers.model.swing_coefficient_arrays`).
+
+    Parameters
+    ----------
+    walkers : sequence of Walker
+        The walkers (W of them).
+    off_axis, round_feet : bool
+        List the partners, the foot coefficients (for every walker alike).
+
+    Returns
+    -------
+    dict of str to numpy.ndarray, shape (W,)
+        Coefficient name (:func:`coefficient_names` order) to the walkers' values (M, MR in
+        kg·m²; G, GR in kg·m).
+    """
+    Mc, Ms, Gs, Gc = swing_coefficient_arrays(walkers)
+    # rows: M1,1 M1,2 M2,2 G1 G2 | M1,2s G1c G2c of the left-stance then right-stance chain
+    vals = [
+        (Mc[:, j, 0, 0], Mc[:, j, 0, 1], Mc[:, j, 1, 1], Gs[:, j, 0], Gs[:, j, 1],
+         Ms[:, j, 0, 1], Gc[:, j, 0], Gc[:, j, 1])
+        for j in range(2)
+    ]  # fmt: skip
+    out: dict[str, NDArray[np.float64]] = {}
+    for j, side in enumerate(SIDES):
+        for i, n in enumerate(CHAIN_NAMES):
+            out[f"{PREFIX[side]}.{n}"] = vals[j][i]
+    if off_axis:
+        for j, side in enumerate(SIDES):
+            for i, n in enumerate(PARTNER_NAMES):
+                out[f"{PREFIX[side]}.{n}"] = vals[j][5 + i]
+    if round_feet:
+        for side in SIDES:
+            MR = [(w.total_mass, w.leg(side).foot_radius) for w in walkers]
+            out[f"{PREFIX[side]}.GR"] = np.array([M * R for M, R in MR], dtype=float)
+            out[f"{PREFIX[side]}.MR"] = np.array([M * R**2 for M, R in MR], dtype=float)
     return out
 
 

@@ -29,12 +29,13 @@ side of the leg on the ground.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..chains.coefficients import ChainCoefficients, coefficients
+from ..chains.coefficients import ChainCoefficients, coefficient_matrices, particle_reduced
 from ..chains.model import STANDARD_GRAVITY, Chain, Link, PointMass
 from .constants import LEFT as LEFT  # re-exported: the legs' names live in constants
 from .constants import RIGHT as RIGHT
@@ -216,15 +217,13 @@ class Walker:
         Returns
         -------
         passym.chains.coefficients.ChainCoefficients
-            The swing chain's exact coefficient arrays.
+            The swing chain's exact coefficient arrays (:func:`swing_coefficient_arrays` of
+            the one walker: from its particles, the same floats as from the chain).
         """
         memo = self.__dict__.setdefault(_MEMO, {})
         key = ("coefficients", stance)
         if key not in memo:
-            c = coefficients(self.swing_chain(stance))
-            for a in (c.Mc, c.Ms, c.Gs, c.Gc):
-                a.flags.writeable = False
-            memo[key] = c
+            swing_coefficient_arrays([self])
         out: ChainCoefficients = memo[key]
         return out
 
@@ -245,22 +244,24 @@ class Walker:
             Link 1 = the stance leg from its foot's centre up to the hip (length
             ``l = L − R``; its masses at ``l − along`` along and ``−across`` across, the hip
             mass at ``l``); link 2 = the swing leg from the hip down (masses as given). Same
-            gravity as the walker. With a point foot ``l = L``.
+            gravity as the walker. With a point foot ``l = L``. Its masses are the rows of
+            :meth:`particles`.
         """
         memo = self.__dict__.setdefault(_MEMO, {})  # walkers are frozen: build it once
         if ("chain", stance) in memo:
             chain: Chain = memo[("chain", stance)]
             return chain
-        st, sw = self.leg(stance), self.leg(other(stance))
-        ls = st.to_foot_centre
-        stance_masses = tuple(PointMass(p.mass, ls - p.along, -p.across) for p in st.masses)
-        if self.hip_mass > 0:
-            stance_masses += (PointMass(self.hip_mass, ls, 0.0),)
+        rows = self.particles(stance)
+        links = tuple(
+            tuple(PointMass(float(m), float(a), float(c)) for li, a, c, m in rows if li == k)
+            for k in (0, 1)
+        )
         chain = Chain(
-            (Link(stance_masses, ls), Link(sw.masses, sw.length)),
+            (Link(links[0], self.leg(stance).to_foot_centre),
+             Link(links[1], self.leg(other(stance)).length)),
             gravity=self.gravity,
             name=f"{self.name or 'walker'}, {stance} stance",
-        )
+        )  # fmt: skip
         memo[("chain", stance)] = chain
         return chain
 
@@ -275,14 +276,75 @@ class Walker:
         -------
         numpy.ndarray, shape (n, 4)
             One row per point mass of :meth:`swing_chain`: link index (0 = stance leg, 1 =
-            swing leg), ``along`` and ``across`` in that link's frame (m) and mass (kg).
+            swing leg), ``along`` and ``across`` in that link's frame (m) and mass (kg); the
+            stance leg's masses, then the hip mass (when positive), then the swing leg's.
+            Read-only, computed once per walker and stance.
         """
-        rows = [
-            (li, p.along, p.across, p.mass)
-            for li, link in enumerate(self.swing_chain(stance).links)
-            for p in link.masses
-        ]
-        return np.array(rows, dtype=float)
+        memo = self.__dict__.setdefault(_MEMO, {})
+        key = ("particles", stance)
+        if key not in memo:
+            st, sw = self.leg(stance), self.leg(other(stance))
+            ls = st.to_foot_centre  # the stance link: foot centre up to the hip
+            rows = [(0.0, ls - p.along, -p.across, p.mass) for p in st.masses]
+            if self.hip_mass > 0:
+                rows.append((0.0, ls, 0.0, self.hip_mass))
+            rows += [(1.0, p.along, p.across, p.mass) for p in sw.masses]
+            arr = np.array(rows, dtype=float).reshape(-1, 4)
+            arr.flags.writeable = False
+            memo[key] = arr
+        out: NDArray[np.float64] = memo[key]
+        return out
+
+
+def swing_coefficient_arrays(walkers: Sequence[Walker]) -> tuple[NDArray[np.float64], ...]:
+    """Both swing chains' coefficients of many walkers, in one array computation.
+
+    :func:`passym.chains.coefficients.particle_reduced` and
+    :func:`~passym.chains.coefficients.coefficient_matrices` of the walkers'
+    :meth:`Walker.particles` (padded with zero-mass rows): the floats
+    :func:`passym.chains.coefficients.coefficients` gives for each :meth:`Walker.swing_chain`.
+    A walker without them yet keeps them as its :meth:`Walker.swing_coefficients`
+    (read-only views).
+
+    Parameters
+    ----------
+    walkers : sequence of Walker
+        The walkers (W of them).
+
+    Returns
+    -------
+    Mc, Ms : numpy.ndarray, shape (W, 2, 2, 2)
+        Per walker and stance (0 left, 1 right) the cosine and sine mass coefficients (kg·m²).
+    Gs, Gc : numpy.ndarray, shape (W, 2, 2)
+        The gravity coefficients (kg·m, without g).
+    """
+    W = len(walkers)
+    rows = [w.particles(s) for w in walkers for s in (LEFT, RIGHT)]
+    m = max((r.shape[0] for r in rows), default=0)
+    parts = np.zeros((W * 2, m, 4))
+    lengths = np.empty((W * 2, 1))
+    for i, r in enumerate(rows):
+        parts[i, : r.shape[0]] = r
+        parts[i, r.shape[0] :, 0] = 1.0  # zero-mass padding rows (on the swing link)
+        w = walkers[i // 2]
+        lengths[i, 0] = w.leg(LEFT if i % 2 == 0 else RIGHT).to_foot_centre
+    J, P, Q = particle_reduced(parts, lengths)
+    Mc, Ms = coefficient_matrices(J, P, Q, lengths)
+    for a in (Mc, Ms, P, Q):
+        a.flags.writeable = False
+    for i, r in enumerate(rows):
+        memo = walkers[i // 2].__dict__.setdefault(_MEMO, {})
+        key = ("coefficients", LEFT if i % 2 == 0 else RIGHT)
+        if key not in memo:
+            off = bool(np.any(r[:, 2] != 0.0))
+            g = walkers[i // 2].gravity
+            memo[key] = ChainCoefficients(Mc[i], Ms[i], P[i], Q[i], g, off)
+    return (
+        Mc.reshape(W, 2, 2, 2),
+        Ms.reshape(W, 2, 2, 2),
+        P.reshape(W, 2, 2),
+        Q.reshape(W, 2, 2),
+    )
 
 
 def _wrap(a: float) -> float:

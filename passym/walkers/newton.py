@@ -235,13 +235,16 @@ def floquet(jacobian: ArrayLike) -> NDArray[np.complex128]:
 
     Parameters
     ----------
-    jacobian : array_like, shape (3, 3)
-        Jacobian ``∂P/∂x`` of the return map at a fixed point (section coordinates).
+    jacobian : array_like, shape (3, 3) or (n, 3, 3)
+        Jacobian ``∂P/∂x`` of the return map at a fixed point (section coordinates), or a
+        stack of them.
 
     Returns
     -------
-    numpy.ndarray of complex, shape (3,)
-        The eigenvalues, sorted by decreasing modulus (stable sort).
+    numpy.ndarray of complex, shape (3,) or (n, 3)
+        The eigenvalues (of each Jacobian), sorted by decreasing modulus (stable sort).
     """
     lam = np.linalg.eigvals(np.asarray(jacobian, dtype=float)).astype(complex)
-    return lam[np.argsort(-np.abs(lam), kind="stable")]
+    order = np.argsort(-np.abs(lam), axis=-1, kind="stable")
+    out: NDArray[np.complex128] = np.take_along_axis(lam, order, axis=-1)
+    return out

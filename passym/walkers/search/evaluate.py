@@ -15,16 +15,16 @@ import numpy.typing as npt
 import pandas as pd
 from numpy.typing import NDArray
 
-from ...core.symmetry import asymmetry
+from ...core.symmetry import asymmetry_array
 from .. import cycle as cyc
 from ..batch import pack_walkers
-from ..compare import compare_walkers
+from ..compare import kmc_residuals
 from ..model import LEFT, RIGHT, Walker
 from ..space import Space
 from ..stride_kernel import stride_gaits
 from ..stride_newton import batch_cycles, stride_angles
 from .candidates import candidate_unit
-from .reference import Reference, per_side_means, reference_gait
+from .reference import Reference, per_side_mean_arrays, reference_gait
 
 __all__ = [
     "CandidateStatus",
@@ -222,57 +222,62 @@ def evaluate_points(
     ref = reference if reference is not None else reference_gait(base, space.t_max())
     t_max = ref.t_max
     n = idx.size
-    rec: dict[str, list[Any]] = {c: [None] * n for c in columns(space)}
-    for i in range(n):
-        rec["index"][i], rec["chunk"][i], rec["generation"][i] = int(idx[i]), chunk, generation
-        rec["seed"][i], rec["method"][i] = seed, method
-        for j, name in enumerate(space.names):
-            rec[name][i] = float(vals[i, j])
-        for c in FLOAT_COLUMNS:
-            rec[c][i] = math.nan
-        for c in INT_COLUMNS:
-            rec[c][i] = 0
-        for c in BOOL_COLUMNS:
-            rec[c][i] = False
-        rec["message"][i], rec["kmc_worst"][i] = "", ""
-    base_vals = space.base_values()
+    rec: dict[str, Any] = {
+        "index": idx.copy(),
+        "chunk": np.full(n, chunk, dtype=np.int64),
+        "generation": np.full(n, generation, dtype=np.int64),
+        "seed": np.full(n, seed, dtype=np.int64),
+        "method": np.full(n, method, dtype=object),
+    }
+    for j, name in enumerate(space.names):
+        rec[name] = vals[:, j].copy()
+    rec["status"] = np.full(n, None, dtype=object)
+    rec["message"] = np.full(n, "", dtype=object)
+    rec["kmc_worst"] = np.full(n, "", dtype=object)
+    for c in BOOL_COLUMNS:
+        rec[c] = np.zeros(n, dtype=np.bool_)
+    for c in INT_COLUMNS:
+        rec[c] = np.zeros(n, dtype=np.int64)
+    for c in FLOAT_COLUMNS:
+        rec[c] = np.full(n, math.nan)
     span = space.upper - space.lower
+    rec["param_distance"] = np.max(np.abs(vals - space.base_values()) / span, axis=1)
     walkers: list[Walker] = []
     valid: list[int] = []
     for i in range(n):
-        rec["param_distance"][i] = float(np.max(np.abs(vals[i] - base_vals) / span))
         try:
             w = space.walker(vals[i], name=f"candidate {int(idx[i])}")
         except ValueError as exc:
             rec["status"][i], rec["message"][i] = CandidateStatus.INVALID.value, str(exc)
             continue
-        cmp = compare_walkers(base, w)
-        rec["kmc_residual"][i], rec["kmc_worst"][i] = cmp.max_rel_diff, cmp.worst
-        rec["kmc_scale"][i] = cmp.scale
         walkers.append(w)
         valid.append(i)
     if walkers:
-        _gaits(walkers, valid, ref, t_max, rec, compiled)
+        rows = np.array(valid, dtype=np.int64)
+        kr = kmc_residuals(base, walkers)
+        rec["kmc_residual"][rows], rec["kmc_scale"][rows] = kr.max_rel_diff, kr.scale
+        rec["kmc_worst"][rows] = kr.worst
+        _gaits(walkers, rows, ref, t_max, rec, compiled)
+    keys = ("status", "stable", *_OBJECTIVE_COLUMNS)
     for i in range(n):
-        r = {k: rec[k][i] for k in rec}
-        rec["fitness"][i] = fitness(r, space.objectives)
-    dtypes: dict[str, Any] = dict.fromkeys(("index", "chunk", "generation", "seed"), np.int64)
-    dtypes |= dict.fromkeys(INT_COLUMNS, np.int64) | dict.fromkeys(BOOL_COLUMNS, np.bool_)
-    dtypes |= dict.fromkeys(FLOAT_COLUMNS + tuple(space.names), np.float64)
+        rec["fitness"][i] = fitness({k: rec[k][i] for k in keys}, space.objectives)
     cols = columns(space)
-    return pd.DataFrame(
-        {c: np.array(rec[c], dtype=dtypes.get(c, object)) for c in cols}, columns=cols
-    )
+    return pd.DataFrame({c: rec[c] for c in cols}, columns=cols)
+
+
+#: the columns :func:`objective_values` reads
+_OBJECTIVE_COLUMNS = ("asym_length", "asym_time", "kmc_residual", "gait_distance", "max_multiplier")
 
 
 def _gaits(
     walkers: list[Walker],
-    rows: list[int],
+    rows: NDArray[np.int64],
     ref: Reference,
     t_max: float,
     rec: dict[str, Any],
     compiled: bool,
 ) -> None:
+    """Fill the gait columns of candidates ``rows`` (the valid ones, walkers in order)."""
     angles: NDArray[np.float64] | None = None
     packed = pack_walkers(walkers) if compiled else None
     if packed is not None and packed.passive_two_link and not packed.rolling:
@@ -280,69 +285,73 @@ def _gaits(
     else:
         bc = batch_cycles(walkers, ref.x, t_max)
     pk, geo, wk, nr = bc.packed, bc.geometry, bc.walk, bc
-    W = len(walkers)
     fell = wk.fell
-    for w in range(W):
-        i = rows[w]
-        n_done = int(wk.n_done[w])
-        wl, wt = per_side_means(wk.length[w], wk.time[w], n_done)
-        rec["walk_steps"][i] = n_done
-        rec["walk_fell"][i] = bool(fell[w])
-        rec["walk_length_left"][i], rec["walk_length_right"][i] = wl[LEFT], wl[RIGHT]
-        rec["walk_time_left"][i], rec["walk_time_right"][i] = wt[LEFT], wt[RIGHT]
-        rec["walk_asym_length"][i] = asymmetry(wl[LEFT], wl[RIGHT])
-        rec["walk_asym_time"][i] = asymmetry(wt[LEFT], wt[RIGHT])
-        for side in (LEFT, RIGHT):
-            rec[f"walk_d_length_{side}"][i] = asymmetry(ref.walk_length[side], wl[side])
-            rec[f"walk_d_time_{side}"][i] = asymmetry(ref.walk_time[side], wt[side])
-        rec["newton_iterations"][i] = int(nr.iterations[w])
-        if not nr.converged[w]:
-            why = nr.message[w]
-            if fell[w]:
-                rec["status"][i] = CandidateStatus.FELL.value
-                rec["message"][i] = (
-                    f"ten steps from the base gait fall in step {n_done + 1} "
-                    f"({wk.fall_reason(w)}); no gait: {why}"
-                )
-            else:
-                rec["status"][i] = CandidateStatus.NO_CYCLE.value
-                rec["message"][i] = f"no gait found: {why}"
-            continue
-        mult = cyc.floquet(nr.jac[w])
-        am = np.abs(mult)
-        rec["status"][i] = CandidateStatus.OK.value
-        rec["message"][i] = (
-            ""
-            if not fell[w]
-            else (f"gait found, but ten steps from the base gait fall ({wk.fall_reason(w)})")
+    n_done = wk.n_done.astype(np.int64)
+    wl, wt = per_side_mean_arrays(wk.length, wk.time, n_done)
+    rec["walk_steps"][rows] = n_done
+    rec["walk_fell"][rows] = fell
+    for side in (LEFT, RIGHT):
+        rec[f"walk_length_{side}"][rows], rec[f"walk_time_{side}"][rows] = wl[side], wt[side]
+        rec[f"walk_d_length_{side}"][rows] = asymmetry_array(ref.walk_length[side], wl[side])
+        rec[f"walk_d_time_{side}"][rows] = asymmetry_array(ref.walk_time[side], wt[side])
+    rec["walk_asym_length"][rows] = asymmetry_array(wl[LEFT], wl[RIGHT])
+    rec["walk_asym_time"][rows] = asymmetry_array(wt[LEFT], wt[RIGHT])
+    rec["newton_iterations"][rows] = nr.iterations
+    reasons = wk.fall_reasons()
+    conv = np.asarray(nr.converged, dtype=bool)
+    for w in np.flatnonzero(~conv):
+        i, why = rows[w], nr.message[w]
+        if fell[w]:
+            rec["status"][i] = CandidateStatus.FELL.value
+            rec["message"][i] = (
+                f"ten steps from the base gait fall in step {n_done[w] + 1} "
+                f"({reasons[w]}); no gait: {why}"
+            )
+        else:
+            rec["status"][i] = CandidateStatus.NO_CYCLE.value
+            rec["message"][i] = f"no gait found: {why}"
+    ok = np.flatnonzero(conv)
+    if ok.size == 0:
+        return
+    r = rows[ok]
+    rec["status"][r] = CandidateStatus.OK.value
+    for w in ok[fell[ok]]:
+        rec["message"][rows[w]] = (
+            f"gait found, but ten steps from the base gait fall ({reasons[w]})"
         )
-        rec["stable"][i] = bool(np.all(am < 1.0))
-        rec["max_multiplier"][i] = float(am[0])
-        rec["mult_1"][i], rec["mult_2"][i], rec["mult_3"][i] = (float(v) for v in am)
-        rec["cycle_phi"][i], rec["cycle_rate_st"][i], rec["cycle_rate_sw"][i] = (
-            float(v) for v in nr.x[w]
+    am = np.abs(cyc.floquet(nr.jac[ok]))
+    rec["stable"][r] = np.all(am < 1.0, axis=1)
+    rec["max_multiplier"][r] = am[:, 0]
+    rec["mult_1"][r], rec["mult_2"][r], rec["mult_3"][r] = am[:, 0], am[:, 1], am[:, 2]
+    x = nr.x[ok]
+    rec["cycle_phi"][r], rec["cycle_rate_st"][r], rec["cycle_rate_sw"][r] = (
+        x[:, 0],
+        x[:, 1],
+        x[:, 2],
+    )
+    rec["cycle_residual"][r] = nr.residual[ok]
+    L = {LEFT: nr.length[ok, 1], RIGHT: nr.length[ok, 0]}
+    T = {LEFT: nr.time[ok, 1], RIGHT: nr.time[ok, 0]}
+    rec["length_left"][r], rec["length_right"][r] = L[LEFT], L[RIGHT]
+    rec["time_left"][r], rec["time_right"][r] = T[LEFT], T[RIGHT]
+    rec["asym_length"][r] = asymmetry_array(L[LEFT], L[RIGHT])
+    rec["asym_time"][r] = asymmetry_array(T[LEFT], T[RIGHT])
+    ds = []
+    for side in (LEFT, RIGHT):
+        dl = asymmetry_array(ref.length[side], L[side])
+        dt = asymmetry_array(ref.time[side], T[side])
+        rec[f"d_length_{side}"][r], rec[f"d_time_{side}"][r] = dl, dt
+        ds += [np.abs(dl), np.abs(dt)]
+    if angles is not None:
+        ang = angles[ok]
+    else:
+        ang = np.array(
+            [stride_angles(pk, geo, int(w), nr.x[w], nr.y_mid[w], nr.time[w]) for w in ok]
         )
-        rec["cycle_residual"][i] = float(nr.residual[w])
-        L = {LEFT: float(nr.length[w, 1]), RIGHT: float(nr.length[w, 0])}
-        T = {LEFT: float(nr.time[w, 1]), RIGHT: float(nr.time[w, 0])}
-        rec["length_left"][i], rec["length_right"][i] = L[LEFT], L[RIGHT]
-        rec["time_left"][i], rec["time_right"][i] = T[LEFT], T[RIGHT]
-        rec["asym_length"][i] = asymmetry(L[LEFT], L[RIGHT])
-        rec["asym_time"][i] = asymmetry(T[LEFT], T[RIGHT])
-        ds = []
-        for side in (LEFT, RIGHT):
-            dl, dt = asymmetry(ref.length[side], L[side]), asymmetry(ref.time[side], T[side])
-            rec[f"d_length_{side}"][i], rec[f"d_time_{side}"][i] = dl, dt
-            ds += [abs(dl), abs(dt)]
-        ang = (
-            angles[w]
-            if angles is not None
-            else stride_angles(pk, geo, w, nr.x[w], nr.y_mid[w], nr.time[w])
-        )
-        rms = float(np.sqrt(np.mean((ang - ref.angles) ** 2)))
-        rec["angle_rms"][i] = rms
-        rec["angle_rms_rel"][i] = rms / ref.angle_scale
-        rec["gait_distance"][i] = float(max(ds + [rms / ref.angle_scale]))
+    rms = np.sqrt(np.mean((ang - ref.angles) ** 2, axis=(1, 2, 3)))
+    rec["angle_rms"][r] = rms
+    rec["angle_rms_rel"][r] = rms / ref.angle_scale
+    rec["gait_distance"][r] = np.max(np.column_stack([*ds, rms / ref.angle_scale]), axis=1)
 
 
 def evaluate_chunk(

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -23,7 +22,13 @@ from ..stride_newton import (
     walk_steps,
 )
 
-__all__ = ["STEP_TIME_LIMIT", "Reference", "per_side_means", "reference_gait"]
+__all__ = [
+    "STEP_TIME_LIMIT",
+    "Reference",
+    "per_side_mean_arrays",
+    "per_side_means",
+    "reference_gait",
+]
 
 FloatArray = NDArray[np.float64]
 STEP_TIME_LIMIT = 4.0  #: candidates' step-time limit, in BASE's step times
@@ -182,12 +187,41 @@ def per_side_means(
     Returns
     -------
     tuple of (dict of str to float, dict of str to float)
-        Side to mean length and to mean time (NaN for a side with no step).
+        Side to mean length and to mean time (NaN for a side with no step);
+        :func:`per_side_mean_arrays` of the one walk.
     """
-    out_l: dict[str, float] = {}
-    out_t: dict[str, float] = {}
+    ml, mt = per_side_mean_arrays(length[None], time_[None], np.array([n]))
+    return {s: float(v[0]) for s, v in ml.items()}, {s: float(v[0]) for s, v in mt.items()}
+
+
+def per_side_mean_arrays(
+    length: np.ndarray, time_: np.ndarray, n: np.ndarray
+) -> tuple[dict[str, FloatArray], dict[str, FloatArray]]:
+    """:func:`per_side_means` of many walks at once.
+
+    Parameters
+    ----------
+    length, time_ : numpy.ndarray, shape (W, steps)
+        Step lengths (m) and times (s) of walks from the left stance (step k lands the
+        right foot when k is even).
+    n : numpy.ndarray of int, shape (W,)
+        Steps each walk took.
+
+    Returns
+    -------
+    tuple of (dict of str to numpy.ndarray, dict of str to numpy.ndarray)
+        Side to the walks' mean lengths and to their mean times, shape (W,) (NaN for a side
+        with no step).
+    """
+    out_l: dict[str, FloatArray] = {}
+    out_t: dict[str, FloatArray] = {}
     for side, par in ((RIGHT, 0), (LEFT, 1)):
-        ks = [k for k in range(n) if k % 2 == par]
-        out_l[side] = float(np.mean(length[ks])) if ks else math.nan
-        out_t[side] = float(np.mean(time_[ks])) if ks else math.nan
+        k = np.arange(par, length.shape[1], 2)  # this side's steps
+        take = k[None, :] < np.asarray(n)[:, None]
+        count = take.sum(axis=1)
+        for out, v in ((out_l, length), (out_t, time_)):
+            # a contiguous row per walk, zeros after its last step: NumPy's sum of each row
+            # adds the same floats in the same order as np.mean of the steps alone
+            tot = np.ascontiguousarray(np.where(take, v[:, k], 0.0)).sum(axis=1)
+            out[side] = np.where(count > 0, tot / np.maximum(count, 1), np.nan)
     return out_l, out_t
