@@ -14,6 +14,7 @@ link j−1, so in absolute coordinates the generalised torque is ``T_i = τ_i �
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -90,19 +91,28 @@ class TorqueModel:
         ValueError
             When a tuple has neither 1 nor ``n`` values.
         """
-        parts = []
-        for name in ("viscous", "coulomb", "drag", "constant", "amplitude", "frequency", "phase"):
-            v = np.zeros(n)
-            vals = getattr(self, name)
-            if len(vals) == 1:
-                v[:] = vals[0]
-            elif len(vals) == n:
-                v[:] = vals
-            elif len(vals):
-                raise ValueError(f"{name}: give 1 value or one per joint ({n}), got {len(vals)}")
-            parts.append(v)
-        parts.append(np.array([self.coulomb_eps]))
-        return np.concatenate(parts)
+        try:
+            return _packed(self, n).copy()
+        except TypeError:  # a field given as a list: not hashable, not cached
+            return _packed.__wrapped__(self, n)
+
+
+@functools.lru_cache(maxsize=64)
+def _packed(model: TorqueModel, n: int) -> FloatArray:
+    """:meth:`TorqueModel.packed`, computed once per (frozen) model and link count."""
+    parts = []
+    for name in ("viscous", "coulomb", "drag", "constant", "amplitude", "frequency", "phase"):
+        v = np.zeros(n)
+        vals = getattr(model, name)
+        if len(vals) == 1:
+            v[:] = vals[0]
+        elif len(vals) == n:
+            v[:] = vals
+        elif len(vals):
+            raise ValueError(f"{name}: give 1 value or one per joint ({n}), got {len(vals)}")
+        parts.append(v)
+    parts.append(np.array([model.coulomb_eps]))
+    return np.concatenate(parts)
 
 
 PASSIVE = TorqueModel()

@@ -11,6 +11,7 @@ back into a walker. Functions taking a ``path`` expect one accepted by :func:`ch
 
 from __future__ import annotations
 
+import functools
 import re
 from typing import Any
 
@@ -50,6 +51,7 @@ PATH_HELP = (
 )
 
 
+@functools.lru_cache(maxsize=1024)  # a search sets the same few paths on every candidate
 def parse_path(path: str) -> re.Match[str]:
     """The parsed form of a path already checked by :func:`check_path`.
 
