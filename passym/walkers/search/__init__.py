@@ -10,7 +10,9 @@ candidates at once with the compiled batch kernel (:mod:`passym.walkers.batch`) 
 
 1. **KMC residual**: :func:`passym.walkers.compare.compare_walkers` against BASE (largest
    relative difference of the two stance chains' coefficients after the best common scale,
-   and of the slope): ``kmc_residual`` and its ``kmc_worst`` coefficient.
+   and of the slope): ``kmc_residual`` and its ``kmc_worst`` coefficient, computed for the
+   whole chunk at once on arrays (:func:`passym.walkers.compare.kmc_residuals`, the same
+   floats).
 2. **Ten steps** from BASE's gait (its post-impact state, the swing leg put on the slope for
    the candidate's leg lengths; where a shorter right leg cannot reach the slope, the stance
    angle raised to 0.02 rad beyond the least that can), at rtol 1e-10: the thesis's
