@@ -5,10 +5,12 @@ from .basin import basin as basin
 from .basin import kneed_basin as kneed_basin
 from .basin import most_stable_gait as most_stable_gait
 from .basin import most_stable_kneed_gait as most_stable_kneed_gait
+from .compare import KmcResiduals as KmcResiduals
 from .compare import KneedWalkPair as KneedWalkPair
 from .compare import WalkerComparison as WalkerComparison
 from .compare import compare_kneed_walks as compare_kneed_walks
 from .compare import compare_walkers as compare_walkers
+from .compare import kmc_residuals as kmc_residuals
 from .cycle import Cycle as Cycle
 from .cycle import CycleSearch as CycleSearch
 from .cycle import CycleStatus as CycleStatus
