@@ -5,7 +5,6 @@ from .coefficients import partner_of as partner_of
 from .compare import Comparison as Comparison
 from .compare import KmcDiff as KmcDiff
 from .compare import best_common_scale as best_common_scale
-from .compare import best_common_scales as best_common_scales
 from .compare import compare_chains as compare_chains
 from .constants import KMC_UNITS as KMC_UNITS
 from .design import Addition as Addition
