@@ -85,7 +85,7 @@ class ChainCoefficients:
         n = self.n
         return np.concatenate(
             ([float(n), self.gravity], self.Mc.ravel(), self.Ms.ravel(), self.Gs, self.Gc)
-        ).astype(np.float64)
+        ).astype(np.float64, copy=False)
 
     # -- names ---------------------------------------------------------------------------
     def kmc(self) -> dict[str, float]:

@@ -14,7 +14,6 @@ link j−1, so in absolute coordinates the generalised torque is ``T_i = τ_i �
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -91,15 +90,14 @@ class TorqueModel:
         ValueError
             When a tuple has neither 1 nor ``n`` values.
         """
-        try:
-            return _packed(self, n).copy()
-        except TypeError:  # a field given as a list: not hashable, not cached
-            return _packed.__wrapped__(self, n)
+        memo: dict[int, FloatArray] = self.__dict__.setdefault("_packed", {})
+        if n not in memo:  # the model is frozen: pack it once per link count
+            memo[n] = _packed(self, n)
+        return memo[n].copy()
 
 
-@functools.lru_cache(maxsize=64)
 def _packed(model: TorqueModel, n: int) -> FloatArray:
-    """:meth:`TorqueModel.packed`, computed once per (frozen) model and link count."""
+    """The body of :meth:`TorqueModel.packed`."""
     parts = []
     for name in ("viscous", "coulomb", "drag", "constant", "amplitude", "frequency", "phase"):
         v = np.zeros(n)

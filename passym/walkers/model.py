@@ -321,24 +321,27 @@ def swing_coefficient_arrays(walkers: Sequence[Walker]) -> tuple[NDArray[np.floa
     W = len(walkers)
     rows = [w.particles(s) for w in walkers for s in (LEFT, RIGHT)]
     m = max((r.shape[0] for r in rows), default=0)
-    parts = np.zeros((W * 2, m, 4))
-    lengths = np.empty((W * 2, 1))
-    for i, r in enumerate(rows):
-        parts[i, : r.shape[0]] = r
-        parts[i, r.shape[0] :, 0] = 1.0  # zero-mass padding rows (on the swing link)
-        w = walkers[i // 2]
-        lengths[i, 0] = w.leg(LEFT if i % 2 == 0 else RIGHT).to_foot_centre
+    if all(r.shape[0] == m for r in rows):  # the usual batch: one layout for every walker
+        parts = np.stack(rows) if rows else np.zeros((0, m, 4))
+    else:
+        parts = np.zeros((W * 2, m, 4))
+        for i, r in enumerate(rows):
+            parts[i, : r.shape[0]] = r
+            parts[i, r.shape[0] :, 0] = 1.0  # zero-mass padding rows (on the swing link)
+    lengths = np.array(
+        [[w.leg(s).to_foot_centre] for w in walkers for s in (LEFT, RIGHT)], dtype=float
+    ).reshape(W * 2, 1)
     J, P, Q = particle_reduced(parts, lengths)
     Mc, Ms = coefficient_matrices(J, P, Q, lengths)
     for a in (Mc, Ms, P, Q):
         a.flags.writeable = False
-    for i, r in enumerate(rows):
+    off = np.any(parts[:, :, 2] != 0.0, axis=1).tolist()
+    for i in range(W * 2):
         memo = walkers[i // 2].__dict__.setdefault(_MEMO, {})
         key = ("coefficients", LEFT if i % 2 == 0 else RIGHT)
         if key not in memo:
-            off = bool(np.any(r[:, 2] != 0.0))
             g = walkers[i // 2].gravity
-            memo[key] = ChainCoefficients(Mc[i], Ms[i], P[i], Q[i], g, off)
+            memo[key] = ChainCoefficients(Mc[i], Ms[i], P[i], Q[i], g, bool(off[i]))
     return (
         Mc.reshape(W, 2, 2, 2),
         Ms.reshape(W, 2, 2, 2),
