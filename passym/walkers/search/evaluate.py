@@ -171,6 +171,10 @@ def fitness(rec: dict[str, Any], objectives: dict[str, float]) -> float:
     return float(f + pen)
 
 
+#: the columns :func:`objective_values` reads
+_OBJECTIVE_COLUMNS = ("asym_length", "asym_time", "kmc_residual", "gait_distance", "max_multiplier")
+
+
 def evaluate_points(
     base: Walker,
     space: Space,
@@ -263,10 +267,6 @@ def evaluate_points(
         rec["fitness"][i] = fitness({k: rec[k][i] for k in keys}, space.objectives)
     cols = columns(space)
     return pd.DataFrame({c: rec[c] for c in cols}, columns=cols)
-
-
-#: the columns :func:`objective_values` reads
-_OBJECTIVE_COLUMNS = ("asym_length", "asym_time", "kmc_residual", "gait_distance", "max_multiplier")
 
 
 def _gaits(
