@@ -141,18 +141,21 @@ def pack_walkers(walkers: Walker | Sequence[Walker]) -> Packed:
     n_p = max(ph[s].p.size for ph in phs for s in (LEFT, RIGHT))
     n_parts = max(ph[s].parts.shape[0] for ph in phs for s in (LEFT, RIGHT))
     W = len(phs)
-    P = np.zeros((W, 2, n_p))
-    parts = np.zeros((W, 2, n_parts, 4))
-    legs = np.zeros((W, 2))
-    for i, ph in enumerate(phs):
-        for j, s in enumerate((LEFT, RIGHT)):
-            if ph[s].p.size != n_p:
-                raise ValueError("all walkers must have chain parameters of the same size")
-            P[i, j] = ph[s].p
-            m = ph[s].parts.shape[0]
-            parts[i, j, :m] = ph[s].parts
-            parts[i, j, m:, 0] = 1.0  # zero-mass padding rows (on the swing link)
-        legs[i] = walkers[i].left.length, walkers[i].right.length
+    if any(ph[s].p.size != n_p for ph in phs for s in (LEFT, RIGHT)):
+        raise ValueError("all walkers must have chain parameters of the same size")
+    P = np.array([[ph[s].p for s in (LEFT, RIGHT)] for ph in phs]).reshape(W, 2, n_p)
+    legs = np.array([(w.left.length, w.right.length) for w in walkers], dtype=float).reshape(W, 2)
+    if all(ph[s].parts.shape[0] == n_parts for ph in phs for s in (LEFT, RIGHT)):
+        parts = np.array([[ph[s].parts for s in (LEFT, RIGHT)] for ph in phs]).reshape(
+            W, 2, n_parts, 4
+        )
+    else:
+        parts = np.zeros((W, 2, n_parts, 4))
+        for i, ph in enumerate(phs):
+            for j, s in enumerate((LEFT, RIGHT)):
+                m = ph[s].parts.shape[0]
+                parts[i, j, :m] = ph[s].parts
+                parts[i, j, m:, 0] = 1.0  # zero-mass padding rows (on the swing link)
     return Packed(P, parts, legs, tuple(phs))
 
 
