@@ -199,3 +199,30 @@ def test_floquet_of_a_stack_equals_each_jacobian() -> None:
     for i in range(20):
         np.testing.assert_array_equal(got[i], floquet(J[i]))
         assert np.all(np.diff(np.abs(got[i])) <= 0)
+
+
+def test_lane_table_and_passive_rows_equal_each_chain() -> None:
+    """The stacked lane coefficients and passivity checks equal the per-chain ones (and a
+    chain with a torque is not passive)."""
+    from passym.chains.simulate import pack
+    from passym.chains.torques import PASSIVE, TorqueModel, is_passive, passive_rows
+    from passym.chains.two_link import lane_coefficients
+    from passym.walkers.batch import pack_walkers
+    from passym.walkers.lanes import lane_table, lanes_supported
+
+    rng = np.random.default_rng(8)
+    pk = pack_walkers([_walker(rng, True, False, 2) for _ in range(5)])
+    table = lane_table(pk.P)
+    for w in range(5):
+        for s in range(2):
+            np.testing.assert_array_equal(table[w, s], lane_coefficients(pk.P[w, s]))
+            g, p = pk.P[w, s, 1], pk.P[w, s]
+            assert table[w, s, 4] == g * p[10] and table[w, s, 0] == p[2]  # g·G1, M1,1
+    assert lanes_supported(pk.P)
+    c = _walker(rng, False, False, 1).swing_coefficients(LEFT)
+    rows = np.stack([pack(c, PASSIVE), pack(c, TorqueModel(viscous=(0.1,)))])
+    assert passive_rows(rows, 2).tolist() == [True, False]
+    assert [is_passive(r, 2) for r in rows] == [True, False]
+    assert not passive_rows(rows, 3).any()
+    with pytest.raises(ValueError, match="passive two-link"):
+        lane_coefficients(rows)

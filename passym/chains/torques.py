@@ -171,7 +171,28 @@ def is_passive(p: NDArray[np.float64], n: int) -> bool:
         Whether ``p`` is for ``n`` links and every torque coefficient (all but the last
         entry of the torque block, the friction smoothing ε) is zero.
     """
+    return bool(passive_rows(p, n))
+
+
+def passive_rows(P: NDArray[np.float64], n: int) -> NDArray[np.bool_]:
+    """:func:`is_passive` of every row of a stack of packed chain parameters.
+
+    Parameters
+    ----------
+    P : numpy.ndarray, shape (..., k)
+        Packed parameters, one chain per row (last axis).
+    n : int
+        The number of links expected.
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape (...)
+        Per row, whether it is an ``n``-link chain with no torque.
+    """
     start = 2 + 2 * n * n + 2 * n
-    if p.shape[0] < start + 7 * n + 1 or int(p[0]) != n:
-        return False
-    return bool(np.all(p[start : start + 7 * n] == 0.0))
+    if P.shape[-1] < start + 7 * n + 1:
+        return np.zeros(P.shape[:-1], dtype=bool)
+    out: NDArray[np.bool_] = (P[..., 0].astype(np.int64) == n) & np.all(
+        P[..., start : start + 7 * n] == 0.0, axis=-1
+    )
+    return out

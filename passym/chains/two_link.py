@@ -22,7 +22,7 @@ from numba import njit
 
 from ..numerics import RHS_SIG
 from ..numerics.vecmath import sincos
-from .torques import is_passive
+from .torques import is_passive, passive_rows
 
 
 @njit(RHS_SIG, cache=True, error_model="numpy")
@@ -88,12 +88,13 @@ def lane_coefficients(p: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
 
     Parameters
     ----------
-    p : numpy.ndarray
-        Packed parameters (:func:`passym.chains.simulate.pack`) of a passive two-link chain.
+    p : numpy.ndarray, shape (..., k)
+        Packed parameters (:func:`passym.chains.simulate.pack`) of a passive two-link chain,
+        or a stack of them (one per row).
 
     Returns
     -------
-    numpy.ndarray, shape (8,)
+    numpy.ndarray, shape (..., 8)
         ``M1,1, M1,2, M1,2s, M2,2`` (kg m²) and ``g·G1, g·G1c, g·G2, g·G2c`` (N m), the
         order of :data:`LANE_ROWS`.
 
@@ -102,10 +103,13 @@ def lane_coefficients(p: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     ValueError
         When ``p`` is not a passive two-link chain.
     """
-    if not is_passive_two_link(p):
+    if not np.all(passive_rows(p, 2)):
         raise ValueError("lane_coefficients needs a passive two-link chain")
-    g = p[1]
-    return np.array([p[2], p[3], p[7], p[5], g * p[10], g * p[12], g * p[11], g * p[13]])
+    g = p[..., 1]
+    rows = (p[..., 2], p[..., 3], p[..., 7], p[..., 5])
+    return np.stack(
+        (*rows, g * p[..., 10], g * p[..., 12], g * p[..., 11], g * p[..., 13]), axis=-1
+    )
 
 
 @njit(cache=True, error_model="numpy")

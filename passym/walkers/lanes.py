@@ -37,7 +37,8 @@ import numpy as np
 import numpy.typing as npt
 from numba import njit, prange
 
-from ..chains.two_link import is_passive_two_link, lane_coefficients
+from ..chains.torques import passive_rows
+from ..chains.two_link import lane_coefficients
 from ..numerics import GUARD_TYPE, RHS_TYPE
 from .batch_core import A2, A3, A4, F8, I1, I8, OUTPUTS, Outputs, new_outputs
 from .lanes_chunk import lanes_chunk
@@ -67,7 +68,7 @@ def lanes_supported(P: npt.NDArray[np.float64]) -> bool:
     bool
         True when :func:`lanes_walk` can walk these walkers.
     """
-    return all(is_passive_two_link(P[w, s]) for w in range(P.shape[0]) for s in range(2))
+    return bool(np.all(passive_rows(P, 2)))
 
 
 def lane_table(P: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
@@ -83,11 +84,7 @@ def lane_table(P: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     numpy.ndarray, shape (W, 2, 8)
         :func:`passym.chains.two_link.lane_coefficients` of each (walker, stance).
     """
-    out = np.empty((P.shape[0], 2, 8))
-    for w in range(P.shape[0]):
-        for s in range(2):
-            out[w, s] = lane_coefficients(P[w, s])
-    return out
+    return lane_coefficients(P)
 
 
 #: (rhs, mid-stance, heel-strike and emerge guards, P, lane table, parts, legs, walker,
