@@ -388,20 +388,41 @@ def lanes_chunk(
             NST[lane] += 1
             t, t_new = T[lane], TN[lane]
             h = t_new - t
-            p = P[LW[lane], LSIDE[lane]]
             ph = PH[lane]
+            probe = NST[lane] == 1 or GP[lane] == 0.0
+            t_a = t
+            g_a = GP[lane]
+            side = SIDE[lane]
+            s_end = sign(GN[lane])
+            if not probe and not (side > 0 and s_end != side):
+                # the common case: no interior samples and no crossing at the step's end
+                # (the loop below with one sample, without touching the lane's arrays)
+                if s_end != 0:
+                    side = s_end
+                SIDE[lane] = side
+                GP[lane] = GN[lane]
+                T[lane] = t_new
+                for c in range(4):
+                    Y[c, lane] = YN[c, lane]
+                    KS[0, c, lane] = KS[N_STAGES, c, lane]
+                if t_new == t_max:
+                    STATUS[lane] = 0
+                    ACT[lane] = False
+                    ENTRY[lane] = _ENDED
+                elif NST[lane] >= MAX_STEPS:
+                    STATUS[lane] = -1
+                    ACT[lane] = False
+                    ENTRY[lane] = _ENDED
+                continue
+            p = P[LW[lane], LSIDE[lane]]
             guard = g_mid if ph == _MID else (g_emerge if ph == _EMERGE else g_heel)
             for c in range(4):
                 yl[c] = Y[c, lane]
                 ynl[c] = YN[c, lane]
-            probe = NST[lane] == 1 or GP[lane] == 0.0
             dense_ready = False
             if probe:
                 _lane_dense(rhs, KS, lane, t, h, yl, ynl, p, Kl, Fl, ys)
                 dense_ready = True
-            t_a = t
-            g_a = GP[lane]
-            side = SIDE[lane]
             n_samples = N_PROBE + 1 if probe else 1
             found = False
             t_ev = 0.0
