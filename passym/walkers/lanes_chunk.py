@@ -19,7 +19,6 @@ import numpy.typing as npt
 from numba import njit
 
 from ..numerics.dop853_kernel import (
-    ERROR_EXPONENT,
     MAX_FACTOR,
     MIN_FACTOR,
     N_DENSE,
@@ -177,6 +176,7 @@ def lanes_chunk(
     GEO[1, :] = 1.0
     GN = np.zeros(W)
     ERR = np.zeros(W)
+    FAC = np.zeros(W)  # err**ERROR_EXPONENT, from the vector step
     # per-lane scalar state
     T = np.zeros(W)
     T0 = np.zeros(W)  # start of the current phase
@@ -363,7 +363,7 @@ def lanes_chunk(
             H[lane] = abs(t_new - t)
 
         # ---- vector section: one Runge-Kutta attempt on every lane ----------------------
-        rk_step_lanes(Y, HS, CL, GEO, KS, YN, ERR, GN, rtol, atol, BUF)
+        rk_step_lanes(Y, HS, CL, GEO, KS, YN, ERR, GN, FAC, rtol, atol, BUF)
 
         # ---- scalar section: accept or reject, scan for the phase's event ----------------
         for lane in range(W):
@@ -375,12 +375,12 @@ def lanes_chunk(
                 finite = finite and np.isfinite(YN[c, lane]) and np.isfinite(KS[N_STAGES, c, lane])
             if not (finite and err < 1.0):
                 if finite:
-                    H[lane] *= max(MIN_FACTOR, SAFETY * err**ERROR_EXPONENT)
+                    H[lane] *= max(MIN_FACTOR, SAFETY * FAC[lane])
                 else:
                     H[lane] *= MIN_FACTOR
                 REJ[lane] = True
                 continue
-            factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR, SAFETY * err**ERROR_EXPONENT)
+            factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR, SAFETY * FAC[lane])
             if REJ[lane]:
                 factor = min(1.0, factor)
             REJ[lane] = False
