@@ -84,7 +84,7 @@ def rk_step_lanes(
             FAC[b0 + lane] = BUF[79 * BLOCK + lane]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def _block(BUF: npt.NDArray[np.float64], rtol: float, atol: float) -> None:
     """The step on one block of lanes, all in ``BUF``: row ``r`` of lane ``l`` at
     ``r * BLOCK + l``; rows Y 0-3, h 4, lane coefficients 5-12, stages 13-64 (stage ``s``,
