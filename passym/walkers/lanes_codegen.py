@@ -5,8 +5,12 @@ keeps every stage in registers. Written with loops over stages and components (a
 :func:`passym.numerics.dop853._rk_step` is), the stage sums go through memory, which LLVM
 cannot prove free of aliasing, and the lanes kernel ran its Runge–Kutta step ~10× slower
 than the arithmetic needs. Here every stage sum is spelt out term by term, in the order of
-``_rk_step`` and ``_error_norm`` (zero coefficients included, so the results are the same
-floating-point operations), with scipy's coefficients as literals.
+``_rk_step`` and ``_error_norm``, with scipy's coefficients as literals. Two departures,
+both at the level of rounding (the lanes kernel is tested against the scalar one to 1e-9 and
+measured to ~1e-14 against ``solve_ivp``): products and sums may fuse into FMAs (fastmath
+``contract``), and terms with a zero coefficient are left out (for finite stages adding
+``k * 0.0`` changes nothing; a non-finite stage makes the step non-finite either way, through
+its non-zero coefficients, and the step is rejected).
 
 ``python -m passym.walkers.lanes_codegen`` rewrites ``lanes_rk.py``; a test checks that the
 committed file equals :func:`source`.
@@ -122,8 +126,10 @@ def _block(BUF: npt.NDArray[np.float64], rtol: float, atol: float) -> None:
 
 
 def _sum(coef: list[float], first: int, i: int) -> str:
-    """``k{first}_i * c0 + k{first+1}_i * c1 + ...`` (left to right, as the loops add)."""
-    return " + ".join(f"k{first + j}_{i} * {c!r}" for j, c in enumerate(coef))
+    """``k{first}_i * c0 + k{first+1}_i * c1 + ...`` (left to right, as the loops add),
+    without the terms whose coefficient is zero."""
+    terms = [f"k{first + j}_{i} * {c!r}" for j, c in enumerate(coef) if c != 0.0]
+    return " + ".join(terms) if terms else "0.0"
 
 
 def source() -> str:
