@@ -277,8 +277,8 @@ def test_generated_lane_step_equals_the_scalar_dop853_step() -> None:
         pw.append(np.concatenate([ps[lane], [L1, L2, math.sin(slope), math.cos(slope)]]))
         GEO[:, lane] = [L1, L2, math.sin(slope), math.cos(slope), 0, 0, 0, lane % 3]
         GEO[6, lane] = midstance_margin(pw[lane])
-    YN, ERR, GN = np.zeros((4, W)), np.zeros(W), np.zeros(W)
-    rk_step_lanes(Y, HS, CL, GEO, KS, YN, ERR, GN, 1e-9, 1e-11, np.zeros(BUF_SIZE))
+    YN, ERR, GN, FAC = np.zeros((4, W)), np.zeros(W), np.zeros(W), np.zeros(W)
+    rk_step_lanes(Y, HS, CL, GEO, KS, YN, ERR, GN, FAC, 1e-9, 1e-11, np.zeros(BUF_SIZE))
     for lane in range(W):
         K = np.zeros((N_STAGES_EXTENDED, 4))
         K[0] = KS[0, :, lane]
@@ -291,5 +291,37 @@ def test_generated_lane_step_equals_the_scalar_dop853_step() -> None:
         # the norm is a difference of stages over rtol·|y|: the two RHS routes' rounding
         # (g·G products formed before or after) shows at ~1e-5 of it
         assert abs(ERR[lane] - err) <= 1e-3 * err + 1e-9, (lane, ERR[lane], err)
+        assert abs(FAC[lane] - ERR[lane] ** -0.125) <= 4e-16 * FAC[lane], lane  # three sqrt
         guard = (guard_midstance, guard_emerge, guard_heelstrike)[lane % 3]
         assert abs(GN[lane] - guard(0.0, y_new, pw[lane])) <= 1e-14, lane
+
+
+def test_probe_guards_equal_the_walker_guards_on_the_dense_output() -> None:
+    """The vectorised probe samples (two angles of the continuous extension, the branch-free
+    guard) against ``dense_eval`` and the scalar walker guards at the same times."""
+    from passym.numerics.dop853_kernel import N_DENSE, N_PROBE, dense_eval
+    from passym.walkers.contact import guard_heelstrike, guard_midstance, midstance_margin
+    from passym.walkers.lanes_chunk import _probe_guards
+    from passym.walkers.stepper import guard_emerge
+
+    rng = np.random.default_rng(11)
+    for trial in range(30):
+        F = rng.normal(0.0, 0.05, (N_DENSE, 4))
+        y_old = rng.uniform(-0.6, 0.6, 4)
+        t, h = rng.uniform(0, 1), rng.uniform(1e-3, 5e-2)
+        L1, L2, slope = rng.uniform(0.5, 1.2), rng.uniform(0.5, 1.2), rng.uniform(-0.1, 0.1)
+        chain = Chain(
+            (Link((PointMass(2.0, 0.5, 0.0),), 1.0), Link((PointMass(2.0, 0.5, 0.0),), None))
+        )
+        pw = np.concatenate([pack(coefficients(chain)), [L1, L2, math.sin(slope), math.cos(slope)]])
+        phase = trial % 3
+        GEO = np.zeros((8, 2))
+        GEO[:, 1] = [L1, L2, math.sin(slope), math.cos(slope), 0, 0, midstance_margin(pw), phase]
+        out = np.empty(N_PROBE)
+        _probe_guards(F, y_old, t, h, GEO, 1, out)
+        guard = (guard_midstance, guard_emerge, guard_heelstrike)[phase]
+        yb = np.empty(4)
+        for j in range(N_PROBE):
+            t_c = t + h * ((j + 1) / (N_PROBE + 1))
+            dense_eval(F, y_old, t, h, t_c, yb)
+            assert abs(out[j] - guard(t_c, yb, pw)) <= 1e-14, (trial, j)

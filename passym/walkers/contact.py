@@ -31,6 +31,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from ..chains.rolling import packed_size
+from ..numerics.vecmath import sincos
 
 #: numbers after the chain's parameters: 4 walker numbers (point feet), or the rolling
 #: chain's 4 and 6 walker numbers (round feet)
@@ -207,6 +208,53 @@ def guard_heelstrike(t: float, y: np.ndarray, p: np.ndarray) -> float:
         caller.
     """
     return min(foot_height(t, y, p), hip_height(y, p))
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def lane_guard(
+    th1: float,
+    th2: float,
+    L1: float,
+    L2: float,
+    sg: float,
+    cg: float,
+    r1: float,
+    r2: float,
+    margin: float,
+    phase: float,
+) -> float:
+    """The guard of one phase from the two angles, branch-free (inlined into loops over
+    lanes or samples, so that they vectorise).
+
+    The formulas of :func:`guard_midstance` (phase 0), :func:`passym.walkers.stepper.guard_emerge`
+    (phase 1) and :func:`guard_heelstrike` (phase 2), with the branch-free ``sincos`` of
+    :mod:`passym.numerics.vecmath` (within 2 ulp of the C library's that the guards call).
+
+    Parameters
+    ----------
+    th1, th2 : float
+        Stance and swing angles ``θ1, θ2`` (rad).
+    L1, L2, sg, cg, r1, r2, margin : float
+        ``L_stance, L_swing`` (m), ``sin γ, cos γ``, the foot radii ``R_stance, R_swing``
+        (m) and :func:`midstance_margin` (m).
+    phase : float
+        0 mid-stance, 1 emerge, 2 heel strike.
+
+    Returns
+    -------
+    float
+        The phase's guard (m).
+    """
+    s1, c1 = sincos(th1)
+    s2, c2 = sincos(th2)
+    fx = L1 * s1 + L2 * s2
+    fy = -L1 * c1 - L2 * c2
+    hip = L1 * s1 * sg - L1 * c1 * cg + r1
+    height = fx * sg + fy * cg + (r1 - r2)
+    g_mid = min(margin - (fx * cg - fy * sg), hip)
+    g_heel = min(height, hip)
+    g_emerge = min(-height, hip)
+    return g_mid if phase == 0.0 else (g_emerge if phase == 1.0 else g_heel)
 
 
 @njit(cache=True)

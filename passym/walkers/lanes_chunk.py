@@ -42,6 +42,7 @@ from .contact import (
     guard_midstance,
     hip_height,
     impact,
+    lane_guard,
     midstance_margin,
     walker_geometry,
 )
@@ -108,6 +109,35 @@ def _lane_dense(
         for c in range(4):
             K[s, c] = KS[s, c, lane]
     dense_coefficients(rhs, t, h, y_old, y_new, p, K, F, y_stage)
+
+
+@njit(cache=True, error_model="numpy")
+def _probe_guards(
+    F: npt.NDArray[np.float64],
+    y_old: npt.NDArray[np.float64],
+    t: float,
+    h: float,
+    GEO: npt.NDArray[np.float64],
+    lane: int,
+    out: npt.NDArray[np.float64],
+) -> None:
+    """The phase's guard at the ``N_PROBE`` interior samples ``t + h·j/(N_PROBE + 1)`` of a
+    probe step (``j = 1 .. N_PROBE`` into ``out[j - 1]``), on the step's continuous extension
+    ``F`` (:func:`~passym.numerics.dop853_kernel.dense_eval`'s arithmetic, the two angles
+    only), all samples in one vectorised loop with :func:`~passym.walkers.contact.lane_guard`
+    (lane ``lane``'s geometry and phase in ``GEO``)."""
+    L1, L2, sg, cg = GEO[0, lane], GEO[1, lane], GEO[2, lane], GEO[3, lane]
+    r1, r2, margin, phase = GEO[4, lane], GEO[5, lane], GEO[6, lane], GEO[7, lane]
+    a0, a1, a2, a3, a4, a5, a6 = F[0, 0], F[1, 0], F[2, 0], F[3, 0], F[4, 0], F[5, 0], F[6, 0]
+    b0, b1, b2, b3, b4, b5, b6 = F[0, 1], F[1, 1], F[2, 1], F[3, 1], F[4, 1], F[5, 1], F[6, 1]
+    y0, y1 = y_old[0], y_old[1]
+    n = N_PROBE + 1
+    for j in range(N_PROBE):
+        x = ((t + h * ((j + 1) / n)) - t) / h
+        u = 1.0 - x
+        th1 = ((((((a6 * x + a5) * u + a4) * x + a3) * u + a2) * x + a1) * u + a0) * x + y0
+        th2 = ((((((b6 * x + b5) * u + b4) * x + b3) * u + b2) * x + b1) * u + b0) * x + y1
+        out[j] = lane_guard(th1, th2, L1, L2, sg, cg, r1, r2, margin, phase)
 
 
 @njit(cache=True)
@@ -197,6 +227,7 @@ def lanes_chunk(
     ENTRY = np.full(W, _LOAD, dtype=np.int64)
     # scalar scratch for one lane at a time
     yl = np.empty(4)
+    GPR = np.empty(N_PROBE)  # guards at a probe step's interior samples
     ynl = np.empty(4)
     yb = np.empty(4)
     ys = np.empty(4)
@@ -423,16 +454,16 @@ def lanes_chunk(
             if probe:
                 _lane_dense(rhs, KS, lane, t, h, yl, ynl, p, Kl, Fl, ys)
                 dense_ready = True
+                _probe_guards(Fl, yl, t, h, GEO, lane, GPR)
             n_samples = N_PROBE + 1 if probe else 1
             found = False
             t_ev = 0.0
             for si in range(1, n_samples + 1):
                 if si == n_samples:  # the step's end, computed in the vector step
                     t_c, g_c = t_new, GN[lane]
-                else:
+                else:  # an interior sample of a probe step
                     t_c = t + h * (si / n_samples)
-                    dense_eval(Fl, yl, t, h, t_c, yb)
-                    g_c = _guard(ph, t_c, yb, p)
+                    g_c = GPR[si - 1]
                 s_c = sign(g_c)
                 if side != 0 and s_c != side and side > 0:  # a falling crossing (direction -1)
                     if s_c == 0:

@@ -41,9 +41,8 @@ before the safety factor, as three square roots: within a few ulp of ``pow``). T
 ``GN[l]`` receives lane ``l``'s event guard at its new state, the cheap per-lane check of
 the event scan: ``GEO[:, l]`` = ``L_stance, L_swing, sin γ, cos γ, R_stance, R_swing`` (m),
 the mid-stance margin (m) and the phase (0 mid-stance, 1 emerge, 2 heel strike), and the
-guard is that phase's of :mod:`passym.walkers.contact` (``guard_midstance``,
-``guard_emerge``, ``guard_heelstrike``), with the branch-free ``sincos`` (within 2 ulp of
-the C library's ``sin``/``cos`` that the scalar guards call).
+guard is :func:`passym.walkers.contact.lane_guard` (that phase's guard with the branch-free
+``sincos``, within 2 ulp of the C library's ``sin``/``cos`` that the scalar guards call).
 """
 
 from __future__ import annotations
@@ -53,7 +52,7 @@ import numpy.typing as npt
 from numba import njit
 
 from ..chains.two_link import two_link_accel
-from ..numerics.vecmath import sincos
+from .contact import lane_guard
 
 __all__ = ["BLOCK", "BUF_SIZE", "rk_step_lanes"]
 
@@ -185,14 +184,8 @@ def source() -> str:
     # the phase's guard at the new state (contact.py's formulas)
     geo = ", ".join(at(70 + r) for r in range(8))
     out.append(f"{ind}L1, L2, sg, cg, r1, r2, margin, phase = {geo}\n")
-    out.append(f"{ind}s1, c1 = sincos(n0)\n{ind}s2, c2 = sincos(n1)\n")
-    out.append(f"{ind}fx = L1 * s1 + L2 * s2\n{ind}fy = -L1 * c1 - L2 * c2\n")
-    out.append(f"{ind}hip = L1 * s1 * sg - L1 * c1 * cg + r1\n")
-    out.append(f"{ind}height = fx * sg + fy * cg + (r1 - r2)\n")
-    out.append(f"{ind}g_mid = min(margin - (fx * cg - fy * sg), hip)\n")
-    out.append(f"{ind}g_heel = min(height, hip)\n{ind}g_emerge = min(-height, hip)\n")
     out.append(
-        f"{ind}{at(78)} = g_mid if phase == 0.0 else (g_emerge if phase == 1.0 else g_heel)\n"
+        f"{ind}{at(78)} = lane_guard(n0, n1, L1, L2, sg, cg, r1, r2, margin, phase)\n"
     )
     return "".join(out)
 

@@ -11,9 +11,8 @@ before the safety factor, as three square roots: within a few ulp of ``pow``). T
 ``GN[l]`` receives lane ``l``'s event guard at its new state, the cheap per-lane check of
 the event scan: ``GEO[:, l]`` = ``L_stance, L_swing, sin γ, cos γ, R_stance, R_swing`` (m),
 the mid-stance margin (m) and the phase (0 mid-stance, 1 emerge, 2 heel strike), and the
-guard is that phase's of :mod:`passym.walkers.contact` (``guard_midstance``,
-``guard_emerge``, ``guard_heelstrike``), with the branch-free ``sincos`` (within 2 ulp of
-the C library's ``sin``/``cos`` that the scalar guards call).
+guard is :func:`passym.walkers.contact.lane_guard` (that phase's guard with the branch-free
+``sincos``, within 2 ulp of the C library's ``sin``/``cos`` that the scalar guards call).
 """
 
 from __future__ import annotations
@@ -23,7 +22,7 @@ import numpy.typing as npt
 from numba import njit
 
 from ..chains.two_link import two_link_accel
-from ..numerics.vecmath import sincos
+from .contact import lane_guard
 
 __all__ = ["BLOCK", "BUF_SIZE", "rk_step_lanes"]
 
@@ -247,13 +246,4 @@ def _block(BUF: npt.NDArray[np.float64], rtol: float, atol: float) -> None:
         BUF[552 + lane] = err
         BUF[632 + lane] = 1.0 / np.sqrt(np.sqrt(np.sqrt(err)))
         L1, L2, sg, cg, r1, r2, margin, phase = BUF[560 + lane], BUF[568 + lane], BUF[576 + lane], BUF[584 + lane], BUF[592 + lane], BUF[600 + lane], BUF[608 + lane], BUF[616 + lane]
-        s1, c1 = sincos(n0)
-        s2, c2 = sincos(n1)
-        fx = L1 * s1 + L2 * s2
-        fy = -L1 * c1 - L2 * c2
-        hip = L1 * s1 * sg - L1 * c1 * cg + r1
-        height = fx * sg + fy * cg + (r1 - r2)
-        g_mid = min(margin - (fx * cg - fy * sg), hip)
-        g_heel = min(height, hip)
-        g_emerge = min(-height, hip)
-        BUF[624 + lane] = g_mid if phase == 0.0 else (g_emerge if phase == 1.0 else g_heel)
+        BUF[624 + lane] = lane_guard(n0, n1, L1, L2, sg, cg, r1, r2, margin, phase)
