@@ -325,3 +325,44 @@ def test_probe_guards_equal_the_walker_guards_on_the_dense_output() -> None:
             t_c = t + h * ((j + 1) / (N_PROBE + 1))
             dense_eval(F, y_old, t, h, t_c, yb)
             assert abs(out[j] - guard(t_c, yb, pw)) <= 1e-14, (trial, j)
+
+
+def test_lane_dense_equals_the_scalar_dense_coefficients() -> None:
+    """The generated per-lane continuous extension against ``dense_coefficients`` with the
+    scalar two-link RHS, on the stages of a real step of random chains."""
+    from passym.numerics import RHS_SIG
+    from passym.numerics.dop853_kernel import (
+        N_DENSE,
+        N_STAGES_EXTENDED,
+        _rk_step,
+        dense_coefficients,
+    )
+    from passym.numerics.first_class import by_address
+    from passym.walkers.lanes_rk import lane_dense
+
+    rng = np.random.default_rng(17)
+    rhs = by_address(two_link_rhs, RHS_SIG)
+    W = 5
+    ps = []
+    for _ in range(W):
+        links = (
+            Link((PointMass(rng.uniform(1, 5), rng.uniform(0.2, 0.8), 0.0),), 1.0),
+            Link((PointMass(rng.uniform(1, 5), rng.uniform(0.2, 0.8), 0.0),), None),
+        )
+        ps.append(pack(coefficients(Chain(links))))
+    CL = np.ascontiguousarray(np.stack([lane_coefficients(p) for p in ps], axis=1))
+    KS = np.zeros((13, 4, W))
+    for lane in range(W):
+        y, h = rng.uniform(-0.5, 0.5, 4), rng.uniform(1e-3, 5e-2)
+        K = np.zeros((N_STAGES_EXTENDED, 4))
+        two_link_rhs(0.0, y, ps[lane], K[0])
+        y_new, ys = np.empty(4), np.empty(4)
+        _rk_step(rhs, 0.0, y, h, ps[lane], K, ys, y_new)
+        KS[:, :, lane] = K[:13]
+        F_ref = np.empty((N_DENSE, 4))
+        dense_coefficients(rhs, 0.0, h, y, y_new, ps[lane], K, F_ref, ys)
+        F = np.empty((N_DENSE, 4))
+        lane_dense(KS, lane, CL, h, y, y_new, F)
+        # high rows are sums of large terms that cancel: an absolute 1e-13 (rad, rad/s) per
+        # row bounds the interpolant's difference by 7e-13 anywhere in the step
+        np.testing.assert_allclose(F, F_ref, rtol=1e-9, atol=1e-13)

@@ -24,11 +24,9 @@ from ..numerics.dop853_kernel import (
     N_DENSE,
     N_PROBE,
     N_STAGES,
-    N_STAGES_EXTENDED,
     SAFETY,
     all_finite,
     brent_on_interp,
-    dense_coefficients,
     dense_eval,
     select_initial_step,
     sign,
@@ -46,7 +44,7 @@ from .contact import (
     midstance_margin,
     walker_geometry,
 )
-from .lanes_rk import BUF_SIZE, rk_step_lanes
+from .lanes_rk import BUF_SIZE, lane_dense, rk_step_lanes
 from .stepper import (
     FAILED,
     HIP_HEELSTRIKE,
@@ -87,28 +85,6 @@ def _guard(ph: int, t: float, y: npt.NDArray[np.float64], p: npt.NDArray[np.floa
     if ph == _EMERGE:
         return guard_emerge(t, y, p)
     return guard_heelstrike(t, y, p)
-
-
-@njit(cache=True)
-def _lane_dense(
-    rhs: Any,
-    KS: npt.NDArray[np.float64],
-    lane: int,
-    t: float,
-    h: float,
-    y_old: npt.NDArray[np.float64],
-    y_new: npt.NDArray[np.float64],
-    p: npt.NDArray[np.float64],
-    K: npt.NDArray[np.float64],
-    F: npt.NDArray[np.float64],
-    y_stage: npt.NDArray[np.float64],
-) -> None:
-    """Dense-output coefficients ``F`` of lane ``lane``'s accepted step (its stages copied
-    from ``KS`` into the scalar buffer ``K``; see ``dop853._dense_coefficients``)."""
-    for s in range(N_STAGES + 1):
-        for c in range(4):
-            K[s, c] = KS[s, c, lane]
-    dense_coefficients(rhs, t, h, y_old, y_new, p, K, F, y_stage)
 
 
 @njit(cache=True, error_model="numpy")
@@ -173,8 +149,10 @@ def lanes_chunk(
     ----------
     rhs, g_mid, g_heel, g_emerge : RHS_TYPE, GUARD_TYPE
         The passive two-link RHS and the walker guards, by address (as the batch kernels
-        take them); the scan calls the same guards directly, and the vector step computes
-        both the RHS and the guard at each step's end itself, so they must be
+        take them; ``rhs`` starts each phase, Brent calls the guard); the scan calls the
+        same guards directly, and the vector step, its dense output
+        (:func:`~passym.walkers.lanes_rk.lane_dense`) and the probe samples compute the
+        RHS and the guards themselves, so they must be
         :func:`~passym.chains.two_link.two_link_rhs` and the guards of
         :mod:`passym.walkers.contact` / :mod:`passym.walkers.stepper`.
     P, CT, parts, legs, walker, stance, y0 : numpy.ndarray
@@ -232,7 +210,7 @@ def lanes_chunk(
     yb = np.empty(4)
     ys = np.empty(4)
     f1 = np.empty(4)
-    Kl = np.empty((N_STAGES_EXTENDED, 4))
+    Kl = np.empty((1, 4))
     Fl = np.empty((N_DENSE, 4))
     nxt_job = first
 
@@ -452,7 +430,7 @@ def lanes_chunk(
                 ynl[c] = YN[c, lane]
             dense_ready = False
             if probe:
-                _lane_dense(rhs, KS, lane, t, h, yl, ynl, p, Kl, Fl, ys)
+                lane_dense(KS, lane, CL, h, yl, ynl, Fl)
                 dense_ready = True
                 _probe_guards(Fl, yl, t, h, GEO, lane, GPR)
             n_samples = N_PROBE + 1 if probe else 1
@@ -470,7 +448,7 @@ def lanes_chunk(
                         t_ev = t_c
                     else:
                         if not dense_ready:
-                            _lane_dense(rhs, KS, lane, t, h, yl, ynl, p, Kl, Fl, ys)
+                            lane_dense(KS, lane, CL, h, yl, ynl, Fl)
                             dense_ready = True
                         t_ev = brent_on_interp(
                             guard, t_a, g_a, t_c, g_c, T_TOL, Fl, yl, t, h, p, yb

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..numerics.dop853_kernel import E3, E5, ERROR_EXPONENT, N_STAGES, A, B
+from ..numerics.dop853_kernel import _A_EXTRA, _D, E3, E5, ERROR_EXPONENT, N_STAGES, A, B
 
 __all__ = ["TARGET", "source"]
 
@@ -54,7 +54,7 @@ from numba import njit
 from ..chains.two_link import two_link_accel
 from .contact import lane_guard
 
-__all__ = ["BLOCK", "BUF_SIZE", "rk_step_lanes"]
+__all__ = ["BLOCK", "BUF_SIZE", "lane_dense", "rk_step_lanes"]
 
 BLOCK = 8  #: lanes stepped together in one block (one AVX-512 register of doubles)
 BUF_SIZE = 80 * BLOCK  #: doubles of scratch that :func:`rk_step_lanes` needs
@@ -187,7 +187,67 @@ def source() -> str:
     out.append(
         f"{ind}{at(78)} = lane_guard(n0, n1, L1, L2, sg, cg, r1, r2, margin, phase)\n"
     )
+    out.append(_DENSE_HEADER)
+    ind = " " * 4
+    out.append(f"{ind}m11, m12c, m12s, m22 = CL[0, lane], CL[1, lane], CL[2, lane], CL[3, lane]\n")
+    out.append(f"{ind}g1s, g1c, g2s, g2c = CL[4, lane], CL[5, lane], CL[6, lane], CL[7, lane]\n")
+    out.append(f"{ind}y0, y1, y2, y3 = y_old[0], y_old[1], y_old[2], y_old[3]\n")
+    for j in range(N_STAGES + 1):
+        ks = ", ".join(f"k{j}_{c}" for c in range(4))
+        out.append(f"{ind}{ks} = " + ", ".join(f"KS[{j}, {c}, lane]" for c in range(4)) + "\n")
+    for k in range(_A_EXTRA.shape[0]):
+        s = N_STAGES + 1 + k
+        for i in range(4):
+            coef = [float(a) for a in _A_EXTRA[k, :s]]
+            out.append(f"{ind}s{i} = y{i} + ({_sum(coef, 0, i)}) * h\n")
+        out.append(f"{ind}k{s}_0, k{s}_1 = s2, s3\n")
+        out.append(
+            f"{ind}k{s}_2, k{s}_3 = two_link_accel(s0, s1, s2, s3, m11, m12c, m12s, m22, "
+            "g1s, g1c, g2s, g2c)\n"
+        )
+    for i in range(4):
+        out.append(f"{ind}dy = y_new[{i}] - y{i}\n")
+        out.append(f"{ind}F[0, {i}] = dy\n")
+        out.append(f"{ind}F[1, {i}] = h * k0_{i} - dy\n")
+        out.append(f"{ind}F[2, {i}] = 2.0 * dy - h * (k{N_STAGES}_{i} + k0_{i})\n")
+        for r in range(_D.shape[0]):
+            out.append(f"{ind}F[{3 + r}, {i}] = h * ({_sum([float(d) for d in _D[r]], 0, i)})\n")
     return "".join(out)
+
+
+_DENSE_HEADER = '''
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def lane_dense(
+    KS: npt.NDArray[np.float64],
+    lane: int,
+    CL: npt.NDArray[np.float64],
+    h: float,
+    y_old: npt.NDArray[np.float64],
+    y_new: npt.NDArray[np.float64],
+    F: npt.NDArray[np.float64],
+) -> None:
+    """The continuous extension of lane ``lane``'s accepted step, for that lane alone: the
+    three extra stages (with :func:`~passym.chains.two_link.two_link_accel` and the lane
+    coefficients ``CL[:, lane]``) and the coefficients ``F`` (7, 4) of
+    :func:`passym.numerics.dop853_kernel.dense_coefficients`, term by term.
+
+    Parameters
+    ----------
+    KS : numpy.ndarray
+        The stages of :func:`rk_step_lanes` (13, 4, W).
+    lane : int
+        The lane.
+    CL : numpy.ndarray
+        Lane coefficients (8, W).
+    h : float
+        The step (s).
+    y_old, y_new : numpy.ndarray
+        The lane's states at the step's start and end (4,).
+    F : numpy.ndarray
+        Receives the interpolation coefficients (7, 4), as scipy's ``Dop853DenseOutput.F``.
+    """
+'''
 
 
 if __name__ == "__main__":
