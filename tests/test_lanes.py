@@ -246,7 +246,19 @@ def test_generated_lane_step_equals_the_scalar_dop853_step() -> None:
     from passym.numerics.dop853_kernel import N_STAGES_EXTENDED, _error_norm, _rk_step
     from passym.numerics.first_class import by_address
     from passym.walkers.contact import guard_heelstrike, guard_midstance, midstance_margin
-    from passym.walkers.lanes_rk import BUF_SIZE, rk_step_lanes
+    from passym.walkers.lanes_rk import (
+        BLOCK,
+        R_CL,
+        R_ERR,
+        R_FAC,
+        R_GEO,
+        R_GN,
+        R_H,
+        R_K,
+        R_Y,
+        R_YN,
+        rk_step_lanes,
+    )
     from passym.walkers.stepper import guard_emerge
 
     rng = np.random.default_rng(7)
@@ -277,8 +289,22 @@ def test_generated_lane_step_equals_the_scalar_dop853_step() -> None:
         pw.append(np.concatenate([ps[lane], [L1, L2, math.sin(slope), math.cos(slope)]]))
         GEO[:, lane] = [L1, L2, math.sin(slope), math.cos(slope), 0, 0, 0, lane % 3]
         GEO[6, lane] = midstance_margin(pw[lane])
+    S = _blocks(W)
+    for lane in range(W):
+        b, j = divmod(lane, BLOCK)
+        S[b, R_Y : R_Y + 4, j], S[b, R_H, j], S[b, R_K : R_K + 4, j] = (
+            Y[:, lane],
+            HS[lane],
+            KS[0, :, lane],
+        )
+        S[b, R_CL : R_CL + 8, j], S[b, R_GEO : R_GEO + 8, j] = CL[:, lane], GEO[:, lane]
+    rk_step_lanes(S, 1e-9, 1e-11)
     YN, ERR, GN, FAC = np.zeros((4, W)), np.zeros(W), np.zeros(W), np.zeros(W)
-    rk_step_lanes(Y, HS, CL, GEO, KS, YN, ERR, GN, FAC, 1e-9, 1e-11, np.zeros(BUF_SIZE))
+    for lane in range(W):
+        b, j = divmod(lane, BLOCK)
+        KS[:, :, lane] = S[b, R_K : R_K + 52, j].reshape(13, 4)
+        YN[:, lane], ERR[lane] = S[b, R_YN : R_YN + 4, j], S[b, R_ERR, j]
+        GN[lane], FAC[lane] = S[b, R_GN, j], S[b, R_FAC, j]
     for lane in range(W):
         K = np.zeros((N_STAGES_EXTENDED, 4))
         K[0] = KS[0, :, lane]
@@ -302,6 +328,7 @@ def test_probe_guards_equal_the_walker_guards_on_the_dense_output() -> None:
     from passym.numerics.dop853_kernel import N_DENSE, N_PROBE, dense_eval
     from passym.walkers.contact import guard_heelstrike, guard_midstance, midstance_margin
     from passym.walkers.lanes_chunk import _probe_guards
+    from passym.walkers.lanes_rk import R_GEO
     from passym.walkers.stepper import guard_emerge
 
     rng = np.random.default_rng(11)
@@ -315,10 +342,11 @@ def test_probe_guards_equal_the_walker_guards_on_the_dense_output() -> None:
         )
         pw = np.concatenate([pack(coefficients(chain)), [L1, L2, math.sin(slope), math.cos(slope)]])
         phase = trial % 3
-        GEO = np.zeros((8, 2))
-        GEO[:, 1] = [L1, L2, math.sin(slope), math.cos(slope), 0, 0, midstance_margin(pw), phase]
+        S = _blocks(11)
+        geo = [L1, L2, math.sin(slope), math.cos(slope), 0, 0, midstance_margin(pw), phase]
+        S[1, R_GEO : R_GEO + 8, 2] = geo
         out = np.empty(N_PROBE)
-        _probe_guards(F, y_old, t, h, GEO, 1, out)
+        _probe_guards(F, y_old, t, h, S, 1, 2, out)
         guard = (guard_midstance, guard_emerge, guard_heelstrike)[phase]
         yb = np.empty(4)
         for j in range(N_PROBE):
@@ -338,11 +366,11 @@ def test_lane_dense_equals_the_scalar_dense_coefficients() -> None:
         dense_coefficients,
     )
     from passym.numerics.first_class import by_address
-    from passym.walkers.lanes_rk import lane_dense
+    from passym.walkers.lanes_rk import BLOCK, R_CL, R_K, lane_dense
 
     rng = np.random.default_rng(17)
     rhs = by_address(two_link_rhs, RHS_SIG)
-    W = 5
+    W = 11
     ps = []
     for _ in range(W):
         links = (
@@ -350,19 +378,27 @@ def test_lane_dense_equals_the_scalar_dense_coefficients() -> None:
             Link((PointMass(rng.uniform(1, 5), rng.uniform(0.2, 0.8), 0.0),), None),
         )
         ps.append(pack(coefficients(Chain(links))))
-    CL = np.ascontiguousarray(np.stack([lane_coefficients(p) for p in ps], axis=1))
-    KS = np.zeros((13, 4, W))
+    S = _blocks(W)
     for lane in range(W):
+        b, j = divmod(lane, BLOCK)
+        S[b, R_CL : R_CL + 8, j] = lane_coefficients(ps[lane])
         y, h = rng.uniform(-0.5, 0.5, 4), rng.uniform(1e-3, 5e-2)
         K = np.zeros((N_STAGES_EXTENDED, 4))
         two_link_rhs(0.0, y, ps[lane], K[0])
         y_new, ys = np.empty(4), np.empty(4)
         _rk_step(rhs, 0.0, y, h, ps[lane], K, ys, y_new)
-        KS[:, :, lane] = K[:13]
+        S[b, R_K : R_K + 52, j] = K[:13].ravel()
         F_ref = np.empty((N_DENSE, 4))
         dense_coefficients(rhs, 0.0, h, y, y_new, ps[lane], K, F_ref, ys)
         F = np.empty((N_DENSE, 4))
-        lane_dense(KS, lane, CL, h, y, y_new, F)
+        lane_dense(S, b, j, h, y, y_new, F)
         # high rows are sums of large terms that cancel: an absolute 1e-13 (rad, rad/s) per
         # row bounds the interpolant's difference by 7e-13 anywhere in the step
         np.testing.assert_allclose(F, F_ref, rtol=1e-9, atol=1e-13)
+
+
+def _blocks(W: int) -> np.ndarray:
+    """Zeroed lane blocks of :mod:`passym.walkers.lanes_rk` for ``W`` lanes."""
+    from passym.walkers.lanes_rk import BLOCK, ROWS
+
+    return np.zeros(((W + BLOCK - 1) // BLOCK, ROWS, BLOCK))

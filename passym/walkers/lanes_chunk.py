@@ -44,7 +44,21 @@ from .contact import (
     midstance_margin,
     walker_geometry,
 )
-from .lanes_rk import BUF_SIZE, lane_dense, rk_step_lanes
+from .lanes_rk import (
+    BLOCK,
+    R_CL,
+    R_ERR,
+    R_FAC,
+    R_GEO,
+    R_GN,
+    R_H,
+    R_K,
+    R_Y,
+    R_YN,
+    ROWS,
+    lane_dense,
+    rk_step_lanes,
+)
 from .stepper import (
     FAILED,
     HIP_HEELSTRIKE,
@@ -93,27 +107,29 @@ def _probe_guards(
     y_old: npt.NDArray[np.float64],
     t: float,
     h: float,
-    GEO: npt.NDArray[np.float64],
-    lane: int,
+    S: npt.NDArray[np.float64],
+    b: int,
+    j: int,
     out: npt.NDArray[np.float64],
 ) -> None:
-    """The phase's guard at the ``N_PROBE`` interior samples ``t + h·j/(N_PROBE + 1)`` of a
-    probe step (``j = 1 .. N_PROBE`` into ``out[j - 1]``), on the step's continuous extension
+    """The phase's guard at the ``N_PROBE`` interior samples ``t + h·q/(N_PROBE + 1)`` of a
+    probe step (``q = 1 .. N_PROBE`` into ``out[q - 1]``), on the step's continuous extension
     ``F`` (:func:`~passym.numerics.dop853_kernel.dense_eval`'s arithmetic, the two angles
     only), all samples in one vectorised loop with :func:`~passym.walkers.contact.lane_guard`
-    (lane ``lane``'s geometry and phase in ``GEO``)."""
-    L1, L2, sg, cg = GEO[0, lane], GEO[1, lane], GEO[2, lane], GEO[3, lane]
-    r1, r2, margin, phase = GEO[4, lane], GEO[5, lane], GEO[6, lane], GEO[7, lane]
+    (the geometry and phase of the lane in column ``j`` of block ``b`` of ``S``)."""
+    L1, L2, sg, cg = S[b, R_GEO, j], S[b, R_GEO + 1, j], S[b, R_GEO + 2, j], S[b, R_GEO + 3, j]
+    r1, r2 = S[b, R_GEO + 4, j], S[b, R_GEO + 5, j]
+    margin, phase = S[b, R_GEO + 6, j], S[b, R_GEO + 7, j]
     a0, a1, a2, a3, a4, a5, a6 = F[0, 0], F[1, 0], F[2, 0], F[3, 0], F[4, 0], F[5, 0], F[6, 0]
     b0, b1, b2, b3, b4, b5, b6 = F[0, 1], F[1, 1], F[2, 1], F[3, 1], F[4, 1], F[5, 1], F[6, 1]
     y0, y1 = y_old[0], y_old[1]
     n = N_PROBE + 1
-    for j in range(N_PROBE):
-        x = ((t + h * ((j + 1) / n)) - t) / h
+    for q in range(N_PROBE):
+        x = ((t + h * ((q + 1) / n)) - t) / h
         u = 1.0 - x
         th1 = ((((((a6 * x + a5) * u + a4) * x + a3) * u + a2) * x + a1) * u + a0) * x + y0
         th2 = ((((((b6 * x + b5) * u + b4) * x + b3) * u + b2) * x + b1) * u + b0) * x + y1
-        out[j] = lane_guard(th1, th2, L1, L2, sg, cg, r1, r2, margin, phase)
+        out[q] = lane_guard(th1, th2, L1, L2, sg, cg, r1, r2, margin, phase)
 
 
 @njit(cache=True)
@@ -171,20 +187,12 @@ def lanes_chunk(
     atol = rtol * 1e-2
     W = max(1, min(W, last - first))  # no idle lanes for a short queue
     # vector state (structure of arrays: lanes last)
-    Y = np.zeros((4, W))
-    YN = np.zeros((4, W))
-    BUF = np.zeros(BUF_SIZE)  # the vector step's scratch
-    KS = np.zeros((N_STAGES + 1, 4, W))
-    CL = np.zeros((8, W))
-    CL[0, :] = 1.0  # harmless coefficients for idle lanes (M = identity)
-    CL[3, :] = 1.0
-    HS = np.zeros(W)
-    GEO = np.zeros((8, W))  # lane geometry and phase, for the guard at the step's end
-    GEO[0, :] = 1.0  # harmless for idle lanes
-    GEO[1, :] = 1.0
-    GN = np.zeros(W)
-    ERR = np.zeros(W)
-    FAC = np.zeros(W)  # err**ERROR_EXPONENT, from the vector step
+    # vector state: blocks of BLOCK lanes (lanes_rk's layout), lane l at [l // BLOCK, :, l % BLOCK]
+    S = np.zeros(((W + BLOCK - 1) // BLOCK, ROWS, BLOCK))
+    S[:, R_CL, :] = 1.0  # harmless coefficients for idle lanes (M = identity)
+    S[:, R_CL + 3, :] = 1.0
+    S[:, R_GEO, :] = 1.0  # harmless geometry for idle lanes
+    S[:, R_GEO + 1, :] = 1.0
     # per-lane scalar state
     T = np.zeros(W)
     T0 = np.zeros(W)  # start of the current phase
@@ -218,41 +226,48 @@ def lanes_chunk(
         # ---- scalar section: settle every lane that is not mid-integration --------------
         n_active = 0
         for lane in range(W):
+            bk, jl = lane // BLOCK, lane % BLOCK
             e = ENTRY[lane]
             while e != _NONE:
                 if e == _LOAD:
                     if nxt_job >= last:
                         ACT[lane] = False
-                        HS[lane] = 0.0
+                        S[bk, R_H, jl] = 0.0
                         e = _NONE
                         continue
                     i = nxt_job
                     nxt_job += 1
                     JOB[lane], LW[lane], LSIDE[lane], KSTEP[lane] = i, walker[i], stance[i], 0
                     for c in range(4):
-                        Y[c, lane] = y0[i, c]
+                        S[bk, R_Y + c, jl] = y0[i, c]
                     e = _BEGIN
                 elif e == _BEGIN:
                     i, w, side, k = JOB[lane], LW[lane], LSIDE[lane], KSTEP[lane]
                     for c in range(4):
-                        yl[c] = Y[c, lane]
+                        yl[c] = S[bk, R_Y + c, jl]
                     if target_tol > 0.0 and k > 0 and near_target(targets[w], side, yl, target_tol):
                         code[i, k] = REACHED
                         e = _LOAD
                         continue
                     for c in range(8):
-                        CL[c, lane] = CT[w, side, c]
+                        S[bk, R_CL + c, jl] = CT[w, side, c]
                     p = P[w, side]
                     L1, L2, sg, cg = walker_geometry(p)
                     r1, r2 = foot_radii(p)
-                    GEO[0, lane], GEO[1, lane], GEO[2, lane], GEO[3, lane] = L1, L2, sg, cg
-                    GEO[4, lane], GEO[5, lane], GEO[6, lane] = r1, r2, midstance_margin(p)
+                    (
+                        S[bk, R_GEO + 0, jl],
+                        S[bk, R_GEO + 1, jl],
+                        S[bk, R_GEO + 2, jl],
+                        S[bk, R_GEO + 3, jl],
+                    ) = L1, L2, sg, cg
+                    S[bk, R_GEO + 4, jl], S[bk, R_GEO + 5, jl] = r1, r2
+                    S[bk, R_GEO + 6, jl] = midstance_margin(p)
                     T[lane] = 0.0
                     e = _TOP
                 elif e == _TOP:
                     p = P[LW[lane], LSIDE[lane]]
                     for c in range(4):
-                        yl[c] = Y[c, lane]
+                        yl[c] = S[bk, R_Y + c, jl]
                     if foot_ahead(yl, p) < midstance_margin(p):
                         PH[lane] = _MID
                         e = _START
@@ -261,7 +276,7 @@ def lanes_chunk(
                 elif e == _AFTER_MID:
                     p = P[LW[lane], LSIDE[lane]]
                     for c in range(4):
-                        yl[c] = Y[c, lane]
+                        yl[c] = S[bk, R_Y + c, jl]
                     hgt = foot_height(T[lane], yl, p)
                     if hgt < 0.0 or (hgt == 0.0 and foot_height_rate(yl, p) <= 0.0):
                         PH[lane] = _EMERGE
@@ -276,20 +291,20 @@ def lanes_chunk(
                         e = _ENDED
                         continue
                     for c in range(4):
-                        yl[c] = Y[c, lane]
+                        yl[c] = S[bk, R_Y + c, jl]
                     rhs(t, yl, p, Kl[0])
                     if not all_finite(Kl[0]):
                         OUTC[lane] = FAILED
                         e = _OUTCOME
                         continue
                     for c in range(4):
-                        KS[0, c, lane] = Kl[0, c]
+                        S[bk, R_K + c, jl] = Kl[0, c]
                     H[lane] = select_initial_step(
                         rhs, t, yl, Kl[0], p, t_max, 1.0, rtol, atol, ys, f1
                     )
                     ph = PH[lane]
                     g = _guard(ph, t, yl, p)
-                    GEO[7, lane] = ph
+                    S[bk, R_GEO + 7, jl] = ph
                     GP[lane] = g
                     SIDE[lane] = sign(g)
                     T0[lane] = t
@@ -300,7 +315,7 @@ def lanes_chunk(
                 elif e == _EVENT:
                     p = P[LW[lane], LSIDE[lane]]
                     for c in range(4):
-                        yl[c] = Y[c, lane]
+                        yl[c] = S[bk, R_Y + c, jl]
                     ph = PH[lane]
                     if hip_height(yl, p) <= 1e-9:
                         OUTC[lane] = HIP_MIDSTANCE if ph == _MID else HIP_HEELSTRIKE
@@ -331,13 +346,13 @@ def lanes_chunk(
                         continue
                     p = P[w, side]
                     for c in range(4):
-                        yl[c] = Y[c, lane]
+                        yl[c] = S[bk, R_Y + c, jl]
                     length[i, k] = foot_ahead(yl, p)
                     nxt = 1 - side
                     yn = impact(yl, parts[w, side], parts[w, nxt], legs[w, side], legs[w, nxt])
                     for c in range(4):
                         y_next[i, k, c] = yn[c]
-                        Y[c, lane] = yn[c]
+                        S[bk, R_Y + c, jl] = yn[c]
                     n_done[i] = k + 1
                     LSIDE[lane] = nxt
                     KSTEP[lane] = k + 1
@@ -350,8 +365,9 @@ def lanes_chunk(
 
         # ---- step sizes (scipy's _adaptive_step, one attempt per lane) ------------------
         for lane in range(W):
+            bk, jl = lane // BLOCK, lane % BLOCK
             if not ACT[lane]:
-                HS[lane] = 0.0
+                S[bk, R_H, jl] = 0.0
                 continue
             t = T[lane]
             min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
@@ -362,34 +378,39 @@ def lanes_chunk(
                 STATUS[lane] = -2
                 ACT[lane] = False
                 ENTRY[lane] = _ENDED
-                HS[lane] = 0.0
+                S[bk, R_H, jl] = 0.0
                 continue
             t_new = t + h_abs
             if t_new > t_max:
                 t_new = t_max
             TN[lane] = t_new
-            HS[lane] = t_new - t
+            S[bk, R_H, jl] = t_new - t
             H[lane] = abs(t_new - t)
 
         # ---- vector section: one Runge-Kutta attempt on every lane ----------------------
-        rk_step_lanes(Y, HS, CL, GEO, KS, YN, ERR, GN, FAC, rtol, atol, BUF)
+        rk_step_lanes(S, rtol, atol)
 
         # ---- scalar section: accept or reject, scan for the phase's event ----------------
         for lane in range(W):
+            bk, jl = lane // BLOCK, lane % BLOCK
             if not ACT[lane]:
                 continue
-            err = ERR[lane]
+            err = S[bk, R_ERR, jl]
             finite = np.isfinite(err)
             for c in range(4):
-                finite = finite and np.isfinite(YN[c, lane]) and np.isfinite(KS[N_STAGES, c, lane])
+                finite = (
+                    finite
+                    and np.isfinite(S[bk, R_YN + c, jl])
+                    and np.isfinite(S[bk, R_K + 4 * N_STAGES + c, jl])
+                )
             if not (finite and err < 1.0):
                 if finite:
-                    H[lane] *= max(MIN_FACTOR, SAFETY * FAC[lane])
+                    H[lane] *= max(MIN_FACTOR, SAFETY * S[bk, R_FAC, jl])
                 else:
                     H[lane] *= MIN_FACTOR
                 REJ[lane] = True
                 continue
-            factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR, SAFETY * FAC[lane])
+            factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR, SAFETY * S[bk, R_FAC, jl])
             if REJ[lane]:
                 factor = min(1.0, factor)
             REJ[lane] = False
@@ -402,18 +423,18 @@ def lanes_chunk(
             t_a = t
             g_a = GP[lane]
             side = SIDE[lane]
-            s_end = sign(GN[lane])
+            s_end = sign(S[bk, R_GN, jl])
             if not probe and not (side > 0 and s_end != side):
                 # the common case: no interior samples and no crossing at the step's end
                 # (the loop below with one sample, without touching the lane's arrays)
                 if s_end != 0:
                     side = s_end
                 SIDE[lane] = side
-                GP[lane] = GN[lane]
+                GP[lane] = S[bk, R_GN, jl]
                 T[lane] = t_new
                 for c in range(4):
-                    Y[c, lane] = YN[c, lane]
-                    KS[0, c, lane] = KS[N_STAGES, c, lane]
+                    S[bk, R_Y + c, jl] = S[bk, R_YN + c, jl]
+                    S[bk, R_K + c, jl] = S[bk, R_K + 4 * N_STAGES + c, jl]
                 if t_new == t_max:
                     STATUS[lane] = 0
                     ACT[lane] = False
@@ -426,19 +447,19 @@ def lanes_chunk(
             p = P[LW[lane], LSIDE[lane]]
             guard = g_mid if ph == _MID else (g_emerge if ph == _EMERGE else g_heel)
             for c in range(4):
-                yl[c] = Y[c, lane]
-                ynl[c] = YN[c, lane]
+                yl[c] = S[bk, R_Y + c, jl]
+                ynl[c] = S[bk, R_YN + c, jl]
             dense_ready = False
             if probe:
-                lane_dense(KS, lane, CL, h, yl, ynl, Fl)
+                lane_dense(S, bk, jl, h, yl, ynl, Fl)
                 dense_ready = True
-                _probe_guards(Fl, yl, t, h, GEO, lane, GPR)
+                _probe_guards(Fl, yl, t, h, S, bk, jl, GPR)
             n_samples = N_PROBE + 1 if probe else 1
             found = False
             t_ev = 0.0
             for si in range(1, n_samples + 1):
                 if si == n_samples:  # the step's end, computed in the vector step
-                    t_c, g_c = t_new, GN[lane]
+                    t_c, g_c = t_new, S[bk, R_GN, jl]
                 else:  # an interior sample of a probe step
                     t_c = t + h * (si / n_samples)
                     g_c = GPR[si - 1]
@@ -448,7 +469,7 @@ def lanes_chunk(
                         t_ev = t_c
                     else:
                         if not dense_ready:
-                            lane_dense(KS, lane, CL, h, yl, ynl, Fl)
+                            lane_dense(S, bk, jl, h, yl, ynl, Fl)
                             dense_ready = True
                         t_ev = brent_on_interp(
                             guard, t_a, g_a, t_c, g_c, T_TOL, Fl, yl, t, h, p, yb
@@ -463,11 +484,11 @@ def lanes_chunk(
             if found:
                 if t_ev == t_new:
                     for c in range(4):
-                        Y[c, lane] = ynl[c]
+                        S[bk, R_Y + c, jl] = ynl[c]
                 else:
                     dense_eval(Fl, yl, t, h, t_ev, yb)
                     for c in range(4):
-                        Y[c, lane] = yb[c]
+                        S[bk, R_Y + c, jl] = yb[c]
                 T[lane] = t_ev
                 ACT[lane] = False
                 ENTRY[lane] = _EVENT
@@ -476,8 +497,8 @@ def lanes_chunk(
             GP[lane] = g_a
             T[lane] = t_new
             for c in range(4):
-                Y[c, lane] = ynl[c]
-                KS[0, c, lane] = KS[N_STAGES, c, lane]
+                S[bk, R_Y + c, jl] = ynl[c]
+                S[bk, R_K + c, jl] = S[bk, R_K + 4 * N_STAGES + c, jl]
             if t_new == t_max:
                 STATUS[lane] = 0
                 ACT[lane] = False
