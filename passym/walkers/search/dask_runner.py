@@ -28,15 +28,16 @@ from __future__ import annotations
 import logging
 import os
 from collections.abc import Callable, Iterator
-from typing import Any, Self
+from typing import Any, Self, TypeVar
 
-import pandas as pd
 from distributed import Client, Future, LocalCluster, as_completed
 
 from .config import Chunk
 from .runners import Call
 
 __all__ = ["DaskRunner"]
+
+T = TypeVar("T")
 
 
 class DaskRunner:
@@ -101,26 +102,25 @@ class DaskRunner:
         """
         return obj
 
-    def run(
-        self, fn: Callable[..., pd.DataFrame], calls: list[Call]
-    ) -> Iterator[tuple[Chunk, pd.DataFrame]]:
+    def run(self, fn: Callable[..., T], calls: list[Call]) -> Iterator[tuple[Chunk, T]]:
         """Submit ``fn(*args)`` for each ``(tag, args, key)`` and yield ``(tag, result)`` as
         they finish (in any order). Unfinished tasks are cancelled when the caller stops.
 
         Parameters
         ----------
         fn : callable
-            The task function; returns one chunk's result table.
+            The task function; returns one chunk's records (compact: bytes travel cheaply,
+            a pandas DataFrame costs the worker a sizing and a pickling).
         calls : list of tuple of (Chunk, tuple, str)
             Per task: its chunk (the tag handed back), the arguments of ``fn`` and the
             task's key (unique per run and chunk).
 
         Yields
         ------
-        tuple of (Chunk, pandas.DataFrame)
+        tuple of (Chunk, object)
             Each task's chunk and ``fn``'s result, in order of completion.
         """
-        futures: dict[Future[pd.DataFrame], Chunk] = {}
+        futures: dict[Future[T], Chunk] = {}
         for tag, args, key in calls:
             fut = self.client.submit(fn, *args, key=key, pure=True, retries=2)
             futures[fut] = tag

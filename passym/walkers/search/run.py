@@ -58,11 +58,12 @@ def _task(
     cfg: dict[str, Any],
     points: FloatArray | None,
     reference: Reference,
-) -> pd.DataFrame:
+    run_id: str,
+) -> store.ChunkRecords:
     """The pure task a worker runs: rebuild BASE and SPACE from plain data (once per process
-    and content), evaluate."""
+    and content), evaluate, encode the chunk's file (:func:`store.encode_chunk`)."""
     base, space = _base_and_space(base_parts, base_name, space_raw, space_source)
-    return evaluate_chunk(
+    df = evaluate_chunk(
         base,
         space,
         chunk.indices,
@@ -74,6 +75,7 @@ def _task(
         generation=chunk.generation,
         reference=reference,
     )
+    return store.encode_chunk(chunk, df, run_id)
 
 
 def run_search(
@@ -150,18 +152,18 @@ def run_search(
     for tmp in chunks_dir.glob(".chunk_*.tmp"):  # left by a killed run
         tmp.unlink(missing_ok=True)
     chunks = plan(cfg)
-    done: dict[int, pd.DataFrame] = {}
+    done: dict[int, pa.Table] = {}
     bad = 0
     for c in chunks:
         p = store.chunk_path(out, c.id)
         if p.exists():
-            df = store.read_chunk(p, c, run_id, cols)
-            if df is None:
+            table = store.read_chunk_table(p, c, run_id, cols)
+            if table is None:
                 bad += 1
                 os.replace(p, p.with_name(p.name + ".bad"))
             else:
-                done[c.id] = df
-    reused = sum(len(d) for d in done.values())
+                done[c.id] = table
+    reused = sum(t.num_rows for t in done.values())
     if on_start:
         on_start(reused, cfg.budget)
     ref = reference_gait(base, space.t_max())
@@ -189,7 +191,7 @@ def run_search(
         return [
             (
                 c,
-                (*shared, c, cfg_d, points.get(c.id), ref_h),
+                (*shared, c, cfg_d, points.get(c.id), ref_h, run_id),
                 f"passym-search-{run_id}-chunk-{c.id}",
             )
             for c in todo
@@ -204,12 +206,12 @@ def run_search(
             The task calls (:func:`calls_for`).
         """
         nonlocal computed
-        for c, df in runner.run(_task, calls):
-            store.write_chunk(out, c, df, run_id)
-            done[c.id] = df
-            computed += len(df)
+        for c, records in runner.run(_task, calls):
+            store.write_chunk_file(out, c, records)
+            done[c.id] = table = records.table()
+            computed += table.num_rows
             if on_chunk:
-                on_chunk(c, len(df))
+                on_chunk(c, table.num_rows)
 
     if cfg.method != "cmaes":
         consume(calls_for([c for c in chunks if c.id not in done], {}))
@@ -224,7 +226,10 @@ def run_search(
             pts = {c.id: vals[c.start - a0 : c.stop - a0] for c in gen}
             for c in gen:  # a resumed chunk must be the replay's (same seed, same cmaes)
                 if c.id in done and not np.allclose(
-                    done[c.id][names].to_numpy(dtype=float), pts[c.id], rtol=1e-12, atol=0.0
+                    np.column_stack([done[c.id].column(n).to_numpy() for n in names]),
+                    pts[c.id],
+                    rtol=1e-12,
+                    atol=0.0,
                 ):
                     raise InputError(
                         str(store.chunk_path(out, c.id)),
@@ -233,14 +238,19 @@ def run_search(
                         "made with another version of cmaes?): use another --out",
                     )
             consume(calls_for([c for c in gen if c.id not in done], pts))
-            fit = np.concatenate([done[c.id]["fitness"].to_numpy() for c in gen])
+            fit = np.concatenate([done[c.id].column("fitness").to_numpy() for c in gen])
             fit = np.where(np.isfinite(fit), fit, 1e300)  # cmaes ranks finite values
             es.tell(list(zip(raw, fit.tolist(), strict=True)))
     seconds = time.perf_counter() - t0
-    frames = [done[c.id] for c in chunks]
-    all_df = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=cols)
+    tables = [done[c.id] for c in chunks]
+    if tables:
+        all_table = store.combine_chunks(tables)
+        all_df = all_table.to_pandas()
+    else:
+        all_df = pd.DataFrame(columns=cols)
+        all_table = pa.Table.from_pandas(all_df, preserve_index=False)
     buf = io.BytesIO()
-    pq.write_table(pa.Table.from_pandas(all_df, preserve_index=False), buf)
+    pq.write_table(all_table, buf)
     write_atomic(out / "candidates.parquet", buf.getvalue())
     m = matches(all_df, space)
     counts = {s: int((all_df["status"] == s).sum()) for s in STATUSES}

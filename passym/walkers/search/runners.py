@@ -7,9 +7,8 @@ the runner, its number of workers or the order the chunks come back in.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator
-from typing import Any, Protocol
+from typing import Any, Protocol, TypeVar
 
-import pandas as pd
 from typing_extensions import override
 
 from .config import Chunk
@@ -17,6 +16,8 @@ from .config import Chunk
 __all__ = ["Call", "Runner", "SerialRunner"]
 
 Call = tuple["Chunk", tuple[Any, ...], str]  #: (chunk, task arguments, task key)
+
+T = TypeVar("T")
 
 
 class Runner(Protocol):
@@ -41,21 +42,20 @@ class Runner(Protocol):
         """
         ...
 
-    def run(
-        self, fn: Callable[..., pd.DataFrame], calls: list[Call]
-    ) -> Iterator[tuple[Chunk, pd.DataFrame]]:
+    def run(self, fn: Callable[..., T], calls: list[Call]) -> Iterator[tuple[Chunk, T]]:
         """Run ``fn(*args)`` for each ``(chunk, args, key)`` of ``calls``.
 
         Parameters
         ----------
         fn : callable
-            The task function; returns one chunk's records.
+            The task function; returns one chunk's records (for the search: encoded,
+            :class:`passym.walkers.search.store.ChunkRecords`).
         calls : list of tuple of (Chunk, tuple, str)
             Per task: its chunk, the arguments of ``fn`` and a key unique per run and chunk.
 
         Yields
         ------
-        tuple of (Chunk, pandas.DataFrame)
+        tuple of (Chunk, object)
             Each task's chunk and result, in any order.
         """
         ...
@@ -76,9 +76,7 @@ class SerialRunner(Runner):
         return obj
 
     @override
-    def run(
-        self, fn: Callable[..., pd.DataFrame], calls: list[Call]
-    ) -> Iterator[tuple[Chunk, pd.DataFrame]]:
+    def run(self, fn: Callable[..., T], calls: list[Call]) -> Iterator[tuple[Chunk, T]]:
         for tag, args, _key in calls:
             yield tag, fn(*args)
 

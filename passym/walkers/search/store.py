@@ -1,7 +1,10 @@
 """The files of a run: ``search.json`` (the run's description), chunk files, the run id.
 
 Chunk ``k`` is written as ``chunks/chunk_00000k.parquet`` atomically (temporary file +
-rename), with the run id and its index range in the file's metadata.
+rename), with the run id and its index range in the file's metadata. A task encodes its
+chunk itself (:func:`encode_chunk`: the file's bytes and the same table as an Arrow IPC
+stream), so the driver only writes bytes and decodes a compact table per chunk; pickling a
+pandas DataFrame (and Dask's sizing of it) cost more than computing some chunks.
 """
 
 from __future__ import annotations
@@ -10,7 +13,7 @@ import hashlib
 import io
 import json
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -27,16 +30,49 @@ from .evaluate import UNITS
 
 __all__ = [
     "FORMAT",
+    "ChunkRecords",
     "check_resume",
     "chunk_path",
+    "combine_chunks",
+    "encode_chunk",
     "load_manifest",
     "manifest",
     "read_chunk",
+    "read_chunk_table",
     "run_id_of",
     "write_chunk",
+    "write_chunk_file",
 ]
 
 FORMAT = "passym.walker-search/1"
+
+_CHUNK_KEYS = (b"passym.run_id", b"passym.chunk", b"passym.start", b"passym.stop")
+
+
+class ChunkRecords(NamedTuple):
+    """One chunk's records as a task returns them (:func:`encode_chunk`).
+
+    Attributes
+    ----------
+    parquet : bytes
+        The chunk file's contents (Parquet, the run id and index range in its metadata).
+    arrow : bytes
+        The same table as an Arrow IPC stream (decoded by :meth:`table` at little cost).
+    """
+
+    parquet: bytes
+    arrow: bytes
+
+    def table(self) -> pa.Table:
+        """The chunk's records as an Arrow table (with the file's metadata).
+
+        Returns
+        -------
+        pyarrow.Table
+            One row per candidate, the columns of :func:`columns`.
+        """
+        with pa.ipc.open_stream(self.arrow) as reader:
+            return reader.read_all()
 
 
 def chunk_path(out: Path, k: int) -> Path:
@@ -55,6 +91,62 @@ def chunk_path(out: Path, k: int) -> Path:
         ``out/chunks/chunk_<k, 6 digits>.parquet``.
     """
     return Path(out) / "chunks" / f"chunk_{k:06d}.parquet"
+
+
+def encode_chunk(chunk: Chunk, df: pd.DataFrame, run_id: str) -> ChunkRecords:
+    """A chunk's records encoded for its file and for the driver (what a task returns).
+
+    Parameters
+    ----------
+    chunk : Chunk
+        The chunk (its id, start and stop go into the file's metadata).
+    df : pandas.DataFrame
+        The chunk's records.
+    run_id : str
+        The run's id (stored in the file's metadata).
+
+    Returns
+    -------
+    ChunkRecords
+        The Parquet file's bytes and the same table as an Arrow IPC stream.
+    """
+    table = pa.Table.from_pandas(df, preserve_index=False)
+    meta = dict(table.schema.metadata or {})
+    meta.update(
+        {
+            b"passym.run_id": run_id.encode(),
+            b"passym.chunk": str(chunk.id).encode(),
+            b"passym.start": str(chunk.start).encode(),
+            b"passym.stop": str(chunk.stop).encode(),
+        }
+    )
+    table = table.replace_schema_metadata(meta)
+    buf = io.BytesIO()
+    pq.write_table(table, buf)
+    sink = pa.BufferOutputStream()
+    with pa.ipc.new_stream(sink, table.schema) as writer:
+        writer.write_table(table)
+    return ChunkRecords(buf.getvalue(), sink.getvalue().to_pybytes())
+
+
+def write_chunk_file(out: Path, chunk: Chunk, records: ChunkRecords) -> Path:
+    """Write a chunk's file atomically (temporary file, rename) from its encoded records.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The run's directory.
+    chunk : Chunk
+        The chunk.
+    records : ChunkRecords
+        Its records (:func:`encode_chunk`).
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
+    return write_atomic(chunk_path(out, chunk.id), records.parquet)
 
 
 def write_chunk(out: Path, chunk: Chunk, df: pd.DataFrame, run_id: str) -> Path:
@@ -76,20 +168,64 @@ def write_chunk(out: Path, chunk: Chunk, df: pd.DataFrame, run_id: str) -> Path:
     pathlib.Path
         The file written.
     """
-    table = pa.Table.from_pandas(df, preserve_index=False)
-    meta = dict(table.schema.metadata or {})
-    meta.update(
-        {
-            b"passym.run_id": run_id.encode(),
-            b"passym.chunk": str(chunk.id).encode(),
-            b"passym.start": str(chunk.start).encode(),
-            b"passym.stop": str(chunk.stop).encode(),
-        }
-    )
-    table = table.replace_schema_metadata(meta)
-    buf = io.BytesIO()
-    pq.write_table(table, buf)
-    return write_atomic(chunk_path(out, chunk.id), buf.getvalue())
+    return write_chunk_file(out, chunk, encode_chunk(chunk, df, run_id))
+
+
+def combine_chunks(tables: list[pa.Table]) -> pa.Table:
+    """The chunks' tables one after another, without the per-chunk file metadata.
+
+    Parameters
+    ----------
+    tables : list of pyarrow.Table
+        The chunks' records (:meth:`ChunkRecords.table`, :func:`read_chunk_table`), in
+        chunk order; at least one.
+
+    Returns
+    -------
+    pyarrow.Table
+        All rows, with the pandas metadata of the first chunk (the same for every chunk:
+        one column set and dtypes), so ``to_pandas()`` gives the frame
+        ``pandas.concat`` of the chunks' frames would.
+    """
+    meta = {k: v for k, v in (tables[0].schema.metadata or {}).items() if k not in _CHUNK_KEYS}
+    return pa.concat_tables([t.replace_schema_metadata(meta) for t in tables])
+
+
+def read_chunk_table(path: Path, chunk: Chunk, run_id: str, cols: list[str]) -> pa.Table | None:
+    """A finished chunk's records as an Arrow table, or None when the file is unreadable, of
+    another run, or does not hold exactly the chunk's indices with the expected columns.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The chunk file.
+    chunk : Chunk
+        The chunk it should hold.
+    run_id : str
+        The run's id it should carry.
+    cols : list of str
+        The columns it should have, in order (:func:`columns`).
+
+    Returns
+    -------
+    pyarrow.Table or None
+        The records (with the file's metadata), or None if the file is not this chunk of
+        this run.
+    """
+    try:
+        table = pq.ParquetFile(path).read()
+        meta = table.schema.metadata or {}
+        if meta.get(b"passym.run_id", b"").decode() != run_id:
+            return None
+        if table.schema.pandas_metadata is None:  # parses it: damaged metadata fails here
+            return None
+        if table.column_names != cols or table.num_rows != chunk.size:
+            return None
+        if not np.array_equal(table.column("index").to_numpy(), chunk.indices):
+            return None
+    except Exception:  # noqa: BLE001 - any damage means: compute it again
+        return None
+    return table
 
 
 def read_chunk(path: Path, chunk: Chunk, run_id: str, cols: list[str]) -> pd.DataFrame | None:
@@ -112,19 +248,8 @@ def read_chunk(path: Path, chunk: Chunk, run_id: str, cols: list[str]) -> pd.Dat
     pandas.DataFrame or None
         The records, or None if the file is not this chunk of this run.
     """
-    try:
-        table = pq.read_table(path)
-        meta = table.schema.metadata or {}
-        if meta.get(b"passym.run_id", b"").decode() != run_id:
-            return None
-        df = table.to_pandas()
-    except Exception:  # noqa: BLE001 - any damage means: compute it again
-        return None
-    if list(df.columns) != cols or len(df) != chunk.size:
-        return None
-    if not np.array_equal(df["index"].to_numpy(), chunk.indices):
-        return None
-    return df
+    table = read_chunk_table(path, chunk, run_id, cols)
+    return None if table is None else table.to_pandas()
 
 
 def run_id_of(base: Walker, space: Space, cfg: SearchConfig) -> str:
