@@ -30,6 +30,7 @@ import os
 from collections.abc import Callable, Iterator
 from typing import Any, Self, TypeVar
 
+import dask
 from distributed import Client, Future, LocalCluster, as_completed
 
 from .config import Chunk
@@ -38,6 +39,16 @@ from .runners import Call
 __all__ = ["DaskRunner"]
 
 T = TypeVar("T")
+
+#: Dask settings of the LocalCluster (scheduler, nannies and workers, restarts included):
+#: the workers' statistical profiler (a stack sample every 10 ms, a few % of a worker's CPU)
+#: only feeds the dashboard, which is off; the event-loop health tick every 200 ms instead
+#: of 20 ms (an idle 2-worker cluster then costs ~2 % of a core in this process, not ~5 %;
+#: blocked loops are still reported, after 3 s).
+LOCAL_CLUSTER_CONFIG = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "200ms",
+}
 
 
 class DaskRunner:
@@ -71,20 +82,26 @@ class DaskRunner:
             self.description = f"Dask scheduler {scheduler}"
         else:
             n = int(workers or os.cpu_count() or 1)
-            self.cluster = LocalCluster(  # type: ignore[no-untyped-call]
-                n_workers=n,
-                threads_per_worker=1,
-                processes=True,
-                dashboard_address=None,
-                # the scheduler's HTTP server starts even without a dashboard, on 8787 by
-                # default: a free port instead, so concurrent clusters do not collide
-                scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
-                silence_logs=logging.ERROR,
-            )
+            with dask.config.set(LOCAL_CLUSTER_CONFIG):
+                self.cluster = self._local_cluster(n)
             self.client = Client(self.cluster)  # type: ignore[no-untyped-call]
             self.description = f"Dask LocalCluster, {n} worker process(es) x 1 thread"
         info = self.client.scheduler_info()
         self.workers = max(1, len(info.get("workers", {})))
+
+    @staticmethod
+    def _local_cluster(n: int) -> LocalCluster:
+        """A LocalCluster of ``n`` single-thread worker processes, no dashboard, quiet."""
+        return LocalCluster(  # type: ignore[no-untyped-call]
+            n_workers=n,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            # the scheduler's HTTP server starts even without a dashboard, on 8787 by
+            # default: a free port instead, so concurrent clusters do not collide
+            scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
+            silence_logs=logging.ERROR,
+        )
 
     def share(self, obj: Any) -> Any:
         """``obj`` itself: shared task arguments travel by value (see the module docstring).
@@ -120,14 +137,18 @@ class DaskRunner:
         tuple of (Chunk, object)
             Each task's chunk and ``fn``'s result, in order of completion.
         """
-        futures: dict[Future[T], Chunk] = {}
-        for tag, args, key in calls:
-            fut = self.client.submit(fn, *args, key=key, pure=True, retries=2)
-            futures[fut] = tag
+        if not calls:
+            return
+        tags, arglists, keys = zip(*calls, strict=True)
+        # one graph for all tasks (one message to the scheduler, not one per task)
+        futs: list[Future[T]] = self.client.map(
+            fn, *zip(*arglists, strict=True), key=list(keys), pure=True, retries=2
+        )
+        futures = dict(zip(futs, tags, strict=True))
         try:
-            for fut in as_completed(list(futures)):  # type: ignore[no-untyped-call]
+            done = as_completed(futs, with_results=True)  # type: ignore[no-untyped-call]
+            for fut, result in done:
                 tag = futures.pop(fut)
-                result = fut.result()
                 fut.release()
                 yield tag, result
         finally:
