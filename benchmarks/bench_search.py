@@ -18,11 +18,19 @@ from passym.core.files import write_atomic
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--budget", type=int, default=2048)
-    ap.add_argument("--chunk-size", type=int, default=64)
+    ap.add_argument("--chunk-size", type=int, default=None, help="default: the search's")
     ap.add_argument("--workers", type=int, nargs="*", default=[1, 2])
+    ap.add_argument(
+        "--route-candidates", type=int, default=512, help="0: skip the Python-route comparison"
+    )
     ap.add_argument("--out", type=Path, default=None)
     args = ap.parse_args()
-    res = run(budget=args.budget, chunk_size=args.chunk_size, workers=tuple(args.workers))
+    res = run(
+        budget=args.budget,
+        chunk_size=args.chunk_size,
+        workers=tuple(args.workers),
+        route_candidates=args.route_candidates,
+    )
     text = json.dumps(res.to_dict(), indent=2)
     if args.out:
         write_atomic(args.out, text + "\n")

@@ -82,7 +82,7 @@ def _evaluate_seconds(
 def run(
     *,
     budget: int = 2048,
-    chunk_size: int = 64,
+    chunk_size: int | None = None,
     workers: tuple[int, ...] = (1, 2),
     route_candidates: int = 512,
 ) -> SearchBenchmark:
@@ -92,8 +92,9 @@ def run(
     ----------
     budget : int
         Candidates of the timed search.
-    chunk_size : int
-        Candidates per chunk (task).
+    chunk_size : int or None
+        Candidates per chunk (task); None: the search's default for ``budget``
+        (:func:`passym.walkers.search.default_chunk_size`).
     workers : tuple of int
         Worker counts of the Dask runs (one thread each); empty for none.
     route_candidates : int
@@ -118,6 +119,7 @@ def run(
     ex = files("passym.examples") / "walkers"
     base = load_walker(cast(Path, ex / "base.toml"))
     space = load_space(cast(Path, ex / "space.toml"), base)
+    chunk_size = chunk_size or S.default_chunk_size(budget)
     cfg = S.resolve_config(space, method="sobol", budget=budget, chunk_size=chunk_size, seed=0)
     warm = S.resolve_config(
         space, method="sobol", budget=2 * chunk_size, chunk_size=chunk_size, seed=1

@@ -114,7 +114,9 @@ def cli(
 @handle_errors
 def search(
     budget: int = typer.Option(2048, "--budget", min=1, help="Candidates of the timed search."),
-    chunk_size: int = typer.Option(64, "--chunk-size", min=1, help="Candidates per chunk."),
+    chunk_size: int | None = typer.Option(
+        None, "--chunk-size", min=1, help="Candidates per chunk (default: the search's)."
+    ),
     workers: list[int] = typer.Option(
         [1, 2], "--workers", help="Dask worker counts to time (repeat the option)."
     ),

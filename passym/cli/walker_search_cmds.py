@@ -86,7 +86,9 @@ def search_cmd(
         help="grid | random | sobol | cmaes (default: the space file's, else sobol).",
     ),
     chunk_size: int | None = typer.Option(
-        None, "--chunk-size", help="Candidates per chunk file/task (default 64)."
+        None,
+        "--chunk-size",
+        help="Candidates per chunk file/task (default budget/8 within 16..256).",
     ),
     seed: int | None = typer.Option(None, "--seed", help="Seed of the candidates (default 0)."),
     scheduler: str | None = typer.Option(

@@ -81,7 +81,15 @@ from ..stride_newton import (
     batch_cycles,
 )
 from .candidates import candidate_unit, cma_optimizer
-from .config import DEFAULTS, Chunk, SearchConfig, default_population, plan, resolve_config
+from .config import (
+    DEFAULTS,
+    Chunk,
+    SearchConfig,
+    default_chunk_size,
+    default_population,
+    plan,
+    resolve_config,
+)
 from .evaluate import (
     BOOL_COLUMNS,
     FLOAT_COLUMNS,
@@ -173,6 +181,7 @@ __all__ = [
     "chunk_path",
     "cma_optimizer",
     "columns",
+    "default_chunk_size",
     "default_population",
     "evaluate_chunk",
     "evaluate_points",

@@ -14,10 +14,18 @@ from ...core.errors import InputError
 from ...core.results import Result
 from ..space import METHODS, Space
 
-__all__ = ["Chunk", "SearchConfig", "default_population", "plan", "resolve_config"]
+__all__ = [
+    "Chunk",
+    "SearchConfig",
+    "default_chunk_size",
+    "default_population",
+    "plan",
+    "resolve_config",
+]
 
 IntArray = NDArray[np.int64]
-DEFAULTS = {"method": "sobol", "budget": 256, "chunk_size": 64, "seed": 0, "sigma": 0.3}
+DEFAULTS = {"method": "sobol", "budget": 256, "seed": 0, "sigma": 0.3}
+CHUNKS_AT_LEAST, CHUNK_MIN, CHUNK_MAX = 8, 16, 256  #: the default chunk size's rule
 
 
 @dataclass(frozen=True, repr=False)
@@ -103,6 +111,31 @@ def default_population(d: int) -> int:
     return 4 + math.floor(3 * math.log(max(d, 1)))
 
 
+def default_chunk_size(budget: int) -> int:
+    """The chunk size of a run whose options and SPACE file give none: ``budget // 8``
+    within [16, 256].
+
+    The compiled batch kernel is faster per candidate the more candidates it holds (its
+    lanes stay full while some candidates still iterate; 2048 candidates of the example
+    space took ~25 % less CPU in chunks of 256 than in chunks of 64, in-process), and each
+    chunk also costs a task, a Parquet file and its encoding, so chunks are large, up to 256
+    (beyond, the gain is a few % while a lost worker, a killed run and the progress bar lose
+    more). At least 8 chunks, so that a few workers all get work and the run's tail (the
+    last chunk finishing alone) stays short.
+
+    Parameters
+    ----------
+    budget : int
+        The run's candidates.
+
+    Returns
+    -------
+    int
+        Candidates per chunk.
+    """
+    return min(CHUNK_MAX, max(CHUNK_MIN, int(budget) // CHUNKS_AT_LEAST))
+
+
 def resolve_config(
     space: Space,
     *,
@@ -126,7 +159,8 @@ def resolve_config(
         within it (or all ``grid_levels``^d points, at most ``budget``); CMA-ES rounds it
         down to whole generations (at least one).
     chunk_size : int or None
-        Candidates per chunk; None: the space's, else 64.
+        Candidates per chunk; None: the space's, else :func:`default_chunk_size` of the
+        budget.
     seed : int or None
         Seed of the candidates; None: the space's, else 0.
 
@@ -149,9 +183,9 @@ def resolve_config(
     method = pick("method", method)
     if method not in METHODS:
         raise InputError("--method", "", f"unknown method {method!r} (use {', '.join(METHODS)})")
-    chunk_size, seed = int(pick("chunk_size", chunk_size)), int(pick("seed", seed))
-    if chunk_size < 1:
-        raise InputError("--chunk-size", "", f"must be a positive whole number, got {chunk_size}")
+    chunk_pick, seed = pick("chunk_size", chunk_size), int(pick("seed", seed))
+    if chunk_pick is not None and int(chunk_pick) < 1:
+        raise InputError("--chunk-size", "", f"must be a positive whole number, got {chunk_pick}")
     if seed < 0:
         raise InputError("--seed", "", f"must be a non-negative whole number, got {seed}")
     d = space.dim
@@ -176,6 +210,7 @@ def resolve_config(
             budget = max(1, budget // population) * population
     if budget < 1:
         raise InputError("--budget", "", f"must be a positive whole number, got {budget}")
+    chunk_size = int(chunk_pick) if chunk_pick is not None else default_chunk_size(budget)
     return SearchConfig(
         method,
         int(budget),

@@ -18,9 +18,12 @@ broadcast=True)`` copy does not stay on every worker, since the scheduler's acti
 manager drops the extra replicas within seconds, and a SIGKILL of the one worker left holding
 it cancelled every waiting task with "lost dependencies".) A task that raises is retried
 twice; a worker that dies mid-task costs only the tasks it held, which the scheduler reruns
-elsewhere (up to ``distributed.scheduler.allowed-failures`` worker deaths per task). Results
-come back to the client, which writes each chunk file as it arrives
-(:func:`passym.walkers.search.write_chunk`), so the workers need no shared file system.
+elsewhere (up to ``distributed.scheduler.allowed-failures`` worker deaths per task). A task
+returns its chunk already encoded (:class:`passym.walkers.search.store.ChunkRecords`: the
+chunk file's bytes and an Arrow IPC copy): bytes cost Dask nothing to size and pickle, where a
+pandas DataFrame cost the worker ~20 ms a task. They come back to the client, which writes
+each chunk file as it arrives, so the workers need no shared file system. All tasks go to the
+scheduler as one graph (``Client.map``), their results come with their completions.
 """
 
 from __future__ import annotations
