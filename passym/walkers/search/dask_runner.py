@@ -43,13 +43,17 @@ __all__ = ["DaskRunner"]
 
 T = TypeVar("T")
 
-#: Dask settings of the LocalCluster (scheduler, nannies and workers, restarts included):
-#: the workers' statistical profiler (a stack sample every 10 ms, a few % of a worker's CPU)
-#: only feeds the dashboard, which is off; the event-loop health tick every 200 ms instead
-#: of 20 ms (an idle 2-worker cluster then costs ~2 % of a core in this process, not ~5 %;
-#: blocked loops are still reported, after 3 s).
+#: Dask settings of the LocalCluster (scheduler, nannies and workers, restarts included).
+#: The workers' statistical profiler (a stack sample every 10 ms, a few % of a worker's CPU)
+#: and the system monitor's time series (psutil every 500 ms, disk I/O included; ~1.5 % of
+#: a worker's CPU) only feed the dashboard, which is off: no profiler, a sample every 2 s
+#: (the memory the scheduler sees), no disk I/O. The event-loop health tick every 200 ms
+#: instead of 20 ms (an idle 2-worker cluster then costs ~2 % of a core in this process, not
+#: ~5 %; blocked loops are still reported, after 3 s).
 LOCAL_CLUSTER_CONFIG = {
     "distributed.worker.profile.enabled": False,
+    "distributed.admin.system-monitor.interval": "2s",
+    "distributed.admin.system-monitor.disk": False,
     "distributed.admin.tick.interval": "200ms",
 }
 
