@@ -111,3 +111,12 @@ def test_the_space_files_chunk_size_beats_the_default(tmp_path):
     (tmp_path / "s.toml").write_text(SPACE + "\n[search]\nchunk_size = 9\n", encoding="utf-8")
     sp = load_space(tmp_path / "s.toml", base)
     assert S.resolve_config(sp, method="sobol", budget=2048).chunk_size == 9
+
+
+def test_combining_chunks_strips_their_metadata_and_widens_an_older_files_strings():
+    meta = {b"pandas": b"{}", b"passym.run_id": b"r", b"passym.chunk": b"0"}
+    a = pa.table({"s": pa.array(["a"], pa.string())}).replace_schema_metadata(meta)
+    b = pa.table({"s": pa.array(["b"], pa.large_string())})
+    t = store.combine_chunks([a, b])
+    assert t.column("s").to_pylist() == ["a", "b"]
+    assert t.schema.metadata == {b"pandas": b"{}"}

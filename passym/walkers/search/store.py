@@ -188,7 +188,11 @@ def combine_chunks(tables: list[pa.Table]) -> pa.Table:
         ``pandas.concat`` of the chunks' frames would.
     """
     meta = {k: v for k, v in (tables[0].schema.metadata or {}).items() if k not in _CHUNK_KEYS}
-    return pa.concat_tables([t.replace_schema_metadata(meta) for t in tables])
+    # "permissive": chunk files of an older pyarrow/pandas may type a column differently
+    # (string vs large_string); identical schemas concatenate as they are
+    return pa.concat_tables(
+        [t.replace_schema_metadata(meta) for t in tables], promote_options="permissive"
+    )
 
 
 def read_chunk_table(path: Path, chunk: Chunk, run_id: str, cols: list[str]) -> pa.Table | None:
