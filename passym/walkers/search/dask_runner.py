@@ -18,9 +18,12 @@ broadcast=True)`` copy does not stay on every worker, since the scheduler's acti
 manager drops the extra replicas within seconds, and a SIGKILL of the one worker left holding
 it cancelled every waiting task with "lost dependencies".) A task that raises is retried
 twice; a worker that dies mid-task costs only the tasks it held, which the scheduler reruns
-elsewhere (up to ``distributed.scheduler.allowed-failures`` worker deaths per task). Results
-come back to the client, which writes each chunk file as it arrives
-(:func:`passym.walkers.search.write_chunk`), so the workers need no shared file system.
+elsewhere (up to ``distributed.scheduler.allowed-failures`` worker deaths per task). A task
+returns its chunk already encoded (:class:`passym.walkers.search.store.ChunkRecords`: the
+chunk file's bytes and an Arrow IPC copy): bytes cost Dask nothing to size and pickle, where a
+pandas DataFrame cost the worker ~20 ms a task. They come back to the client, which writes
+each chunk file as it arrives, so the workers need no shared file system. All tasks go to the
+scheduler as one graph (``Client.map``), their results come with their completions.
 """
 
 from __future__ import annotations
@@ -28,15 +31,31 @@ from __future__ import annotations
 import logging
 import os
 from collections.abc import Callable, Iterator
-from typing import Any, Self
+from typing import Any, Self, TypeVar
 
-import pandas as pd
+import dask
 from distributed import Client, Future, LocalCluster, as_completed
 
 from .config import Chunk
 from .runners import Call
 
 __all__ = ["DaskRunner"]
+
+T = TypeVar("T")
+
+#: Dask settings of the LocalCluster (scheduler, nannies and workers, restarts included).
+#: The workers' statistical profiler (a stack sample every 10 ms, a few % of a worker's CPU)
+#: and the system monitor's time series (psutil every 500 ms, disk I/O included; ~1.5 % of
+#: a worker's CPU) only feed the dashboard, which is off: no profiler, a sample every 2 s
+#: (the memory the scheduler sees), no disk I/O. The event-loop health tick every 200 ms
+#: instead of 20 ms (an idle 2-worker cluster then costs ~2 % of a core in this process, not
+#: ~5 %; blocked loops are still reported, after 3 s).
+LOCAL_CLUSTER_CONFIG = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.system-monitor.interval": "2s",
+    "distributed.admin.system-monitor.disk": False,
+    "distributed.admin.tick.interval": "200ms",
+}
 
 
 class DaskRunner:
@@ -70,20 +89,26 @@ class DaskRunner:
             self.description = f"Dask scheduler {scheduler}"
         else:
             n = int(workers or os.cpu_count() or 1)
-            self.cluster = LocalCluster(  # type: ignore[no-untyped-call]
-                n_workers=n,
-                threads_per_worker=1,
-                processes=True,
-                dashboard_address=None,
-                # the scheduler's HTTP server starts even without a dashboard, on 8787 by
-                # default: a free port instead, so concurrent clusters do not collide
-                scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
-                silence_logs=logging.ERROR,
-            )
+            with dask.config.set(LOCAL_CLUSTER_CONFIG):
+                self.cluster = self._local_cluster(n)
             self.client = Client(self.cluster)  # type: ignore[no-untyped-call]
             self.description = f"Dask LocalCluster, {n} worker process(es) x 1 thread"
         info = self.client.scheduler_info()
         self.workers = max(1, len(info.get("workers", {})))
+
+    @staticmethod
+    def _local_cluster(n: int) -> LocalCluster:
+        """A LocalCluster of ``n`` single-thread worker processes, no dashboard, quiet."""
+        return LocalCluster(  # type: ignore[no-untyped-call]
+            n_workers=n,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            # the scheduler's HTTP server starts even without a dashboard, on 8787 by
+            # default: a free port instead, so concurrent clusters do not collide
+            scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
+            silence_logs=logging.ERROR,
+        )
 
     def share(self, obj: Any) -> Any:
         """``obj`` itself: shared task arguments travel by value (see the module docstring).
@@ -101,33 +126,36 @@ class DaskRunner:
         """
         return obj
 
-    def run(
-        self, fn: Callable[..., pd.DataFrame], calls: list[Call]
-    ) -> Iterator[tuple[Chunk, pd.DataFrame]]:
+    def run(self, fn: Callable[..., T], calls: list[Call]) -> Iterator[tuple[Chunk, T]]:
         """Submit ``fn(*args)`` for each ``(tag, args, key)`` and yield ``(tag, result)`` as
         they finish (in any order). Unfinished tasks are cancelled when the caller stops.
 
         Parameters
         ----------
         fn : callable
-            The task function; returns one chunk's result table.
+            The task function; returns one chunk's records (compact: bytes travel cheaply,
+            a pandas DataFrame costs the worker a sizing and a pickling).
         calls : list of tuple of (Chunk, tuple, str)
             Per task: its chunk (the tag handed back), the arguments of ``fn`` and the
             task's key (unique per run and chunk).
 
         Yields
         ------
-        tuple of (Chunk, pandas.DataFrame)
+        tuple of (Chunk, object)
             Each task's chunk and ``fn``'s result, in order of completion.
         """
-        futures: dict[Future[pd.DataFrame], Chunk] = {}
-        for tag, args, key in calls:
-            fut = self.client.submit(fn, *args, key=key, pure=True, retries=2)
-            futures[fut] = tag
+        if not calls:
+            return
+        tags, arglists, keys = zip(*calls, strict=True)
+        # one graph for all tasks (one message to the scheduler, not one per task)
+        futs: list[Future[T]] = self.client.map(
+            fn, *zip(*arglists, strict=True), key=list(keys), pure=True, retries=2
+        )
+        futures = dict(zip(futs, tags, strict=True))
         try:
-            for fut in as_completed(list(futures)):  # type: ignore[no-untyped-call]
+            done = as_completed(futs, with_results=True)  # type: ignore[no-untyped-call]
+            for fut, result in done:
                 tag = futures.pop(fut)
-                result = fut.result()
                 fut.release()
                 yield tag, result
         finally:
