@@ -23,6 +23,7 @@ def main() -> None:
     ap.add_argument(
         "--route-candidates", type=int, default=512, help="0: skip the Python-route comparison"
     )
+    ap.add_argument("--repeats", type=int, default=3, help="timed runs per runner (median)")
     ap.add_argument("--out", type=Path, default=None)
     args = ap.parse_args()
     res = run(
@@ -30,6 +31,7 @@ def main() -> None:
         chunk_size=args.chunk_size,
         workers=tuple(args.workers),
         route_candidates=args.route_candidates,
+        repeats=args.repeats,
     )
     text = json.dumps(res.to_dict(), indent=2)
     if args.out:

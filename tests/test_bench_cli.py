@@ -38,11 +38,17 @@ def test_bench_walker_json_fields_and_agreement() -> None:
 def test_bench_search_json_fields_and_identical_datasets() -> None:
     r = CliRunner().invoke(
         app,
-        ["bench", "search", "--budget", "32", "--chunk-size", "16", "--workers", "1", "--json"],
+        [
+            *("bench", "search", "--budget", "32", "--chunk-size", "16", "--workers", "1"),
+            *("--repeats", "2", "--json"),
+        ],
     )
     assert r.exit_code == 0, r.output
     data = json.loads(r.output)
     assert set(data["runs"]) == {"in-process", "dask-1"}
+    for run in data["runs"].values():  # the figures are those of the median (lower) run
+        assert len(run["seconds_runs"]) == 2
+        assert run["seconds"] == min(run["seconds_runs"])
     assert data["identical_datasets"] == {"in-process": True, "dask-1": True}
     assert 0.0 < data["kernel_fraction"] < 1.0
     assert sum(data["statuses"].values()) == 32

@@ -68,6 +68,13 @@ def _timed(
     return dt, kernel_seconds() - k0, pd.read_parquet(out / "candidates.parquet"), work
 
 
+def _median_run(
+    timings: list[tuple[float, float, pd.DataFrame, dict[str, int]]],
+) -> tuple[float, float, pd.DataFrame, dict[str, int]]:
+    """The run of median time (the lower middle one for an even count)."""
+    return sorted(timings, key=lambda t: t[0])[(len(timings) - 1) // 2]
+
+
 def _evaluate_seconds(
     base: Any, space: Any, ref: Any, n: int, chunk_size: int, compiled: bool
 ) -> float:
@@ -85,6 +92,7 @@ def run(
     chunk_size: int | None = None,
     workers: tuple[int, ...] = (1, 2),
     route_candidates: int = 512,
+    repeats: int = 3,
 ) -> SearchBenchmark:
     """Time the same Sobol search in-process and on Dask LocalClusters of ``workers``.
 
@@ -101,6 +109,11 @@ def run(
         Candidates evaluated by both the compiled route and the Python route it replaced
         (``evaluate_chunk(..., compiled=False)``), back to back, for ``route_speedup``
         (0: skip).
+    repeats : int
+        Timed searches per runner, back to back; a runner's figures are those of its
+        median-time run (every run's seconds in ``runs[...]["seconds_runs"]``). A search of
+        2048 candidates takes about a second in-process and half that on two workers, so
+        one run alone is at the mercy of whatever else the machine does.
 
     Returns
     -------
@@ -141,28 +154,34 @@ def run(
                 "compiled_route_candidates_per_s": route_candidates / t_cc,
             }
         c_before = c_reference()
-        dt, k_dt, df, work = _timed(base, space, cfg, serial, root, "serial")
+        timings = [_timed(base, space, cfg, serial, root, f"serial-{i}") for i in range(repeats)]
         c_after = c_reference()
+        dt, k_dt, df, work = _median_run(timings)
         runs["in-process"] = {
             "workers": 1,
             "seconds": dt,
+            "seconds_runs": [t[0] for t in timings],
             "candidates_per_s": len(df) / dt,
             "kernel_seconds": k_dt,
         }
-        frames["in-process"] = df
+        frames |= {f"in-process-{i}": t[2] for i, t in enumerate(timings)}
         for k in workers:
             t0 = time.perf_counter()
             with DaskRunner(workers=k) as r:
                 start = time.perf_counter() - t0
                 _timed(base, space, warm, r, root, f"warm-{k}")
-                dt_k, _, df_k, _ = _timed(base, space, cfg, r, root, f"dask-{k}")
+                timings_k = [
+                    _timed(base, space, cfg, r, root, f"dask-{k}-{i}") for i in range(repeats)
+                ]
+            dt_k, _, df_k, _ = _median_run(timings_k)
             runs[f"dask-{k}"] = {
                 "workers": k,
                 "seconds": dt_k,
+                "seconds_runs": [t[0] for t in timings_k],
                 "candidates_per_s": len(df_k) / dt_k,
                 "cluster_start_s": start,
             }
-            frames[f"dask-{k}"] = df_k
+            frames |= {f"dask-{k}-{i}": t[2] for i, t in enumerate(timings_k)}
     rates = [
         cast(float, c["c_reference_steps_per_s"])
         for c in (c_before, c_after)
@@ -170,7 +189,7 @@ def run(
     ]
     c_rate = sum(rates) / len(rates) if rates else None
     cps = len(df) / dt
-    ref = frames["in-process"]
+    ref = frames["in-process-0"]
 
     def _per_s(name: str) -> float | None:
         return cast(float, runs[name]["candidates_per_s"]) if name in runs else None
@@ -211,14 +230,19 @@ def run(
             "runs": runs,
             "statuses": {s: int((ref["status"] == s).sum()) for s in S.STATUSES},
             "stable": int(((ref["status"] == "ok") & ref["stable"]).sum()),
-            "identical_datasets": {k: bool(v.equals(ref)) for k, v in frames.items()},
+            "identical_datasets": {
+                name: all(v.equals(ref) for k, v in frames.items() if k.startswith(name))
+                for name in runs
+            },
             "machine": {
                 "cpus": os.cpu_count(),
                 "python": platform.python_version(),
                 "platform": platform.platform(),
                 "load_average": list(os.getloadavg()) if hasattr(os, "getloadavg") else None,
             },
-            "note": "in-process = one core without Dask; kernel_fraction counts the compiled "
+            "repeats": repeats,
+            "note": "in-process = one core without Dask; each runner's figures are its "
+            "median-time run of `repeats`; kernel_fraction counts the compiled "
             "stride-gait call (walk, Newton, Jacobians, joint angles); the C reference is "
             "measured just before and after the in-process search and averaged; "
             "walker_steps_per_candidate counts the steps the kernel integrated (ten-step walk, "

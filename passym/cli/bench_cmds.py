@@ -120,12 +120,15 @@ def search(
     workers: list[int] = typer.Option(
         [1, 2], "--workers", help="Dask worker counts to time (repeat the option)."
     ),
+    repeats: int = typer.Option(
+        3, "--repeats", min=1, help="Timed searches per runner (its median run counts)."
+    ),
     json_out: bool = typer.Option(False, "--json", help="Print JSON."),
 ) -> None:
     """Candidates/s of a Sobol walker search (in-process, 1 and 2 Dask workers) vs plain C."""
     from ..bench.search import run
 
-    result = run(budget=budget, chunk_size=chunk_size, workers=tuple(workers))
+    result = run(budget=budget, chunk_size=chunk_size, workers=tuple(workers), repeats=repeats)
     if json_out:
         print_json(result.to_dict())
         return
