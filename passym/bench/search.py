@@ -231,7 +231,7 @@ def run(
             "statuses": {s: int((ref["status"] == s).sum()) for s in S.STATUSES},
             "stable": int(((ref["status"] == "ok") & ref["stable"]).sum()),
             "identical_datasets": {
-                name: all(v.equals(ref) for k, v in frames.items() if k.startswith(name))
+                name: all(v.equals(ref) for k, v in frames.items() if k.rsplit("-", 1)[0] == name)
                 for name in runs
             },
             "machine": {
