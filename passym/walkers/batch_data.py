@@ -28,7 +28,7 @@ from .batch_core import (
     new_outputs,
 )
 from .gait import Phase, phase, take_step
-from .model import LEFT, RIGHT, Walker
+from .model import LEFT, RIGHT, Walker, stack_particles
 from .stepper import FALL_CODES, FALL_REASONS, OK
 
 __all__ = [
@@ -145,17 +145,9 @@ def pack_walkers(walkers: Walker | Sequence[Walker]) -> Packed:
         raise ValueError("all walkers must have chain parameters of the same size")
     P = np.array([[ph[s].p for s in (LEFT, RIGHT)] for ph in phs]).reshape(W, 2, n_p)
     legs = np.array([(w.left.length, w.right.length) for w in walkers], dtype=float).reshape(W, 2)
-    if all(ph[s].parts.shape[0] == n_parts for ph in phs for s in (LEFT, RIGHT)):
-        parts = np.array([[ph[s].parts for s in (LEFT, RIGHT)] for ph in phs]).reshape(
-            W, 2, n_parts, 4
-        )
-    else:
-        parts = np.zeros((W, 2, n_parts, 4))
-        for i, ph in enumerate(phs):
-            for j, s in enumerate((LEFT, RIGHT)):
-                m = ph[s].parts.shape[0]
-                parts[i, j, :m] = ph[s].parts
-                parts[i, j, m:, 0] = 1.0  # zero-mass padding rows (on the swing link)
+    parts = stack_particles([ph[s].parts for ph in phs for s in (LEFT, RIGHT)]).reshape(
+        W, 2, n_parts, 4
+    )
     return Packed(P, parts, legs, tuple(phs))
 
 

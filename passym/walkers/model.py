@@ -296,6 +296,30 @@ class Walker:
         return out
 
 
+def stack_particles(rows: Sequence[NDArray[np.float64]]) -> NDArray[np.float64]:
+    """Particle arrays (:meth:`Walker.particles`) stacked into one, shorter ones padded with
+    zero-mass rows on the swing link (index 1), which add nothing to any moment.
+
+    Parameters
+    ----------
+    rows : sequence of numpy.ndarray, shape (m_i, 4)
+        The particle rows of each swing chain.
+
+    Returns
+    -------
+    numpy.ndarray, shape (len(rows), max m_i, 4)
+        The rows, in order.
+    """
+    m = max((r.shape[0] for r in rows), default=0)
+    if all(r.shape[0] == m for r in rows):  # the usual batch: one layout for every walker
+        return np.stack(rows) if rows else np.zeros((0, m, 4))
+    parts = np.zeros((len(rows), m, 4))
+    for i, r in enumerate(rows):
+        parts[i, : r.shape[0]] = r
+        parts[i, r.shape[0] :, 0] = 1.0
+    return parts
+
+
 def swing_coefficient_arrays(walkers: Sequence[Walker]) -> tuple[NDArray[np.float64], ...]:
     """Both swing chains' coefficients of many walkers, in one array computation.
 
@@ -319,15 +343,7 @@ def swing_coefficient_arrays(walkers: Sequence[Walker]) -> tuple[NDArray[np.floa
         The gravity coefficients (kg·m, without g).
     """
     W = len(walkers)
-    rows = [w.particles(s) for w in walkers for s in (LEFT, RIGHT)]
-    m = max((r.shape[0] for r in rows), default=0)
-    if all(r.shape[0] == m for r in rows):  # the usual batch: one layout for every walker
-        parts = np.stack(rows) if rows else np.zeros((0, m, 4))
-    else:
-        parts = np.zeros((W * 2, m, 4))
-        for i, r in enumerate(rows):
-            parts[i, : r.shape[0]] = r
-            parts[i, r.shape[0] :, 0] = 1.0  # zero-mass padding rows (on the swing link)
+    parts = stack_particles([w.particles(s) for w in walkers for s in (LEFT, RIGHT)])
     lengths = np.array(
         [[w.leg(s).to_foot_centre] for w in walkers for s in (LEFT, RIGHT)], dtype=float
     ).reshape(W * 2, 1)

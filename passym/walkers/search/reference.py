@@ -222,6 +222,6 @@ def per_side_mean_arrays(
         for out, v in ((out_l, length), (out_t, time_)):
             # a contiguous row per walk, zeros after its last step: NumPy's sum of each row
             # adds the same floats in the same order as np.mean of the steps alone
-            tot = np.ascontiguousarray(np.where(take, v[:, k], 0.0)).sum(axis=1)
+            tot = np.where(take, v[:, k], 0.0).sum(axis=1)
             out[side] = np.where(count > 0, tot / np.maximum(count, 1), np.nan)
     return out_l, out_t
